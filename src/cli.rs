@@ -1,0 +1,411 @@
+//! The command line: `quadgait run` (one condition to CSV and a summary) and `quadgait bench`
+//! (steps per second of the headless simulation). Argument checking lives here, in clap value
+//! parsers, so bad flags are usage errors (exit 2) with one line naming the problem; runtime
+//! failures are one `error:` line and exit 1.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand};
+
+use crate::analysis::{DEFAULT_TOLERANCE_RAD, Gait, GaitAnalyzer, gait_name};
+use crate::controller::GaitParams;
+use crate::experiment::{ConditionResult, Ending, run_condition};
+use crate::model::{ConfigOverride, Leg, Robot, RobotConfig};
+use crate::output::RunCsvWriter;
+
+/// quadgait: gaits that emerge from T' = T1 + N·σ' (Takei et al.), simulated and analysed.
+#[derive(Debug, Parser)]
+#[command(name = "quadgait", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate one condition headless, stream every step to CSV, print the gaits it maintained.
+    Run(RunArgs),
+    /// Describe the robot: masses, toe trajectory target points, joint travel of swing and stance.
+    Robot(RobotArgs),
+    /// Measure steps per second of the headless simulation (controller + sensing + physics).
+    Bench(BenchArgs),
+}
+
+/// The paper's three parameters on the command line.
+#[derive(Debug, Args, Clone)]
+pub struct ParamArgs {
+    /// θ': joint rotation per actuation, degrees (paper: 0.99 walk, 1.09 trot).
+    #[arg(long, default_value_t = 0.99, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub theta_deg: f64,
+    /// T1: actuation period with no load, milliseconds.
+    #[arg(long, default_value_t = 20.0, value_parser = parse_t1_ms, allow_negative_numbers = true)]
+    pub t1_ms: f64,
+    /// σ': extra actuation period per newton of toe force, ms/N.
+    #[arg(long, default_value_t = 8.0, value_parser = parse_sigma, allow_negative_numbers = true)]
+    pub sigma: f64,
+    /// Robot configuration (TOML); default: the shipped assets/robot.toml.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// Change one robot-config value, e.g. `--set trajectory.stance_length_mm=80` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = ConfigOverride::parse)]
+    pub overrides: Vec<ConfigOverride>,
+}
+
+impl ParamArgs {
+    /// As the rule's parameters.
+    pub fn params(&self) -> GaitParams {
+        GaitParams {
+            theta_deg: self.theta_deg,
+            t1_ms: self.t1_ms,
+            sigma_ms_per_n: self.sigma,
+        }
+    }
+
+    /// Loads the robot named by `--robot` (or the default).
+    pub fn load_robot(&self) -> Result<Robot> {
+        let path = self.robot.clone().unwrap_or_else(RobotConfig::default_path);
+        Ok(Robot::load_with(&path, &self.overrides)?)
+    }
+}
+
+/// `quadgait run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Parameters and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Simulated time, seconds.
+    #[arg(long, default_value_t = 600.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
+    pub duration_s: f64,
+    /// Per-step CSV output (t_s, phases, phase differences, toe forces, gait).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+}
+
+/// `quadgait robot`.
+#[derive(Debug, Args)]
+pub struct RobotArgs {
+    /// Robot configuration (TOML); default: the shipped assets/robot.toml.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+}
+
+/// `quadgait bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Parameters and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Repeats; the median is reported.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub repeats: u32,
+    /// Simulated seconds per repeat.
+    #[arg(long, default_value_t = 30.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
+    pub seconds: f64,
+}
+
+/// Prints a line to stdout; a closed pipe (`quadgait run | head`) is not an error worth a panic.
+macro_rules! sayln {
+    ($($arg:tt)*) => {
+        say(&format!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+fn say(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
+fn parse_f64(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("'{s}' is not a finite number"))
+    }
+}
+
+fn parse_theta_deg(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if v > 0.0 && v <= 30.0 {
+        Ok(v)
+    } else {
+        Err(format!(
+            "theta' must be in (0, 30] degrees (the paper sweeps 0.20-1.70), got {v}"
+        ))
+    }
+}
+
+fn parse_t1_ms(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if v > 0.0 && v <= 10_000.0 {
+        Ok(v)
+    } else {
+        Err(format!("T1 must be in (0, 10000] ms (paper: 20), got {v}"))
+    }
+}
+
+fn parse_sigma(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if (0.0..=10_000.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!(
+            "sigma' must be in [0, 10000] ms/N (paper: 8.0), got {v}"
+        ))
+    }
+}
+
+fn parse_duration_s(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if v > 0.0 && v <= 1.0e7 {
+        Ok(v)
+    } else {
+        Err(format!("duration must be in (0, 1e7] seconds, got {v}"))
+    }
+}
+
+/// Entry point: parses arguments, runs, reports one line on failure.
+pub fn main() -> ExitCode {
+    // Any panic (a bug, or the physics engine failing) is reported as one line, not a backtrace.
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        eprintln!("error: internal failure: {msg}");
+    }));
+    let cli = Cli::parse();
+    match dispatch(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {}", one_line(&e));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The error and its causes on one line.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !parts.iter().any(|p| p.contains(&text)) {
+            parts.push(text);
+        }
+    }
+    parts.join(": ")
+}
+
+fn dispatch(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Run(args) => run(args),
+        Command::Bench(args) => bench(args),
+        Command::Robot(args) => describe_robot(args),
+    }
+}
+
+/// A flag set by Ctrl-C, so long runs stop cleanly and keep their data.
+fn stop_flag() -> Arc<AtomicBool> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let s = stop.clone();
+    // A second handler cannot be installed (tests call this more than once per process).
+    let _ = ctrlc::set_handler(move || s.store(true, Ordering::Relaxed));
+    stop
+}
+
+fn run(args: RunArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    let params = args.params.params();
+    let mut writer = match &args.out {
+        Some(path) => Some(RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD)?),
+        None => None,
+    };
+    let stop = stop_flag();
+    let wall = Instant::now();
+    let result = run_condition(
+        &robot,
+        params,
+        args.duration_s,
+        &stop,
+        |s| match &mut writer {
+            Some(w) => w.write(s).map_err(|e| e.to_string()),
+            None => Ok(()),
+        },
+    )
+    .context("cannot build the robot")?;
+    if let Some(w) = &mut writer {
+        w.flush()?;
+    }
+    let wall_s = wall.elapsed().as_secs_f64();
+    say(&summary(&result, wall_s));
+    if let (Some(path), Some(w)) = (&args.out, &writer) {
+        sayln!("wrote {} rows to {}", w.rows(), path.display());
+    }
+    Ok(match result.ending {
+        Ending::Completed => ExitCode::SUCCESS,
+        Ending::Interrupted => {
+            eprintln!("interrupted: the rows and summary above cover the steps that ran");
+            ExitCode::from(130)
+        }
+        Ending::Diverged(e) => {
+            eprintln!("error: {e}; the rows written so far are kept");
+            ExitCode::FAILURE
+        }
+        Ending::SinkFailed(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    })
+}
+
+/// The end-of-run report: maintained episodes, cycle counts, duty factors, speed, wall time.
+pub fn summary(result: &ConditionResult, wall_s: f64) -> String {
+    use std::fmt::Write;
+    let p = result.params;
+    let a: &GaitAnalyzer = &result.analyzer;
+    let mut out = String::new();
+    let sim_s = result.steps as f64 * 0.01;
+    let _ = writeln!(
+        out,
+        "theta' = {:.2} deg, T1 = {} ms, sigma' = {} ms/N (omega0 = {:.1} deg/s); {:.0} s simulated",
+        p.theta_deg,
+        p.t1_ms,
+        p.sigma_ms_per_n,
+        p.omega0_deg_s(),
+        sim_s
+    );
+    let maintained = a.maintained();
+    if maintained.is_empty() {
+        let _ = writeln!(out, "maintained gaits (> 5 LF cycles): none");
+    } else {
+        let _ = writeln!(out, "maintained gaits (> 5 LF cycles):");
+        for e in &maintained {
+            let _ = writeln!(
+                out,
+                "  {:<13} from {:>8.1} s for {:>8.1} s ({} cycles)",
+                e.gait.name(),
+                e.start_s,
+                e.duration_s,
+                e.cycles
+            );
+        }
+    }
+    let cycles = a.cycles();
+    let mut counts: Vec<String> = Gait::ALL
+        .iter()
+        .map(|g| (g, cycles.iter().filter(|c| c.gait == Some(*g)).count()))
+        .filter(|(_, n)| *n > 0)
+        .map(|(g, n)| format!("{} {n}", g.name()))
+        .collect();
+    let none = cycles.iter().filter(|c| c.gait.is_none()).count();
+    if none > 0 {
+        counts.push(format!("{} {none}", gait_name(None)));
+    }
+    let _ = writeln!(out, "LF cycles: {} ({})", cycles.len(), counts.join(", "));
+    let duty = a.contact_duty();
+    let phase_duty = a.phase_duty();
+    let legs: Vec<String> = Leg::ALL
+        .iter()
+        .map(|l| {
+            format!(
+                "{} {:.2}/{:.2}",
+                l.name().to_uppercase(),
+                duty[l.index()],
+                phase_duty[l.index()]
+            )
+        })
+        .collect();
+    let _ = writeln!(out, "duty factor (contact/phase): {}", legs.join(", "));
+    let _ = writeln!(
+        out,
+        "mean forward speed: {:.4} m/s along the heading (net displacement {:.2} m)",
+        a.mean_speed_m_s(),
+        a.net_displacement_m()
+    );
+    match a.fell_at_s() {
+        Some(t) => {
+            let _ = writeln!(out, "fell: yes, at {t:.2} s");
+        }
+        None => {
+            let _ = writeln!(out, "fell: no");
+        }
+    }
+    let _ = writeln!(
+        out,
+        "wall time: {:.1} s ({:.0} steps/s)",
+        wall_s,
+        result.steps as f64 / wall_s.max(1e-9)
+    );
+    out
+}
+
+fn bench(args: BenchArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    let params = args.params.params();
+    let stop = AtomicBool::new(false);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    sayln!(
+        "bench: {} repeats x {} s simulated (dt 10 ms), one thread, {} cores on this machine",
+        args.repeats,
+        args.seconds,
+        cores
+    );
+    let mut rates = Vec::new();
+    for i in 0..args.repeats {
+        let wall = Instant::now();
+        let result = run_condition(&robot, params, args.seconds, &stop, |_| Ok(()))?;
+        let rate = result.steps as f64 / wall.elapsed().as_secs_f64();
+        sayln!("  repeat {}: {:.0} steps/s", i + 1, rate);
+        rates.push(rate);
+    }
+    rates.sort_by(f64::total_cmp);
+    let median = rates[rates.len() / 2];
+    sayln!("steps_per_s: {median:.0}");
+    Ok(ExitCode::SUCCESS)
+}
+
+fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
+    let path = args.robot.unwrap_or_else(RobotConfig::default_path);
+    let robot = Robot::load(&path)?;
+    let c = &robot.config;
+    sayln!(
+        "robot {}: total mass {:.3} kg",
+        path.display(),
+        c.total_mass_kg()
+    );
+    for leg in [Leg::LF, Leg::LH] {
+        let t = crate::controller::Trajectory::of(c, leg)?;
+        let (swing, stance) = t.joint_travel_rad();
+        sayln!(
+            "{} legs ({}): joint travel swing {:.1} deg, stance {:.1} deg",
+            if leg.is_front() { "front" } else { "hind" },
+            t.len(),
+            swing.to_degrees(),
+            stance.to_degrees()
+        );
+        for p in &t.points {
+            sayln!(
+                "  phase {:5.3} pi  toe ({:6.1}, {:6.1}) mm  hip {:6.1} deg  knee {:6.1} deg",
+                p.phase_rad / std::f64::consts::PI,
+                p.toe_m.x * 1e3,
+                p.toe_m.y * 1e3,
+                p.joints.hip_rad.to_degrees(),
+                p.joints.knee_rad.to_degrees()
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,144 @@
+//! The toe trajectory and its target points (Fig. 6a, which the text does not give; the shape is
+//! our documented choice in `[trajectory]` of the robot config). Each target point carries its
+//! phase and its joint angles, solved once by inverse kinematics: the controller moves between
+//! target points in joint space, as the paper's servos do.
+
+use std::f64::consts::PI;
+
+use glam::DVec2;
+
+use super::kinematics::{JointAngles, LegGeometry};
+use crate::model::Leg;
+use crate::model::config::{ConfigError, RobotConfig, SwingShape};
+
+/// One target point of the cycle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TargetPoint {
+    /// Phase of this point, in [0, 2π): swing 0 ≤ φ < π, stance π ≤ φ < 2π.
+    pub phase_rad: f64,
+    /// Toe centre in the leg plane (x forward, z up from the hip axis).
+    pub toe_m: DVec2,
+    /// Joint angles that reach it.
+    pub joints: JointAngles,
+}
+
+/// The closed cycle of target points of one leg, by increasing phase, starting at lift-off (φ = 0).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trajectory {
+    /// The points; the cycle closes from the last back to the first.
+    pub points: Vec<TargetPoint>,
+    /// Index of the mid-stance point (φ = 3π/2), where every leg starts (section 4).
+    pub mid_stance: usize,
+}
+
+impl Trajectory {
+    /// The trajectory of `leg` under `config`: lift-off at the rear of the stance line, a raised
+    /// swing forward to touchdown (see [`SwingShape`]), then the stance line back, with target
+    /// points at equal phase steps within swing and within stance.
+    pub fn of(config: &RobotConfig, leg: Leg) -> Result<Self, ConfigError> {
+        let t = &config.trajectory;
+        let geometry = LegGeometry::of(config, leg);
+        let centre_mm = if leg.is_front() {
+            t.stance_centre_front_mm
+        } else {
+            t.stance_centre_hind_mm
+        };
+        let z_mm = -(t.stance_height_mm - config.leg.toe_radius_mm);
+        let (rear_mm, front_mm) = (
+            centre_mm - t.stance_length_mm / 2.0,
+            centre_mm + t.stance_length_mm / 2.0,
+        );
+        let solve = |phase_rad: f64, x_mm: f64, z_mm: f64| {
+            let toe_m = DVec2::new(x_mm, z_mm) * 1e-3;
+            let joints = geometry
+                .inverse(toe_m)
+                .ok_or(ConfigError::Unreachable { x_mm, z_mm })?;
+            Ok::<_, ConfigError>(TargetPoint {
+                phase_rad,
+                toe_m,
+                joints,
+            })
+        };
+        let lift_off = solve(0.0, rear_mm, z_mm)?;
+        let touchdown = solve(PI, front_mm, z_mm)?;
+        let mut points = vec![lift_off];
+        for k in 1..=t.swing_points {
+            let u = k as f64 / (t.swing_points + 1) as f64;
+            let phase_rad = PI * u;
+            points.push(match t.swing_shape {
+                SwingShape::Cartesian => solve(
+                    phase_rad,
+                    rear_mm + t.stance_length_mm * u,
+                    z_mm + t.swing_clearance_mm * (PI * u).sin(),
+                )?,
+                SwingShape::JointSpace => {
+                    let (a, b) = (lift_off.joints, touchdown.joints);
+                    let joints = JointAngles {
+                        hip_rad: a.hip_rad + (b.hip_rad - a.hip_rad) * u,
+                        knee_rad: a.knee_rad
+                            + (b.knee_rad - a.knee_rad) * u
+                            + geometry.knee_sign
+                                * t.swing_knee_lift_deg.to_radians()
+                                * (PI * u).sin(),
+                    };
+                    TargetPoint {
+                        phase_rad,
+                        toe_m: geometry.forward(joints),
+                        joints,
+                    }
+                }
+            });
+        }
+        points.push(touchdown);
+        let segments = t.stance_points - 1;
+        for j in 1..segments {
+            let u = j as f64 / segments as f64;
+            points.push(solve(PI + PI * u, front_mm - t.stance_length_mm * u, z_mm)?);
+        }
+        let mid_stance = 1 + t.swing_points + segments / 2;
+        Ok(Trajectory { points, mid_stance })
+    }
+
+    /// Number of target points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Always false: a trajectory has at least five points.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// The point after `index`, cyclically.
+    pub fn next_index(&self, index: usize) -> usize {
+        (index + 1) % self.points.len()
+    }
+
+    /// Phase at the end of the segment that ends at `index` (2π for the closing segment).
+    pub fn phase_at_end(&self, index: usize) -> f64 {
+        if index == 0 {
+            2.0 * PI
+        } else {
+            self.points[index].phase_rad
+        }
+    }
+
+    /// Joint travel of the whole cycle: the sum over segments of the longer joint's way, for
+    /// swing (φ < π) and stance. Their ratio sets the duty factor of an unloaded rule.
+    pub fn joint_travel_rad(&self) -> (f64, f64) {
+        let mut swing = 0.0;
+        let mut stance = 0.0;
+        for (i, p) in self.points.iter().enumerate() {
+            let q = self.points[self.next_index(i)].joints;
+            let d = (q.hip_rad - p.joints.hip_rad)
+                .abs()
+                .max((q.knee_rad - p.joints.knee_rad).abs());
+            if p.phase_rad < PI {
+                swing += d;
+            } else {
+                stance += d;
+            }
+        }
+        (swing, stance)
+    }
+}

@@ -1,0 +1,20 @@
+//! quadgait: the quadruped of Takei et al., "Dynamic simulation of non-programmed gait generation
+//! of quadruped robot", whose gaits emerge from one rule — each leg's joints step by θ' once per
+//! T' = T1 + N·σ', N being that toe's normal force (Eq. 5–6).
+//!
+//! Data flow: `model` turns the robot config and STL parts into rapier bodies, joints and convex
+//! colliders; `sim` steps that world every 10 ms, sensing each toe's normal force and letting
+//! `controller` (which sees only its own leg's force) command the servos; each step yields a plain
+//! [`sim::StepSample`] that `analysis` turns into phase differences, gaits, episodes and duty
+//! factors, and `output` streams to CSV. The `cli` runs all of it headless. The simulation core
+//! (model, controller, sim, analysis) knows nothing of rendering or windows.
+
+#![warn(missing_docs)]
+
+pub mod analysis;
+pub mod cli;
+pub mod controller;
+pub mod experiment;
+pub mod model;
+pub mod output;
+pub mod sim;

@@ -1,0 +1,297 @@
+//! Builds the rapier world of one robot: a free-floating multibody rooted at the body structure,
+//! eight position-servo revolute joints (two per leg, both pitching about the body's lateral
+//! axis, section 3.1), convex-hull colliders with Table 1's masses, and a wide flat floor.
+
+use glam::Vec3;
+use rapier3d::prelude::*;
+
+use super::config::ToeCollider;
+use super::{ConfigError, Leg, PartKind, Robot, TriMesh};
+
+/// Joint axis of hips and knees in the body/leg frame. Along −y, so that a positive angle swings
+/// the toe forward (x forward, y left, z up).
+pub const JOINT_AXIS: Vec3 = Vec3::NEG_Y;
+
+/// Half-size of the floor: "a wide enough plane" (section 4); a 5000 s trot at 5 cm/s is 250 m.
+pub const FLOOR_HALF_SIZE_M: f32 = 1000.0;
+
+/// The rapier handles of one built robot.
+#[derive(Clone, Debug)]
+pub struct RobotHandles {
+    /// Body structure (multibody root).
+    pub body: RigidBodyHandle,
+    /// Part 1 of each leg.
+    pub thighs: [RigidBodyHandle; 4],
+    /// Part 2 (with sensor and Part 3) of each leg.
+    pub shanks: [RigidBodyHandle; 4],
+    /// The toe (Part 3) colliders, whose floor contact is what the sensors read (section 3.2).
+    pub toes: [ColliderHandle; 4],
+    /// Hip joints (body → Part 1).
+    pub hips: [MultibodyJointHandle; 4],
+    /// Knee joints (Part 1 → Part 2).
+    pub knees: [MultibodyJointHandle; 4],
+    /// The floor.
+    pub floor: ColliderHandle,
+    /// Every collider with the part it was made from and the body it hangs on, for rendering.
+    pub parts: Vec<(PartKind, Option<Leg>, ColliderHandle)>,
+}
+
+fn v(mm: [f64; 3]) -> Vec3 {
+    Vec3::new(mm[0] as f32, mm[1] as f32, mm[2] as f32) * 1e-3
+}
+
+/// Collision groups: the robot's parts touch only the floor, never each other (the paper's legs
+/// never meet; skipping those pairs also saves the broad phase work).
+fn robot_groups() -> InteractionGroups {
+    InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And)
+}
+
+fn floor_groups() -> InteractionGroups {
+    InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And)
+}
+
+/// A convex-hull collider of `mesh` with total `mass_kg`; its inertia is the hull's, scaled to that
+/// mass, and its centre of mass is the hull's unless `com` overrides it (both in the mesh frame).
+fn hull_collider(mesh: &TriMesh, mass_kg: f64, com: Option<Vec3>) -> ColliderBuilder {
+    let builder = ColliderBuilder::convex_hull(&mesh.vertices)
+        // `Robot::load` already rejected meshes with no hull; a ball keeps this total.
+        .unwrap_or_else(|| ColliderBuilder::ball(0.001));
+    let unit = builder.shape.mass_properties(1.0);
+    let mass = mass_kg as f32;
+    let scale = mass / unit.mass().max(f32::EPSILON);
+    let props = MassProperties::with_principal_inertia_frame(
+        com.unwrap_or(unit.local_com),
+        mass,
+        unit.principal_inertia() * scale,
+        unit.principal_inertia_local_frame,
+    );
+    builder
+        .mass_properties(props)
+        .collision_groups(robot_groups())
+}
+
+/// The toe's collider: Part 3's convex hull, or the sphere that fits it (see [`ToeCollider`]).
+fn toe_collider(robot: &Robot, mass_kg: f64) -> ColliderBuilder {
+    let mesh = robot.mesh(PartKind::Toe);
+    match robot.config.leg.toe_collider {
+        ToeCollider::Hull => hull_collider(mesh, mass_kg, None),
+        ToeCollider::Sphere => {
+            let (lo, hi) = mesh.aabb();
+            let centre = (lo + hi) * 0.5;
+            let radius = mesh
+                .vertices
+                .iter()
+                .map(|v| v.distance(centre))
+                .fold(0.0f32, f32::max);
+            ColliderBuilder::ball(radius)
+                .translation(centre)
+                .mass(mass_kg as f32)
+                .collision_groups(robot_groups())
+        }
+    }
+}
+
+/// Builds the robot standing with joint angles `start_joints_rad[leg] = [hip, knee]`, its body
+/// frame (the hip axes' height) at `body_height_m` above the floor.
+pub fn build_world(
+    robot: &Robot,
+    start_joints_rad: [[f32; 2]; 4],
+    body_height_m: f32,
+) -> Result<(PhysicsWorld, RobotHandles), ConfigError> {
+    let cfg = &robot.config;
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vec3::new(0.0, 0.0, -cfg.physics.gravity_m_s2 as f32);
+    world.integration_parameters.dt = (cfg.physics.dt_ms * 1e-3) as f32;
+    world.integration_parameters.num_solver_iterations = cfg.physics.solver_iterations;
+
+    let friction = cfg.contact.friction as f32;
+    let restitution = cfg.contact.restitution as f32;
+    let floor = world.colliders.insert(
+        ColliderBuilder::cuboid(FLOOR_HALF_SIZE_M, FLOOR_HALF_SIZE_M, 0.5)
+            .translation(Vec3::new(0.0, 0.0, -0.5))
+            .friction(friction)
+            .restitution(restitution)
+            .collision_groups(floor_groups()),
+    );
+
+    let mut parts = Vec::new();
+    let body_pos = Vec3::new(0.0, 0.0, body_height_m);
+    let body = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(body_pos)
+            .can_sleep(false),
+    );
+    let body_collider = hull_collider(
+        robot.mesh(PartKind::Body),
+        cfg.body.mass_kg,
+        Some(v(cfg.body.com_mm)),
+    )
+    .friction(friction)
+    .restitution(restitution);
+    let c = world
+        .colliders
+        .insert_with_parent(body_collider, body, &mut world.bodies);
+    parts.push((PartKind::Body, None, c));
+    let weight_collider = hull_collider(robot.mesh(PartKind::Weight), cfg.weight.mass_kg, None)
+        .translation(v(cfg.weight.position_mm));
+    let c = world
+        .colliders
+        .insert_with_parent(weight_collider, body, &mut world.bodies);
+    parts.push((PartKind::Weight, None, c));
+
+    let l = &cfg.leg;
+    let thigh_m = (l.thigh_length_mm * 1e-3) as f32;
+    let shank_m = (l.shank_length_mm * 1e-3) as f32;
+    let servo = &cfg.servo;
+    let (kp, kd, max_torque) = (
+        servo.stiffness_nm_per_rad as f32,
+        servo.damping_nms_per_rad as f32,
+        servo.max_torque_nm as f32,
+    );
+    let servo_joint = |anchor1: Vec3, target: f32| {
+        RevoluteJointBuilder::new(JOINT_AXIS)
+            .local_anchor1(anchor1)
+            .local_anchor2(Vec3::ZERO)
+            .motor_model(MotorModel::ForceBased)
+            .motor_position(target, kp, kd)
+            .motor_max_force(max_torque)
+            .contacts_enabled(false)
+    };
+
+    let mut thighs = [body; 4];
+    let mut shanks = [body; 4];
+    let mut toes = [floor; 4];
+    let mut hips = Vec::with_capacity(4);
+    let mut knees = Vec::with_capacity(4);
+    for leg in Leg::ALL {
+        let i = leg.index();
+        let hip_anchor = Vec3::new(
+            leg.fore_aft_sign() * (cfg.body.hip_x_mm * 1e-3) as f32,
+            leg.side_sign() * (cfg.body.leg_plane_y_mm * 1e-3) as f32,
+            0.0,
+        );
+        // Initial placements are refined by forward kinematics below.
+        let thigh = world.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(body_pos + hip_anchor)
+                .can_sleep(false),
+        );
+        let c = world.colliders.insert_with_parent(
+            hull_collider(robot.mesh(PartKind::Thigh), l.thigh_mass_kg, None),
+            thigh,
+            &mut world.bodies,
+        );
+        parts.push((PartKind::Thigh, Some(leg), c));
+        let shank = world.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(body_pos + hip_anchor - Vec3::Z * thigh_m)
+                .can_sleep(false),
+        );
+        let toe_centre = Vec3::new(0.0, 0.0, -shank_m);
+        let c = world.colliders.insert_with_parent(
+            hull_collider(
+                robot.mesh(PartKind::Shank),
+                l.shank_mass_kg,
+                Some(Vec3::new(
+                    0.0,
+                    0.0,
+                    -(l.shank_com_below_knee_mm * 1e-3) as f32,
+                )),
+            ),
+            shank,
+            &mut world.bodies,
+        );
+        parts.push((PartKind::Shank, Some(leg), c));
+        if l.sensor_mass_kg > 0.0 {
+            let c = world.colliders.insert_with_parent(
+                hull_collider(robot.mesh(PartKind::Sensor), l.sensor_mass_kg, None)
+                    .translation(toe_centre),
+                shank,
+                &mut world.bodies,
+            );
+            parts.push((PartKind::Sensor, Some(leg), c));
+        }
+        let toe = world.colliders.insert_with_parent(
+            toe_collider(robot, l.toe_mass_kg)
+                .translation(toe_centre)
+                .friction(friction)
+                .restitution(restitution),
+            shank,
+            &mut world.bodies,
+        );
+        parts.push((PartKind::Toe, Some(leg), toe));
+        let [q_hip, q_knee] = start_joints_rad[i];
+        let hip = world
+            .multibody_joints
+            .insert(body, thigh, servo_joint(hip_anchor, q_hip), true);
+        let knee = world.multibody_joints.insert(
+            thigh,
+            shank,
+            servo_joint(Vec3::new(0.0, 0.0, -thigh_m), q_knee),
+            true,
+        );
+        thighs[i] = thigh;
+        shanks[i] = shank;
+        toes[i] = toe;
+        hips.push(hip);
+        knees.push(knee);
+    }
+    let joints =
+        |v: Vec<Option<MultibodyJointHandle>>| -> Result<[MultibodyJointHandle; 4], ConfigError> {
+            let v: Option<Vec<_>> = v.into_iter().collect();
+            v.and_then(|v| v.try_into().ok()).ok_or_else(|| {
+                ConfigError::Model("rapier refused a leg joint (kinematic loop)".into())
+            })
+        };
+    let hips = joints(hips)?;
+    let knees = joints(knees)?;
+    let handles = RobotHandles {
+        body,
+        thighs,
+        shanks,
+        toes,
+        hips,
+        knees,
+        floor,
+        parts,
+    };
+    pose_multibody(&mut world, &handles, start_joints_rad, servo.armature_kgm2);
+    Ok((world, handles))
+}
+
+/// Sets the start joint angles, the armature, and zero passive damping, then moves every link to
+/// its place by forward kinematics (multibody links are placed from joint coordinates, not from
+/// the bodies' initial translations).
+fn pose_multibody(
+    world: &mut PhysicsWorld,
+    handles: &RobotHandles,
+    start_joints_rad: [[f32; 2]; 4],
+    armature_kgm2: f64,
+) {
+    let Some((multibody, _)) = world.multibody_joints.get_mut(handles.hips[0]) else {
+        return;
+    };
+    let ndofs = multibody.ndofs();
+    let mut displacement = vec![0.0f32; ndofs];
+    let mut dof_of = Vec::new();
+    for leg in Leg::ALL {
+        for (j, body) in [handles.thighs[leg.index()], handles.shanks[leg.index()]]
+            .into_iter()
+            .enumerate()
+        {
+            if let Some(link) = multibody.links().find(|l| l.rigid_body_handle() == body) {
+                let dof = link.assembly_id();
+                displacement[dof] = start_joints_rad[leg.index()][j];
+                dof_of.push(dof);
+            }
+        }
+    }
+    multibody.apply_displacements(&displacement);
+    // rapier's default multibody damping (0.1) would add an unmodelled viscous joint friction.
+    multibody.damping_mut().fill(0.0);
+    for dof in dof_of {
+        multibody.armature_mut()[dof] = armature_kgm2 as f32;
+    }
+    multibody.forward_kinematics(&world.bodies, true);
+    multibody.update_rigid_bodies(&mut world.bodies, true);
+}

@@ -1,0 +1,488 @@
+//! The robot configuration file (`assets/robot.toml`): every choice the paper leaves open, with
+//! the paper's own numbers as defaults. Parsing and validation only; nothing here touches rapier.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+/// Errors reading or validating a robot configuration. One line each, naming the problem.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("cannot read robot config {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML for this schema.
+    #[error("robot config {path} is invalid: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's one-line message.
+        message: String,
+    },
+    /// A value is out of its physical range.
+    #[error("robot config: {key} = {value} is out of range ({why})")]
+    Range {
+        /// Dotted key, e.g. `leg.thigh_length_mm`.
+        key: String,
+        /// The offending value.
+        value: f64,
+        /// The allowed range in words.
+        why: &'static str,
+    },
+    /// The model could not be assembled.
+    #[error("robot model: {0}")]
+    Model(String),
+    /// The toe trajectory asks for a point the leg cannot reach.
+    #[error("robot config: trajectory point ({x_mm:.1}, {z_mm:.1}) mm is out of the leg's reach")]
+    Unreachable {
+        /// Point, forward of the hip axis.
+        x_mm: f64,
+        /// Point, above the hip axis (negative: below).
+        z_mm: f64,
+    },
+}
+
+/// One `section.key = value` change to a configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConfigOverride {
+    /// Dotted key, e.g. `trajectory.stance_length_mm`.
+    pub key: String,
+    /// The new value.
+    pub value: toml::Value,
+}
+
+impl ConfigOverride {
+    /// Parses `key=value`, the value in TOML syntax (a bare word is taken as a string).
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (key, raw) = text
+            .split_once('=')
+            .ok_or_else(|| format!("'{text}' is not KEY=VALUE"))?;
+        let key = key.trim();
+        if key.is_empty() || key.split('.').any(str::is_empty) {
+            return Err(format!("'{key}' is not a dotted config key"));
+        }
+        let raw = raw.trim();
+        let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(raw.to_owned()));
+        Ok(ConfigOverride {
+            key: key.to_owned(),
+            value,
+        })
+    }
+
+    /// A numeric override.
+    pub fn number(key: &str, value: f64) -> Self {
+        ConfigOverride {
+            key: key.to_owned(),
+            value: toml::Value::Float(value),
+        }
+    }
+
+    fn apply(&self, table: &mut toml::Table) -> Result<(), ConfigError> {
+        let unknown = || ConfigError::Parse {
+            path: PathBuf::from("--set"),
+            message: format!("unknown config key '{}'", self.key),
+        };
+        let mut parts: Vec<&str> = self.key.split('.').collect();
+        let last = parts.pop().ok_or_else(unknown)?;
+        let mut t = table;
+        for p in parts {
+            t = t
+                .get_mut(p)
+                .and_then(toml::Value::as_table_mut)
+                .ok_or_else(unknown)?;
+        }
+        let slot = t.get_mut(last).ok_or_else(unknown)?;
+        // Integers in the file stay integers when set from a float that is whole (and back).
+        *slot = match (&*slot, &self.value) {
+            (toml::Value::Integer(_), toml::Value::Float(f)) if f.fract() == 0.0 => {
+                toml::Value::Integer(*f as i64)
+            }
+            (toml::Value::Float(_), toml::Value::Integer(i)) => toml::Value::Float(*i as f64),
+            _ => self.value.clone(),
+        };
+        Ok(())
+    }
+}
+
+/// Which way a knee points (decides the inverse-kinematics branch).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KneeDirection {
+    /// Knee behind the hip–toe line, toe ahead of the knee (a dog's elbow).
+    Backward,
+    /// Knee ahead of the hip–toe line (a dog's stifle).
+    Forward,
+}
+
+/// How θ' is shared by a leg's two joints (design.md, "how θ' is shared").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointStepping {
+    /// The joint with the longer way moves θ', the other in proportion; both arrive together.
+    Proportional,
+    /// Each joint moves θ' toward its own target until it gets there (section 2.2, literally).
+    Literal,
+}
+
+/// When the next actuation of a leg is due on the 10 ms clock (section 3.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TimingMode {
+    /// Next due = previous due + T': the fraction of a step carries over (Eq. 6's mean rate).
+    CarryOver,
+    /// Next due = the step it fired on + T': periods round up to whole steps.
+    RoundUp,
+}
+
+/// The collision shape of the toe (Part 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ToeCollider {
+    /// The sphere that fits Part 3's mesh: the "stable convex shape" of a round rubber tip.
+    Sphere,
+    /// Part 3's convex hull, a 320-face polyhedron: rapier's polyhedral contact with the floor
+    /// occasionally kicks the robot over (measured: falls within 30–120 s in 3 of 4 600 s runs).
+    Hull,
+}
+
+/// The shape of the swing between lift-off and touchdown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SwingShape {
+    /// Joints interpolated from lift-off to touchdown, the knee flexed by `swing_knee_lift_deg ·
+    /// sin(πu)` on top: the joint travel of the swing is about the hip's stance travel.
+    JointSpace,
+    /// The toe on an arc `swing_clearance_mm · sin(πu)` above the stance line, solved by inverse
+    /// kinematics: a clean lift, but a long knee travel that makes the swing slow.
+    Cartesian,
+}
+
+/// `[body]`: the body structure with the hip servos (Table 1).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyConfig {
+    /// STL file, relative to the config file.
+    pub mesh: PathBuf,
+    /// Mass (paper: 0.525 kg).
+    pub mass_kg: f64,
+    /// Half the front–rear hip spacing (paper: 175 mm / 2).
+    pub hip_x_mm: f64,
+    /// Half the left–right hip spacing (paper: 101 mm / 2).
+    pub hip_y_mm: f64,
+    /// Lateral position of the legs' plane.
+    pub leg_plane_y_mm: f64,
+    /// Centre of mass relative to the body frame.
+    pub com_mm: [f64; 3],
+}
+
+/// `[weight]`: the cubic weight on the body (section 3.1).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WeightConfig {
+    /// STL file.
+    pub mesh: PathBuf,
+    /// Mass (paper: 0.092 kg).
+    pub mass_kg: f64,
+    /// Centre of the cube in the body frame.
+    pub position_mm: [f64; 3],
+}
+
+/// `[leg]`: one leg unit; all four are the same (section 3.1).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LegConfig {
+    /// Part 1 STL.
+    pub thigh_mesh: PathBuf,
+    /// Part 1 mass (paper: 7 g).
+    pub thigh_mass_kg: f64,
+    /// Hip axis to knee axis.
+    pub thigh_length_mm: f64,
+    /// Part 2 STL.
+    pub shank_mesh: PathBuf,
+    /// Part 2 mass (paper: 83 g).
+    pub shank_mass_kg: f64,
+    /// Knee axis to the toe sphere's centre.
+    pub shank_length_mm: f64,
+    /// Where Part 2's mass sits, along the shank below the knee.
+    pub shank_com_below_knee_mm: f64,
+    /// Force sensor STL.
+    pub sensor_mesh: PathBuf,
+    /// Force sensor mass (not in Table 1).
+    pub sensor_mass_kg: f64,
+    /// Part 3 STL.
+    pub toe_mesh: PathBuf,
+    /// Part 3 mass (paper: 1 g).
+    pub toe_mass_kg: f64,
+    /// Toe tip radius (its lowest point is this far below the toe centre).
+    pub toe_radius_mm: f64,
+    /// Collision shape of the toe.
+    pub toe_collider: ToeCollider,
+    /// Knee direction of the front legs.
+    pub knee_front: KneeDirection,
+    /// Knee direction of the hind legs.
+    pub knee_hind: KneeDirection,
+}
+
+/// `[servo]`: position-controlled joints with a torque limit.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoConfig {
+    /// Proportional gain.
+    pub stiffness_nm_per_rad: f64,
+    /// Derivative gain.
+    pub damping_nms_per_rad: f64,
+    /// Torque limit.
+    pub max_torque_nm: f64,
+    /// Reflected rotor inertia added to each joint.
+    pub armature_kgm2: f64,
+}
+
+/// `[contact]`: toe–floor (and every part–floor) contact.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactConfig {
+    /// Coulomb friction coefficient.
+    pub friction: f64,
+    /// Restitution.
+    pub restitution: f64,
+}
+
+/// `[trajectory]`: the toe trajectory and its target points (Fig. 6a, not in the text).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectoryConfig {
+    /// Hip axis to ground at mid-stance.
+    pub stance_height_mm: f64,
+    /// Toe travel during stance.
+    pub stance_length_mm: f64,
+    /// Fore/aft offset of the front legs' mid-stance point.
+    pub stance_centre_front_mm: f64,
+    /// Fore/aft offset of the hind legs' mid-stance point.
+    pub stance_centre_hind_mm: f64,
+    /// Swing shape.
+    pub swing_shape: SwingShape,
+    /// Toe lift in a Cartesian swing.
+    pub swing_clearance_mm: f64,
+    /// Extra knee flexion at mid-swing in a joint-space swing.
+    pub swing_knee_lift_deg: f64,
+    /// Target points on the stance line (odd, ≥ 3).
+    pub stance_points: usize,
+    /// Target points inside the swing arc (≥ 1).
+    pub swing_points: usize,
+    /// How θ' is shared by the two joints.
+    pub joint_stepping: JointStepping,
+}
+
+/// `[controller]`: settings of the paper's rule that are not its three parameters.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerConfig {
+    /// Reading of "the period has elapsed".
+    pub timing: TimingMode,
+    /// Toe force above which a leg counts as in stance (footfalls, duty factor).
+    pub contact_threshold_n: f64,
+}
+
+/// `[physics]`: the simulator.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhysicsConfig {
+    /// Time step (paper: 10 ms).
+    pub dt_ms: f64,
+    /// Gravity.
+    pub gravity_m_s2: f64,
+    /// rapier's `num_solver_iterations`.
+    pub solver_iterations: usize,
+}
+
+/// The whole robot configuration file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotConfig {
+    /// Body structure.
+    pub body: BodyConfig,
+    /// Cubic weight.
+    pub weight: WeightConfig,
+    /// Leg unit.
+    pub leg: LegConfig,
+    /// Servos.
+    pub servo: ServoConfig,
+    /// Contact.
+    pub contact: ContactConfig,
+    /// Toe trajectory.
+    pub trajectory: TrajectoryConfig,
+    /// Controller settings.
+    pub controller: ControllerConfig,
+    /// Simulator settings.
+    pub physics: PhysicsConfig,
+}
+
+impl RobotConfig {
+    /// The shipped configuration, `assets/robot.toml` of this source tree.
+    pub fn default_path() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("assets")
+            .join("robot.toml")
+    }
+
+    /// Parses TOML text; `path` only names the source in errors.
+    pub fn from_toml(text: &str, path: &Path) -> Result<Self, ConfigError> {
+        Self::from_toml_with(text, path, &[])
+    }
+
+    /// Parses TOML text, then sets each dotted `key = value` of `overrides` (the value in TOML
+    /// syntax, e.g. `0.5` or `"literal"`) before validating. This is how `--set` and sweeps over
+    /// any config key work: the file stays the single source of the defaults.
+    pub fn from_toml_with(
+        text: &str,
+        path: &Path,
+        overrides: &[ConfigOverride],
+    ) -> Result<Self, ConfigError> {
+        let parse_error = |message: String| ConfigError::Parse {
+            path: path.to_owned(),
+            message: message.replace('\n', " "),
+        };
+        let mut table: toml::Table =
+            toml::from_str(text).map_err(|e: toml::de::Error| parse_error(e.message().into()))?;
+        for o in overrides {
+            o.apply(&mut table)?;
+        }
+        let config: RobotConfig = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| parse_error(e.message().into()))?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Reads and validates a file.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        Self::load_with(path, &[])
+    }
+
+    /// Reads a file, applies `overrides`, validates.
+    pub fn load_with(path: &Path, overrides: &[ConfigOverride]) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::from_toml_with(&text, path, overrides)
+    }
+
+    /// Checks every value against its physical range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        fn check(key: &str, value: f64, ok: bool, why: &'static str) -> Result<(), ConfigError> {
+            if ok && value.is_finite() {
+                Ok(())
+            } else {
+                Err(ConfigError::Range {
+                    key: key.to_owned(),
+                    value,
+                    why,
+                })
+            }
+        }
+        let pos = |key: &str, v: f64| check(key, v, v > 0.0, "must be > 0");
+        let nonneg = |key: &str, v: f64| check(key, v, v >= 0.0, "must be >= 0");
+        let finite = |key: &str, v: f64| check(key, v, true, "must be finite");
+        let b = &self.body;
+        pos("body.mass_kg", b.mass_kg)?;
+        pos("body.hip_x_mm", b.hip_x_mm)?;
+        pos("body.hip_y_mm", b.hip_y_mm)?;
+        check(
+            "body.leg_plane_y_mm",
+            b.leg_plane_y_mm,
+            b.leg_plane_y_mm >= b.hip_y_mm,
+            "must be >= body.hip_y_mm",
+        )?;
+        for (i, c) in b.com_mm.iter().enumerate() {
+            finite(&format!("body.com_mm[{i}]"), *c)?;
+        }
+        nonneg("weight.mass_kg", self.weight.mass_kg)?;
+        for (i, c) in self.weight.position_mm.iter().enumerate() {
+            finite(&format!("weight.position_mm[{i}]"), *c)?;
+        }
+        let l = &self.leg;
+        pos("leg.thigh_mass_kg", l.thigh_mass_kg)?;
+        pos("leg.thigh_length_mm", l.thigh_length_mm)?;
+        pos("leg.shank_mass_kg", l.shank_mass_kg)?;
+        pos("leg.shank_length_mm", l.shank_length_mm)?;
+        nonneg("leg.shank_com_below_knee_mm", l.shank_com_below_knee_mm)?;
+        nonneg("leg.sensor_mass_kg", l.sensor_mass_kg)?;
+        pos("leg.toe_mass_kg", l.toe_mass_kg)?;
+        pos("leg.toe_radius_mm", l.toe_radius_mm)?;
+        let s = &self.servo;
+        pos("servo.stiffness_nm_per_rad", s.stiffness_nm_per_rad)?;
+        nonneg("servo.damping_nms_per_rad", s.damping_nms_per_rad)?;
+        pos("servo.max_torque_nm", s.max_torque_nm)?;
+        nonneg("servo.armature_kgm2", s.armature_kgm2)?;
+        nonneg("contact.friction", self.contact.friction)?;
+        check(
+            "contact.restitution",
+            self.contact.restitution,
+            (0.0..=1.0).contains(&self.contact.restitution),
+            "must be in [0, 1]",
+        )?;
+        let t = &self.trajectory;
+        pos("trajectory.stance_height_mm", t.stance_height_mm)?;
+        pos("trajectory.stance_length_mm", t.stance_length_mm)?;
+        finite(
+            "trajectory.stance_centre_front_mm",
+            t.stance_centre_front_mm,
+        )?;
+        finite("trajectory.stance_centre_hind_mm", t.stance_centre_hind_mm)?;
+        nonneg("trajectory.swing_clearance_mm", t.swing_clearance_mm)?;
+        check(
+            "trajectory.swing_knee_lift_deg",
+            t.swing_knee_lift_deg,
+            (0.0..=90.0).contains(&t.swing_knee_lift_deg),
+            "must be in [0, 90]",
+        )?;
+        check(
+            "trajectory.stance_points",
+            t.stance_points as f64,
+            t.stance_points >= 3 && t.stance_points % 2 == 1 && t.stance_points <= 1001,
+            "must be odd, 3..=1001",
+        )?;
+        check(
+            "trajectory.swing_points",
+            t.swing_points as f64,
+            (1..=1000).contains(&t.swing_points),
+            "must be 1..=1000",
+        )?;
+        nonneg(
+            "controller.contact_threshold_n",
+            self.controller.contact_threshold_n,
+        )?;
+        let p = &self.physics;
+        check(
+            "physics.dt_ms",
+            p.dt_ms,
+            p.dt_ms > 0.0 && p.dt_ms <= 100.0,
+            "must be in (0, 100]",
+        )?;
+        nonneg("physics.gravity_m_s2", p.gravity_m_s2)?;
+        check(
+            "physics.solver_iterations",
+            p.solver_iterations as f64,
+            (1..=100).contains(&p.solver_iterations),
+            "must be 1..=100",
+        )?;
+        Ok(())
+    }
+
+    /// Total mass of the robot: body, weight and four leg units.
+    pub fn total_mass_kg(&self) -> f64 {
+        let l = &self.leg;
+        self.body.mass_kg
+            + self.weight.mass_kg
+            + 4.0 * (l.thigh_mass_kg + l.shank_mass_kg + l.sensor_mass_kg + l.toe_mass_kg)
+    }
+}

@@ -1,0 +1,148 @@
+//! STL parts: loading with `stl_io`, unit conversion, and the convex hull the paper's simulator
+//! used instead of the raw, non-convex shapes (section 3.1). Owns no physics; the hull is plain
+//! geometry that `model::build` hands to rapier and the renderer draws from the same vertices.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+
+/// Errors loading a part. One line each, naming the file.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    /// The file could not be opened.
+    #[error("cannot open STL {path}: {source}")]
+    Open {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not a readable STL.
+    #[error("STL {path} is corrupt: {source}")]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// The reader's message.
+        source: std::io::Error,
+    },
+    /// The file is readable but unusable as a solid part.
+    #[error("STL {path} is unusable: {why}")]
+    Degenerate {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        why: String,
+    },
+}
+
+/// A triangle mesh in metres, in its part's own frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TriMesh {
+    /// Vertex positions.
+    pub vertices: Vec<Vec3>,
+    /// Triangles as indices into `vertices`.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Below this, a mesh's volume relative to its convex hull means the hull would misrepresent the
+/// part badly (the paper "morphed the imported shapes into stable convex shapes"; a part must be
+/// close enough to convex for that to be honest). The shipped parts are ≥ 0.7.
+pub const MIN_VOLUME_FRACTION_OF_HULL: f64 = 0.5;
+
+impl TriMesh {
+    /// Reads an STL (ASCII or binary) whose coordinates are in millimetres.
+    pub fn load_stl_mm(path: &Path) -> Result<Self, MeshError> {
+        let mut file = std::fs::File::open(path).map_err(|source| MeshError::Open {
+            path: path.to_owned(),
+            source,
+        })?;
+        let indexed = stl_io::read_stl(&mut file).map_err(|source| MeshError::Corrupt {
+            path: path.to_owned(),
+            source,
+        })?;
+        let vertices: Vec<Vec3> = indexed
+            .vertices
+            .iter()
+            .map(|v| Vec3::new(v[0], v[1], v[2]) * 1.0e-3)
+            .collect();
+        let triangles: Vec<[u32; 3]> = indexed
+            .faces
+            .iter()
+            .map(|f| f.vertices.map(|i| i as u32))
+            .collect();
+        let mesh = TriMesh {
+            vertices,
+            triangles,
+        };
+        mesh.check(path)?;
+        Ok(mesh)
+    }
+
+    fn check(&self, path: &Path) -> Result<(), MeshError> {
+        let bad = |why: String| MeshError::Degenerate {
+            path: path.to_owned(),
+            why,
+        };
+        if self.triangles.len() < 4 {
+            return Err(bad(format!(
+                "{} triangles, a solid needs at least 4",
+                self.triangles.len()
+            )));
+        }
+        if self.vertices.iter().any(|v| !v.is_finite()) {
+            return Err(bad("a vertex is NaN or infinite".into()));
+        }
+        let hull_volume = self.hull_volume_m3().ok_or_else(|| {
+            bad("its points are coplanar or collinear: no convex hull with volume".into())
+        })?;
+        let extent = self.aabb_size();
+        if hull_volume < 1e-12 || extent.min_element() < 1e-5 {
+            return Err(bad(format!(
+                "it is flat (hull volume {:.3e} m^3, smallest extent {:.3} mm)",
+                hull_volume,
+                extent.min_element() * 1e3
+            )));
+        }
+        let fraction = self.volume_m3().abs() / hull_volume;
+        if fraction < MIN_VOLUME_FRACTION_OF_HULL {
+            return Err(bad(format!(
+                "it is far from convex: its volume is {:.0} % of its convex hull's (minimum {:.0} %)",
+                fraction * 100.0,
+                MIN_VOLUME_FRACTION_OF_HULL * 100.0
+            )));
+        }
+        Ok(())
+    }
+
+    /// Signed volume enclosed by the triangles (divergence theorem); positive for outward winding.
+    pub fn volume_m3(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| self.vertices[i as usize].as_dvec3());
+                a.dot(b.cross(c)) / 6.0
+            })
+            .sum()
+    }
+
+    /// Volume of the convex hull, or `None` when the points span no volume.
+    pub fn hull_volume_m3(&self) -> Option<f64> {
+        let shape = rapier3d::parry::shape::ConvexPolyhedron::from_convex_hull(&self.vertices)?;
+        let mprops = rapier3d::parry::shape::Shape::mass_properties(&shape, 1.0);
+        Some(f64::from(mprops.mass()))
+    }
+
+    /// Size of the axis-aligned bounding box.
+    pub fn aabb_size(&self) -> Vec3 {
+        let (lo, hi) = self.aabb();
+        hi - lo
+    }
+
+    /// Axis-aligned bounding box (min, max).
+    pub fn aabb(&self) -> (Vec3, Vec3) {
+        self.vertices.iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+        )
+    }
+}

@@ -1,0 +1,264 @@
+//! The simulation: owns the rapier world of one robot and its gait rule, and advances both by one
+//! 10 ms step at a time in the paper's order (section 3.2, Fig. 9): sense each toe's normal force,
+//! run the rule, command the servos, step the physics.
+//!
+//! Everything outside reads plain data from here (`StepSample`); no rapier type leaves this module
+//! except through `world()` for tests.
+
+use glam::DVec3;
+use rapier3d::prelude::*;
+
+use crate::controller::{GaitController, GaitParams, JointAngles, PaperController, Phase};
+use crate::model::build::{RobotHandles, build_world};
+use crate::model::{ConfigError, Leg, Robot};
+
+/// Below this height the body has gone through the floor: the simulation has blown up.
+pub const BODY_BELOW_FLOOR_M: f64 = -0.05;
+
+/// The body counts as fallen when its up axis tilts more than this from vertical.
+pub const FALLEN_TILT_DEG: f64 = 60.0;
+
+/// The simulation stopped being physical.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// NaN/infinite state or a body below the floor.
+    #[error("simulation diverged at t = {t_s:.2} s: {why}")]
+    Diverged {
+        /// Time of the failed step.
+        t_s: f64,
+        /// What was seen.
+        why: String,
+    },
+}
+
+/// What one step produced, as plain data: the row of a run's CSV.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepSample {
+    /// Time at which the forces were sensed and the rule ran.
+    pub t_s: f64,
+    /// Each leg's phase after the rule ran (LF, LH, RF, RH).
+    pub phases: [Phase; 4],
+    /// Each toe's sensed normal force.
+    pub normal_forces_n: [f64; 4],
+    /// Body position (its frame's origin, on the hip axes).
+    pub body_position_m: DVec3,
+    /// Cosine of the body's tilt from upright (1 = level).
+    pub body_up_z: f64,
+    /// The body's forward (x) axis projected on the floor, normalised: its heading.
+    pub body_heading_xy: glam::DVec2,
+}
+
+impl StepSample {
+    /// Has the body tipped over?
+    pub fn fallen(&self) -> bool {
+        self.body_up_z < FALLEN_TILT_DEG.to_radians().cos()
+    }
+}
+
+/// One robot in its world, driven by the paper's rule.
+pub struct Simulation {
+    world: PhysicsWorld,
+    handles: RobotHandles,
+    controller: PaperController,
+    dt_s: f64,
+    step_index: u64,
+    servo_gains: (f32, f32),
+}
+
+impl Simulation {
+    /// A robot standing at mid-stance (φ = 3π/2 on every leg), every actuation period 0.
+    pub fn new(robot: &Robot, params: GaitParams) -> Result<Self, ConfigError> {
+        let config = &robot.config;
+        let controller = PaperController::new(config, params)?;
+        let start = controller
+            .joint_targets()
+            .map(|q| [q.hip_rad as f32, q.knee_rad as f32]);
+        // Toes 0.5 mm above the floor: no initial penetration, no noticeable drop.
+        let body_height_m = (config.trajectory.stance_height_mm + 0.5) * 1e-3;
+        let (world, handles) = build_world(robot, start, body_height_m as f32)?;
+        Ok(Simulation {
+            world,
+            handles,
+            controller,
+            dt_s: config.physics.dt_ms * 1e-3,
+            step_index: 0,
+            servo_gains: (
+                config.servo.stiffness_nm_per_rad as f32,
+                config.servo.damping_nms_per_rad as f32,
+            ),
+        })
+    }
+
+    /// Current time: steps taken × dt.
+    pub fn time_s(&self) -> f64 {
+        self.step_index as f64 * self.dt_s
+    }
+
+    /// The time step.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// The rule's parameters.
+    pub fn params(&self) -> GaitParams {
+        self.controller.params()
+    }
+
+    /// Changes θ', T1, σ' on the running simulation.
+    pub fn set_params(&mut self, params: GaitParams) {
+        self.controller.set_params(params);
+    }
+
+    /// The gait rule.
+    pub fn controller(&self) -> &PaperController {
+        &self.controller
+    }
+
+    /// Normal force each toe receives from the floor, from the last solved contact (section 3.2:
+    /// "the normal force that the toes received from the floor").
+    pub fn sense_normal_forces_n(&self) -> [f64; 4] {
+        let dt = self.world.integration_parameters.dt;
+        self.handles.toes.map(|toe| {
+            self.world
+                .narrow_phase
+                .contact_pair(self.handles.floor, toe)
+                .map_or(0.0, |pair| f64::from(pair.total_impulse_magnitude() / dt))
+        })
+    }
+
+    /// Measured joint angles of every leg (not the commands).
+    pub fn joint_angles(&self) -> [JointAngles; 4] {
+        Leg::ALL.map(|leg| {
+            let angle = |h: MultibodyJointHandle| {
+                self.world
+                    .multibody_joints
+                    .get(h)
+                    .and_then(|(mb, id)| mb.link(id))
+                    .map_or(f64::NAN, |link| f64::from(link.joint().coords()[3]))
+            };
+            JointAngles {
+                hip_rad: angle(self.handles.hips[leg.index()]),
+                knee_rad: angle(self.handles.knees[leg.index()]),
+            }
+        })
+    }
+
+    /// One step: sense, run the rule, command the servos, advance the physics by dt. Returns the
+    /// sample of the time at which it sensed.
+    pub fn step(&mut self) -> Result<StepSample, SimError> {
+        let t_s = self.time_s();
+        let forces = self.sense_normal_forces_n();
+        self.controller.actuate(t_s, forces);
+        self.command_servos(self.controller.joint_targets());
+        let sample = self.sample_with(t_s, forces);
+        self.check(&sample)?;
+        // rapier panics on some non-finite states instead of returning them; a blow-up must stop
+        // the run with a message, not abort it.
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.world.step())).map_err(
+            |_| SimError::Diverged {
+                t_s,
+                why: "the physics engine failed on a non-finite state".into(),
+            },
+        )?;
+        self.step_index += 1;
+        Ok(sample)
+    }
+
+    /// Sets every servo's position target.
+    pub fn command_servos(&mut self, targets: [JointAngles; 4]) {
+        let (kp, kd) = self.servo_gains;
+        for leg in Leg::ALL {
+            let q = targets[leg.index()];
+            for (handle, target) in [
+                (self.handles.hips[leg.index()], q.hip_rad),
+                (self.handles.knees[leg.index()], q.knee_rad),
+            ] {
+                if let Some((mb, id)) = self.world.multibody_joints.get_mut(handle)
+                    && let Some(link) = mb.link_mut(id)
+                {
+                    link.joint
+                        .data
+                        .set_motor_position(JointAxis::AngX, target as f32, kp, kd);
+                }
+            }
+        }
+    }
+
+    /// Advances the physics alone by one step (servos keep their targets); for tests of the body.
+    pub fn step_physics_only(&mut self) {
+        self.world.step();
+        self.step_index += 1;
+    }
+
+    fn sample_with(&self, t_s: f64, forces: [f64; 4]) -> StepSample {
+        let body = &self.world.bodies[self.handles.body];
+        let p = body.translation();
+        let up = body.rotation() * glam::Vec3::Z;
+        let fwd = body.rotation() * glam::Vec3::X;
+        let heading = glam::DVec2::new(fwd.x.into(), fwd.y.into()).normalize_or_zero();
+        StepSample {
+            t_s,
+            phases: self.controller.phases(),
+            normal_forces_n: forces,
+            body_position_m: DVec3::new(p.x.into(), p.y.into(), p.z.into()),
+            body_up_z: up.z.into(),
+            body_heading_xy: heading,
+        }
+    }
+
+    /// The current state as a sample (phases and forces as they are now).
+    pub fn sample(&self) -> StepSample {
+        self.sample_with(self.time_s(), self.sense_normal_forces_n())
+    }
+
+    fn check(&self, s: &StepSample) -> Result<(), SimError> {
+        let t_s = s.t_s;
+        if !s.body_position_m.is_finite() || !s.body_up_z.is_finite() {
+            return Err(SimError::Diverged {
+                t_s,
+                why: "the body's pose is NaN".into(),
+            });
+        }
+        if s.normal_forces_n.iter().any(|f| !f.is_finite()) {
+            return Err(SimError::Diverged {
+                t_s,
+                why: "a toe force is NaN".into(),
+            });
+        }
+        if s.body_position_m.z < BODY_BELOW_FLOOR_M {
+            return Err(SimError::Diverged {
+                t_s,
+                why: format!(
+                    "the body is {:.0} mm below the floor",
+                    -s.body_position_m.z * 1e3
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// The rapier world, read-only (tests, renderer snapshots).
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// The rapier world, writable: for fault-injection tests and tools that perturb the robot
+    /// (a push, a NaN). The rule and the analysis never go through here.
+    pub fn world_mut(&mut self) -> &mut PhysicsWorld {
+        &mut self.world
+    }
+
+    /// The robot's handles in the world.
+    pub fn handles(&self) -> &RobotHandles {
+        &self.handles
+    }
+
+    /// Total mass of the robot's bodies as rapier sees it.
+    pub fn robot_mass_kg(&self) -> f64 {
+        std::iter::once(self.handles.body)
+            .chain(self.handles.thighs)
+            .chain(self.handles.shanks)
+            .map(|h| f64::from(self.world.bodies[h].mass()))
+            .sum()
+    }
+}

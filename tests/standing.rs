@@ -1,0 +1,43 @@
+//! Standing still with the joints held at the start pose, the four toes carry the robot's weight:
+//! the sensed normal forces sum to m·g within 3 %, and the servos hold their angles.
+
+use quadgait::controller::{GaitController, GaitParams};
+use quadgait::model::Robot;
+use quadgait::sim::Simulation;
+
+#[test]
+fn standing_toe_forces_sum_to_weight() {
+    let robot = Robot::load_default().expect("robot");
+    let mut sim = Simulation::new(&robot, GaitParams::PAPER_WALK).expect("sim");
+    let start = sim.controller().joint_targets();
+    let weight_n = sim.robot_mass_kg() * robot.config.physics.gravity_m_s2;
+    // Servos keep their start targets; the rule never runs. Settle for 1 s, then average 1 s.
+    for _ in 0..100 {
+        sim.step_physics_only();
+    }
+    let mut sum = 0.0;
+    let n = 100;
+    for _ in 0..n {
+        sim.step_physics_only();
+        sum += sim.sense_normal_forces_n().iter().sum::<f64>();
+    }
+    let mean = sum / n as f64;
+    assert!(
+        (mean - weight_n).abs() <= 0.03 * weight_n,
+        "toes carry {mean:.3} N, weight is {weight_n:.3} N"
+    );
+    let forces = sim.sense_normal_forces_n();
+    assert!(
+        forces.iter().all(|f| *f > 0.1 * weight_n),
+        "every toe carries load: {forces:?}"
+    );
+    for (held, target) in sim.joint_angles().iter().zip(start) {
+        assert!(
+            (held.hip_rad - target.hip_rad).abs() < 0.02
+                && (held.knee_rad - target.knee_rad).abs() < 0.02,
+            "joint {held:?} drifted from {target:?}"
+        );
+    }
+    let s = sim.sample();
+    assert!(!s.fallen() && s.body_position_m.z > 0.1, "stands: {s:?}");
+}
