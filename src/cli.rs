@@ -17,6 +17,7 @@ use crate::controller::GaitParams;
 use crate::experiment::{ConditionResult, Ending, run_condition};
 use crate::model::{ConfigOverride, Leg, Robot, RobotConfig};
 use crate::output::RunCsvWriter;
+use crate::sweep::{Shard, SweepAxis};
 
 /// quadgait: gaits that emerge from T' = T1 + N·σ' (Takei et al.), simulated and analysed.
 #[derive(Debug, Parser)]
@@ -32,6 +33,12 @@ pub struct Cli {
 pub enum Command {
     /// Simulate one condition headless, stream every step to CSV, print the gaits it maintained.
     Run(RunArgs),
+    /// Sweep θ' (the paper's Fig. 12) and optionally any config key, in parallel; resumable.
+    Sweep(SweepArgs),
+    /// Plot a run's CSV like the paper's Figs. 10-11: phase differences, gait episodes, footfalls.
+    Plot(PlotArgs),
+    /// Join sweep tables (e.g. the shards of a job array) into one, sorted.
+    Merge(MergeArgs),
     /// Describe the robot: masses, toe trajectory target points, joint travel of swing and stance.
     Robot(RobotArgs),
     /// Measure steps per second of the headless simulation (controller + sensing + physics).
@@ -87,6 +94,72 @@ pub struct RunArgs {
     /// Per-step CSV output (t_s, phases, phase differences, toe forces, gait).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+}
+
+/// `quadgait sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// First θ', degrees.
+    #[arg(long, default_value_t = 0.20, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub from_deg: f64,
+    /// Last θ', degrees.
+    #[arg(long, default_value_t = 1.70, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub to_deg: f64,
+    /// θ' step, degrees.
+    #[arg(long, default_value_t = 0.01, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub step_deg: f64,
+    /// Simulated time per condition, seconds (paper: 5000).
+    #[arg(long, default_value_t = 5000.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
+    pub duration_s: f64,
+    /// Also sweep KEY=FROM:TO:STEP: `t1_ms`, `sigma`, or any numeric robot-config key such as
+    /// `trajectory.stance_centre_hind_mm`. Once for a line, twice for a 2-D map.
+    #[arg(long = "param", value_name = "KEY=FROM:TO:STEP", value_parser = SweepAxis::parse)]
+    pub axes: Vec<SweepAxis>,
+    /// Worker threads (default: all cores); the conditions are independent.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub jobs: Option<u32>,
+    /// Run every N-th condition starting at K (default: from SLURM_ARRAY_TASK_ID/COUNT, or all).
+    #[arg(long, value_name = "K/N", value_parser = Shard::parse)]
+    pub shard: Option<Shard>,
+    /// Output directory: sweep.csv (or sweep.shard-K-of-N.csv) and the charts.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// No progress bar (logs, CI).
+    #[arg(long)]
+    pub quiet: bool,
+    /// Parameters (θ' is swept; T1, σ' fixed unless swept) and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+}
+
+/// `quadgait plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A CSV written by `quadgait run --out`.
+    pub run_csv: PathBuf,
+    /// The PNG to write.
+    #[arg(long, value_name = "FILE.png")]
+    pub out: PathBuf,
+    /// Only this window of the run, seconds (e.g. `100:160`); a 5000 s footfall diagram is solid.
+    #[arg(long, value_name = "FROM:TO")]
+    pub window_s: Option<String>,
+    /// Toe force above which a leg counts as in stance.
+    #[arg(long, default_value_t = 0.05)]
+    pub contact_threshold_n: f64,
+}
+
+/// `quadgait merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Sweep tables to join.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// The merged table.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: PathBuf,
+    /// Also draw the Fig. 12-style chart of the merged table.
+    #[arg(long, value_name = "FILE.png")]
+    pub chart: Option<PathBuf>,
 }
 
 /// `quadgait robot`.
@@ -214,6 +287,9 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
         Command::Run(args) => run(args),
         Command::Bench(args) => bench(args),
         Command::Robot(args) => describe_robot(args),
+        Command::Sweep(args) => sweep(args),
+        Command::Merge(args) => merge(args),
+        Command::Plot(args) => plot(args),
     }
 }
 
@@ -407,5 +483,179 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
             );
         }
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn sweep(args: SweepArgs) -> Result<ExitCode> {
+    use crate::sweep_run::{SweepPlan, append_log, run_sweep};
+    if args.axes.len() > 2 {
+        anyhow::bail!(
+            "at most two --param axes (a 2-D map), got {}",
+            args.axes.len()
+        );
+    }
+    let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
+        .map_err(anyhow::Error::msg)?;
+    let shard = match args.shard {
+        Some(s) => s,
+        None => match Shard::from_slurm_env() {
+            Some(s) => s.map_err(anyhow::Error::msg)?,
+            None => Shard::ALL,
+        },
+    };
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |j| j as usize,
+    );
+    let plan = SweepPlan {
+        theta,
+        axes: args.axes.clone(),
+        base: args.params.params(),
+        robot_path: args
+            .params
+            .robot
+            .clone()
+            .unwrap_or_else(RobotConfig::default_path),
+        overrides: args.params.overrides.clone(),
+        duration_s: args.duration_s,
+        jobs,
+        shard,
+        out_dir: args.out.clone(),
+    };
+    let stop = stop_flag();
+    let bar = if args.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(0)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} conditions, ETA {eta} {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let wall = Instant::now();
+    let dir = args.out.clone();
+    let outcome = run_sweep(&plan, &stop, &|done, total, row| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        let line = format!(
+            "theta {:.2} {:?}: {} speed {:.4} m/s{}",
+            row.theta_deg,
+            row.params,
+            if row.gaits.is_empty() {
+                "none".to_owned()
+            } else {
+                row.gaits
+                    .iter()
+                    .map(|g| g.name())
+                    .collect::<Vec<_>>()
+                    .join("+")
+            },
+            row.mean_speed_m_s,
+            if row.fell { " FELL" } else { "" }
+        );
+        bar.set_message(line.clone());
+        append_log(&dir, &line);
+    })
+    .map_err(anyhow::Error::msg)?;
+    bar.finish_and_clear();
+    sayln!(
+        "{}: {} conditions ({} already there, {} run now) in {:.1} s on {} threads",
+        outcome.table.display(),
+        outcome.planned,
+        outcome.skipped,
+        outcome.ran,
+        wall.elapsed().as_secs_f64(),
+        jobs
+    );
+    draw_sweep_charts(&args.out, &plan.param_keys(), &outcome.rows)?;
+    if outcome.interrupted {
+        eprintln!("interrupted: rerun the same command to resume");
+        return Ok(ExitCode::from(130));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `fig12.png` always (ω0 on x, as the paper); `heatmap.png` over the swept keys when there are
+/// any (θ' on x unless it is fixed, then the first key).
+fn draw_sweep_charts(
+    dir: &std::path::Path,
+    keys: &[String],
+    rows: &[crate::sweep::SweepRow],
+) -> Result<()> {
+    use crate::output::charts::{fig12_chart, heatmap_chart};
+    if rows.is_empty() {
+        return Ok(());
+    }
+    let fig12 = dir.join("fig12.png");
+    fig12_chart(
+        &fig12,
+        rows,
+        "Gaits maintained (> 5 LF cycles) vs unloaded angular velocity",
+    )?;
+    sayln!("wrote {}", fig12.display());
+    if !keys.is_empty() {
+        let thetas: std::collections::BTreeSet<u64> =
+            rows.iter().map(|r| r.theta_deg.to_bits()).collect();
+        let (x, y) = if thetas.len() > 1 {
+            ("theta_deg", keys.first().map(String::as_str))
+        } else if keys.len() == 2 {
+            (keys[0].as_str(), Some(keys[1].as_str()))
+        } else {
+            (keys[0].as_str(), None)
+        };
+        let heat = dir.join("heatmap.png");
+        heatmap_chart(&heat, rows, x, y, "Gait held longest, and its cycles")?;
+        sayln!("wrote {}", heat.display());
+    }
+    Ok(())
+}
+
+fn merge(args: MergeArgs) -> Result<ExitCode> {
+    let (header, rows) = crate::sweep::merge_tables(&args.inputs).map_err(anyhow::Error::msg)?;
+    crate::sweep::write_table(&args.out, &header, &rows).map_err(anyhow::Error::msg)?;
+    sayln!(
+        "{}: {} conditions from {} tables",
+        args.out.display(),
+        rows.len(),
+        args.inputs.len()
+    );
+    if let Some(chart) = &args.chart {
+        crate::output::charts::fig12_chart(
+            chart,
+            &rows,
+            "Gaits maintained (> 5 LF cycles) vs unloaded angular velocity",
+        )?;
+        sayln!("wrote {}", chart.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn plot(args: PlotArgs) -> Result<ExitCode> {
+    use crate::output::charts::{read_run_csv, run_chart};
+    let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;
+    if let Some(w) = &args.window_s {
+        let (a, b) = w
+            .split_once(':')
+            .and_then(|(a, b)| Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?)))
+            .filter(|(a, b)| a < b)
+            .ok_or_else(|| anyhow::anyhow!("--window-s '{w}' is not FROM:TO with FROM < TO"))?;
+        let keep: Vec<usize> = (0..trace.t_s.len())
+            .filter(|&i| (a..=b).contains(&trace.t_s[i]))
+            .collect();
+        if keep.is_empty() {
+            anyhow::bail!("--window-s {w}: the run has no samples in that window");
+        }
+        trace.dphi = keep.iter().map(|&i| trace.dphi[i]).collect();
+        trace.stance = keep.iter().map(|&i| trace.stance[i]).collect();
+        trace.t_s = keep.iter().map(|&i| trace.t_s[i]).collect();
+        trace
+            .episodes
+            .retain(|e| e.start_s + e.duration_s >= a && e.start_s <= b);
+    }
+    let title = format!("{}", args.run_csv.display());
+    run_chart(&args.out, &trace, &title)?;
+    sayln!("wrote {}", args.out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -18,3 +18,5 @@ pub mod experiment;
 pub mod model;
 pub mod output;
 pub mod sim;
+pub mod sweep;
+pub mod sweep_run;

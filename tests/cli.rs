@@ -46,6 +46,9 @@ fn robot_copy(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
     let assets = src.parent().expect("assets dir");
     for entry in std::fs::read_dir(assets).expect("assets") {
         let p = entry.expect("entry").path();
+        if p.is_dir() {
+            continue;
+        }
         std::fs::copy(&p, dir.join(p.file_name().expect("name"))).expect("copy");
     }
     let cfg = dir.join("robot.toml");

@@ -93,7 +93,11 @@ impl Trajectory {
         let segments = t.stance_points - 1;
         for j in 1..segments {
             let u = j as f64 / segments as f64;
-            points.push(solve(PI + PI * u, front_mm - t.stance_length_mm * u, z_mm)?);
+            points.push(solve(
+                PI + PI * u,
+                front_mm - t.stance_length_mm * u,
+                z_mm - t.stance_sag_mm * (PI * u).sin(),
+            )?);
         }
         let mid_stance = 1 + t.swing_points + segments / 2;
         Ok(Trajectory { points, mid_stance })

@@ -205,7 +205,12 @@ pub fn build_world(
         if l.sensor_mass_kg > 0.0 {
             let c = world.colliders.insert_with_parent(
                 hull_collider(robot.mesh(PartKind::Sensor), l.sensor_mass_kg, None)
-                    .translation(toe_centre),
+                    .translation(toe_centre)
+                    // The sensor sits just above the toe sphere, always inside rapier's 2 cm
+                    // contact-prediction band: its speculative floor contacts cost a quarter of
+                    // the step (measured 10.9k → 14.4k steps/s at 1 iteration) and it can never
+                    // touch the floor before the toe does.
+                    .collision_groups(InteractionGroups::none()),
                 shank,
                 &mut world.bodies,
             );

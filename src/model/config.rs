@@ -263,6 +263,9 @@ pub struct TrajectoryConfig {
     pub stance_height_mm: f64,
     /// Toe travel during stance.
     pub stance_length_mm: f64,
+    /// How much lower the toe is at mid-stance than at the stance ends (a sagging stance arc);
+    /// negative raises mid-stance. 0: a straight stance line.
+    pub stance_sag_mm: f64,
     /// Fore/aft offset of the front legs' mid-stance point.
     pub stance_centre_front_mm: f64,
     /// Fore/aft offset of the hind legs' mid-stance point.

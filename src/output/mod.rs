@@ -1,6 +1,8 @@
 //! Headless writers: the per-step run CSV, streamed and flushed so an interrupted run keeps what
 //! it wrote.
 
+pub mod charts;
+
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};

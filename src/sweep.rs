@@ -1,0 +1,490 @@
+//! Sweeps: many independent conditions (θ' like the paper's Fig. 12, or any config key in one or
+//! two dimensions), one result row each, appended to `sweep.csv` as soon as a condition finishes,
+//! so an interrupted sweep resumes where it stopped and shards merge into the same table.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::analysis::Gait;
+use crate::experiment::{ConditionResult, Ending};
+
+/// One swept axis: a config key (or `theta_deg`, `t1_ms`, `sigma`) from `from` to `to` by `step`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepAxis {
+    /// `theta_deg`, `t1_ms`, `sigma`, or a dotted robot-config key.
+    pub key: String,
+    /// Values, in order.
+    pub values: Vec<f64>,
+}
+
+impl SweepAxis {
+    /// `from..=to` by `step` (inclusive of `to` within half a step), rounded to 1e-9 so that
+    /// 0.20 + 150·0.01 is written as 1.70.
+    pub fn range(key: &str, from: f64, to: f64, step: f64) -> Result<Self, String> {
+        if !(from.is_finite() && to.is_finite() && step.is_finite()) || step <= 0.0 || to < from {
+            return Err(format!(
+                "sweep range for {key} must have from <= to and step > 0, got {from}:{to}:{step}"
+            ));
+        }
+        let n = ((to - from) / step + 0.5).floor() as u64;
+        if n > 100_000 {
+            return Err(format!(
+                "sweep range for {key} has {n} values, at most 100000"
+            ));
+        }
+        let values = (0..=n)
+            .map(|i| ((from + i as f64 * step) * 1e9).round() / 1e9)
+            .collect();
+        Ok(SweepAxis {
+            key: key.to_owned(),
+            values,
+        })
+    }
+
+    /// Parses `KEY=FROM:TO:STEP`.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (key, range) = text
+            .split_once('=')
+            .ok_or_else(|| format!("'{text}' is not KEY=FROM:TO:STEP"))?;
+        let parts: Vec<&str> = range.split(':').collect();
+        let [from, to, step] = parts[..] else {
+            return Err(format!("'{range}' is not FROM:TO:STEP"));
+        };
+        let num = |s: &str| {
+            s.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("'{s}' in '{text}' is not a number"))
+        };
+        Self::range(key.trim(), num(from)?, num(to)?, num(step)?)
+    }
+}
+
+/// The result of one condition, as a row of `sweep.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepRow {
+    /// θ' of the condition.
+    pub theta_deg: f64,
+    /// Values of the other swept keys, in axis order (empty for a θ'-only sweep).
+    pub params: Vec<(String, f64)>,
+    /// ω0 = θ'/T1, Fig. 12's x axis.
+    pub omega0_deg_s: f64,
+    /// Gaits maintained (> 5 LF cycles) at any time in the run.
+    pub gaits: Vec<Gait>,
+    /// Per gait: start of its first maintained episode and its longest maintained episode.
+    pub episodes: BTreeMap<Gait, GaitStats>,
+    /// Mean forward speed along the heading.
+    pub mean_speed_m_s: f64,
+    /// Did the robot tip over (or the simulation diverge)?
+    pub fell: bool,
+    /// Complete LF cycles in the run.
+    pub lf_cycles: usize,
+    /// Fraction of those cycles classified as each gait (maintained or not), `Gait::ALL` order.
+    pub cycle_fraction: [f64; 6],
+}
+
+/// First and longest maintained episode of one gait in one run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GaitStats {
+    /// When its first maintained episode started.
+    pub first_s: f64,
+    /// Duration of its longest maintained episode.
+    pub longest_s: f64,
+    /// LF cycles of that longest episode.
+    pub longest_cycles: usize,
+}
+
+impl SweepRow {
+    /// Summarises a finished condition.
+    pub fn from_result(
+        theta_deg: f64,
+        params: Vec<(String, f64)>,
+        omega0_deg_s: f64,
+        r: &ConditionResult,
+    ) -> Self {
+        let mut episodes: BTreeMap<Gait, GaitStats> = BTreeMap::new();
+        for e in r.analyzer.maintained() {
+            let s = episodes.entry(e.gait).or_insert(GaitStats {
+                first_s: e.start_s,
+                longest_s: 0.0,
+                longest_cycles: 0,
+            });
+            if e.duration_s > s.longest_s {
+                s.longest_s = e.duration_s;
+                s.longest_cycles = e.cycles;
+            }
+        }
+        let cycles = r.analyzer.cycles();
+        let n = cycles.len().max(1) as f64;
+        let cycle_fraction =
+            Gait::ALL.map(|g| cycles.iter().filter(|c| c.gait == Some(g)).count() as f64 / n);
+        SweepRow {
+            theta_deg,
+            params,
+            omega0_deg_s,
+            gaits: episodes.keys().copied().collect(),
+            episodes,
+            mean_speed_m_s: r.analyzer.mean_speed_m_s(),
+            fell: r.analyzer.fell() || matches!(r.ending, Ending::Diverged(_)),
+            lf_cycles: cycles.len(),
+            cycle_fraction,
+        }
+    }
+
+    /// The longest maintained episode's gait (the "gait held" of a heat map).
+    pub fn dominant(&self) -> Option<(Gait, GaitStats)> {
+        self.episodes
+            .iter()
+            .max_by(|a, b| a.1.longest_s.total_cmp(&b.1.longest_s))
+            .map(|(g, s)| (*g, *s))
+    }
+}
+
+/// Header of `sweep.csv` for the given extra keys.
+pub fn header(param_keys: &[String]) -> Vec<String> {
+    let mut h = vec!["theta_deg".to_owned()];
+    h.extend(param_keys.iter().cloned());
+    h.push("omega0_deg_s".into());
+    h.push("gaits".into());
+    for g in Gait::ALL {
+        h.push(format!("first_{}_s", g.name()));
+        h.push(format!("longest_{}_s", g.name()));
+        h.push(format!("longest_{}_cycles", g.name()));
+    }
+    h.push("mean_speed_m_s".into());
+    h.push("fell".into());
+    h.push("lf_cycles".into());
+    for g in Gait::ALL {
+        h.push(format!("frac_{}", g.name()));
+    }
+    h
+}
+
+/// A number as written in `sweep.csv`: short, exact enough to be a key.
+fn num(v: f64) -> String {
+    let mut s = format!("{v:.9}");
+    while s.contains('.') && (s.ends_with('0') || s.ends_with('.')) {
+        s.pop();
+    }
+    s
+}
+
+impl SweepRow {
+    /// The row's cells, in [`header`] order.
+    pub fn to_record(&self) -> Vec<String> {
+        let mut r = vec![num(self.theta_deg)];
+        r.extend(self.params.iter().map(|(_, v)| num(*v)));
+        r.push(format!("{:.3}", self.omega0_deg_s));
+        let names: Vec<&str> = self.gaits.iter().map(|g| g.name()).collect();
+        r.push(if names.is_empty() {
+            "none".into()
+        } else {
+            names.join(";")
+        });
+        for g in Gait::ALL {
+            match self.episodes.get(&g) {
+                Some(s) => {
+                    r.push(format!("{:.2}", s.first_s));
+                    r.push(format!("{:.2}", s.longest_s));
+                    r.push(s.longest_cycles.to_string());
+                }
+                None => r.extend(["".into(), "".into(), "".into()]),
+            }
+        }
+        r.push(format!("{:.5}", self.mean_speed_m_s));
+        r.push(if self.fell { "1" } else { "0" }.into());
+        r.push(self.lf_cycles.to_string());
+        r.extend(self.cycle_fraction.iter().map(|f| format!("{f:.4}")));
+        r
+    }
+
+    /// Parses a row written by [`SweepRow::to_record`] under `header`.
+    pub fn from_record(header: &[String], rec: &[String]) -> Result<Self, String> {
+        let col = |name: &str| -> Result<&str, String> {
+            header
+                .iter()
+                .position(|h| h == name)
+                .and_then(|i| rec.get(i))
+                .map(String::as_str)
+                .ok_or_else(|| format!("missing column {name}"))
+        };
+        let f = |name: &str| -> Result<f64, String> {
+            col(name)?
+                .parse::<f64>()
+                .map_err(|_| format!("column {name} is not a number"))
+        };
+        let param_keys = param_keys_of(header);
+        let mut params = Vec::new();
+        for k in &param_keys {
+            params.push((k.clone(), f(k)?));
+        }
+        let mut episodes = BTreeMap::new();
+        for g in Gait::ALL {
+            let first = col(&format!("first_{}_s", g.name()))?;
+            if first.is_empty() {
+                continue;
+            }
+            let longest_s = f(&format!("longest_{}_s", g.name()))?;
+            let cycles = col(&format!("longest_{}_cycles", g.name()))?
+                .parse::<usize>()
+                .map_err(|_| format!("bad cycle count for {}", g.name()))?;
+            let first_s = first
+                .parse::<f64>()
+                .map_err(|_| format!("bad first_{}_s", g.name()))?;
+            episodes.insert(
+                g,
+                GaitStats {
+                    first_s,
+                    longest_s,
+                    longest_cycles: cycles,
+                },
+            );
+        }
+        let mut cycle_fraction = [0.0; 6];
+        for (slot, g) in cycle_fraction.iter_mut().zip(Gait::ALL) {
+            *slot = f(&format!("frac_{}", g.name()))?;
+        }
+        Ok(SweepRow {
+            theta_deg: f("theta_deg")?,
+            params,
+            omega0_deg_s: f("omega0_deg_s")?,
+            gaits: episodes.keys().copied().collect(),
+            episodes,
+            mean_speed_m_s: f("mean_speed_m_s")?,
+            fell: col("fell")? == "1",
+            lf_cycles: f("lf_cycles")? as usize,
+            cycle_fraction,
+        })
+    }
+
+    /// The identity of the condition: θ' and every swept value, as written.
+    pub fn key(&self) -> String {
+        condition_key(self.theta_deg, &self.params)
+    }
+}
+
+/// A condition's identity: θ' and every swept value, as written in the table.
+fn condition_key(theta_deg: f64, params: &[(String, f64)]) -> String {
+    let mut k = num(theta_deg);
+    for (name, v) in params {
+        let _ = write!(k, ",{name}={}", num(*v));
+    }
+    k
+}
+
+/// The extra parameter columns of a `sweep.csv` header (between `theta_deg` and `omega0_deg_s`).
+pub fn param_keys_of(header: &[String]) -> Vec<String> {
+    let end = header.iter().position(|h| h == "omega0_deg_s").unwrap_or(1);
+    header
+        .get(1..end)
+        .map(<[String]>::to_vec)
+        .unwrap_or_default()
+}
+
+/// Errors reading a sweep table.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepFileError {
+    /// I/O.
+    #[error("cannot read {path}: {why}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        why: String,
+    },
+}
+
+/// Reads a `sweep.csv`: its header and rows.
+pub fn read_table(path: &Path) -> Result<(Vec<String>, Vec<SweepRow>), SweepFileError> {
+    let err = |why: String| SweepFileError::Read {
+        path: path.to_owned(),
+        why,
+    };
+    let mut rdr = csv::ReaderBuilder::new()
+        .flexible(false)
+        .from_path(path)
+        .map_err(|e| err(e.to_string()))?;
+    let header: Vec<String> = rdr
+        .headers()
+        .map_err(|e| err(e.to_string()))?
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    let mut rows = Vec::new();
+    for (i, rec) in rdr.records().enumerate() {
+        // A run killed mid-write leaves at most one partial last line; skip it (it reruns).
+        let Ok(rec) = rec else { continue };
+        let rec: Vec<String> = rec.iter().map(str::to_owned).collect();
+        let row =
+            SweepRow::from_record(&header, &rec).map_err(|e| err(format!("row {}: {e}", i + 2)))?;
+        rows.push(row);
+    }
+    Ok((header, rows))
+}
+
+/// One condition of a sweep: θ', the rule's other parameters, and config overrides.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Condition {
+    /// Position in the full (unsharded) sweep.
+    pub index: usize,
+    /// θ'.
+    pub theta_deg: f64,
+    /// Values of the `--param` axes, in order.
+    pub params: Vec<(String, f64)>,
+}
+
+impl Condition {
+    /// The key this condition's row will have in `sweep.csv`.
+    pub fn key(&self) -> String {
+        condition_key(self.theta_deg, &self.params)
+    }
+}
+
+/// Every condition of θ' values × each axis, θ' outermost (the order rows are sorted in).
+pub fn conditions(theta: &SweepAxis, axes: &[SweepAxis]) -> Vec<Condition> {
+    let mut out: Vec<Condition> = theta
+        .values
+        .iter()
+        .map(|t| Condition {
+            index: 0,
+            theta_deg: *t,
+            params: Vec::new(),
+        })
+        .collect();
+    for axis in axes {
+        out = out
+            .into_iter()
+            .flat_map(|c| {
+                axis.values.iter().map(move |v| {
+                    let mut c = c.clone();
+                    c.params.push((axis.key.clone(), *v));
+                    c
+                })
+            })
+            .collect();
+    }
+    for (i, c) in out.iter_mut().enumerate() {
+        c.index = i;
+    }
+    out
+}
+
+/// Which part of a sweep this process runs: every `count`-th condition starting at `index`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// K of K/N.
+    pub index: usize,
+    /// N of K/N.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Parses `K/N` with 0 ≤ K < N.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (k, n) = text
+            .split_once('/')
+            .ok_or_else(|| format!("'{text}' is not K/N"))?;
+        let k: usize = k
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{k}' is not a shard index"))?;
+        let n: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{n}' is not a shard count"))?;
+        if n == 0 || k >= n {
+            return Err(format!("shard {k}/{n}: need 0 <= K < N"));
+        }
+        Ok(Shard { index: k, count: n })
+    }
+
+    /// From a Slurm job array (`SLURM_ARRAY_TASK_ID`, `SLURM_ARRAY_TASK_COUNT`), if set.
+    pub fn from_slurm_env() -> Option<Result<Self, String>> {
+        let id = std::env::var("SLURM_ARRAY_TASK_ID").ok()?;
+        let count = std::env::var("SLURM_ARRAY_TASK_COUNT").ok()?;
+        Some(Self::parse(&format!("{id}/{count}")))
+    }
+
+    /// Does this shard run condition `index`?
+    pub fn owns(&self, index: usize) -> bool {
+        index % self.count == self.index
+    }
+
+    /// The table's file name: `sweep.csv`, or `sweep.shard-K-of-N.csv` for a part.
+    pub fn file_name(&self) -> String {
+        if self.count == 1 {
+            "sweep.csv".into()
+        } else {
+            format!("sweep.shard-{}-of-{}.csv", self.index, self.count)
+        }
+    }
+}
+
+/// Sort key of a row: θ' then each swept value (the generation order of [`conditions`]).
+pub fn sort_rows(rows: &mut [SweepRow]) {
+    rows.sort_by(|a, b| {
+        let ka = std::iter::once(a.theta_deg).chain(a.params.iter().map(|p| p.1));
+        let kb = std::iter::once(b.theta_deg).chain(b.params.iter().map(|p| p.1));
+        ka.zip(kb)
+            .map(|(x, y)| x.total_cmp(&y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+}
+
+/// Writes a whole table (header + sorted rows) atomically: to a temp file, then renamed over.
+pub fn write_table(path: &Path, header: &[String], rows: &[SweepRow]) -> Result<(), String> {
+    let tmp = path.with_extension("csv.tmp");
+    let write = || -> Result<(), Box<dyn std::error::Error>> {
+        let mut w = csv::Writer::from_path(&tmp)?;
+        w.write_record(header)?;
+        for r in rows {
+            w.write_record(r.to_record())?;
+        }
+        w.flush()?;
+        std::fs::rename(&tmp, path)?;
+        Ok(())
+    };
+    write().map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Merges tables with the same header: union by condition, sorted. Conditions present in more
+/// than one input must agree (the runs are deterministic), else it is an error.
+pub fn merge_tables(inputs: &[PathBuf]) -> Result<(Vec<String>, Vec<SweepRow>), String> {
+    let mut header: Option<Vec<String>> = None;
+    let mut by_key: BTreeMap<String, SweepRow> = BTreeMap::new();
+    for path in inputs {
+        let (h, rows) = read_table(path).map_err(|e| e.to_string())?;
+        match &header {
+            None => header = Some(h),
+            Some(h0) if *h0 != h => {
+                return Err(format!(
+                    "{} has different columns from {}",
+                    path.display(),
+                    inputs[0].display()
+                ));
+            }
+            Some(_) => {}
+        }
+        for r in rows {
+            let k = r.key();
+            if let Some(prev) = by_key.get(&k) {
+                if *prev != r {
+                    return Err(format!(
+                        "condition {k} differs between inputs ({})",
+                        path.display()
+                    ));
+                }
+                continue;
+            }
+            by_key.insert(k, r);
+        }
+    }
+    let header = header.ok_or("no input tables")?;
+    let mut rows: Vec<SweepRow> = by_key.into_values().collect();
+    sort_rows(&mut rows);
+    Ok((header, rows))
+}
