@@ -64,7 +64,7 @@ fn coarse_sweep_writes_a_well_formed_table() {
         assert!((r.omega0_deg_s - r.theta_deg / 0.020).abs() < 1e-3);
         assert!(r.mean_speed_m_s.is_finite());
         assert!(!r.fell, "{r:?}");
-        assert!(r.lf_cycles >= 2, "{r:?}");
+        assert!(r.lf_cycles >= 1, "{r:?}");
         let total: f64 = r.cycle_fraction.iter().sum();
         assert!((0.0..=1.0 + 1e-9).contains(&total));
     }

@@ -29,11 +29,19 @@ pub struct LegRule {
 }
 
 impl LegRule {
-    fn new(trajectory: Trajectory) -> Self {
+    fn new(trajectory: Trajectory, lag_cycles: f64) -> Self {
         let start = trajectory.mid_stance;
+        let (target, command) = if lag_cycles == 0.0 {
+            (
+                trajectory.next_index(start),
+                trajectory.points[start].joints,
+            )
+        } else {
+            trajectory.locate(Phase::MID_STANCE.rad() - std::f64::consts::TAU * lag_cycles)
+        };
         LegRule {
-            command: trajectory.points[start].joints,
-            target: trajectory.next_index(start),
+            command,
+            target,
             trajectory,
             next_due_s: 0.0,
             period_s: 0.0,
@@ -131,11 +139,12 @@ pub struct PaperController {
 impl PaperController {
     /// The rule for a robot configuration, every leg at mid-stance, every period 0.
     pub fn new(config: &RobotConfig, params: GaitParams) -> Result<Self, ConfigError> {
+        let lag = config.controller.start_phase_lag_cycles;
         let legs = [
-            LegRule::new(Trajectory::of(config, Leg::LF)?),
-            LegRule::new(Trajectory::of(config, Leg::LH)?),
-            LegRule::new(Trajectory::of(config, Leg::RF)?),
-            LegRule::new(Trajectory::of(config, Leg::RH)?),
+            LegRule::new(Trajectory::of(config, Leg::LF)?, lag[0]),
+            LegRule::new(Trajectory::of(config, Leg::LH)?, lag[1]),
+            LegRule::new(Trajectory::of(config, Leg::RF)?, lag[2]),
+            LegRule::new(Trajectory::of(config, Leg::RH)?, lag[3]),
         ];
         Ok(PaperController {
             params,

@@ -103,6 +103,26 @@ impl Trajectory {
         Ok(Trajectory { points, mid_stance })
     }
 
+    /// The segment containing phase `phase_rad` and the joint angles there (joint-space
+    /// interpolation by phase): `(index of the point the leg is heading to, joints)`.
+    pub fn locate(&self, phase_rad: f64) -> (usize, JointAngles) {
+        let phi = phase_rad.rem_euclid(2.0 * PI);
+        for i in 0..self.points.len() {
+            let to = self.next_index(i);
+            let (a, b) = (self.points[i].phase_rad, self.phase_at_end(to));
+            if phi >= a && phi < b {
+                let u = (phi - a) / (b - a);
+                let (qa, qb) = (self.points[i].joints, self.points[to].joints);
+                let q = JointAngles {
+                    hip_rad: qa.hip_rad + (qb.hip_rad - qa.hip_rad) * u,
+                    knee_rad: qa.knee_rad + (qb.knee_rad - qa.knee_rad) * u,
+                };
+                return (to, q);
+            }
+        }
+        (self.next_index(0), self.points[0].joints)
+    }
+
     /// Number of target points.
     pub fn len(&self) -> usize {
         self.points.len()

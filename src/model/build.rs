@@ -5,12 +5,15 @@
 use glam::Vec3;
 use rapier3d::prelude::*;
 
-use super::config::ToeCollider;
+use super::config::{ServoConfig, ServoModel, ToeCollider};
 use super::{ConfigError, Leg, PartKind, Robot, TriMesh};
 
 /// Joint axis of hips and knees in the body/leg frame. Along −y, so that a positive angle swings
 /// the toe forward (x forward, y left, z up).
 pub const JOINT_AXIS: Vec3 = Vec3::NEG_Y;
+
+/// Index of a revolute joint's free angular axis (AngX) in rapier's 6-DoF joint layout.
+pub const SERVO_DOF_AXIS: usize = 3;
 
 /// Half-size of the floor: "a wide enough plane" (section 4); a 5000 s trot at 5 cm/s is 250 m.
 pub const FLOOR_HALF_SIZE_M: f32 = 1000.0;
@@ -148,16 +151,30 @@ pub fn build_world(
         servo.damping_nms_per_rad as f32,
         servo.max_torque_nm as f32,
     );
+    let spring = servo.model == ServoModel::Spring;
     let servo_joint = |anchor1: Vec3, target: f32| {
-        RevoluteJointBuilder::new(JOINT_AXIS)
+        let joint = RevoluteJointBuilder::new(JOINT_AXIS)
             .local_anchor1(anchor1)
             .local_anchor2(Vec3::ZERO)
-            .motor_model(MotorModel::ForceBased)
-            .motor_position(target, kp, kd)
-            .motor_max_force(max_torque)
-            .contacts_enabled(false)
+            .contacts_enabled(false);
+        if spring {
+            joint
+        } else {
+            joint
+                .motor_model(MotorModel::ForceBased)
+                .motor_position(target, kp, kd)
+                .motor_max_force(max_torque)
+        }
     };
 
+    // Thigh and shank floor contacts only matter once the robot has fallen, yet their hulls
+    // produce ~33 speculative contact points per step against the floor (measured), 8x the toes'
+    // 4, each a multibody constraint: `contact.leg_links_collide = false` skips them.
+    let leg_link_groups = if cfg.contact.leg_links_collide {
+        robot_groups()
+    } else {
+        InteractionGroups::none()
+    };
     let mut thighs = [body; 4];
     let mut shanks = [body; 4];
     let mut toes = [floor; 4];
@@ -177,7 +194,8 @@ pub fn build_world(
                 .can_sleep(false),
         );
         let c = world.colliders.insert_with_parent(
-            hull_collider(robot.mesh(PartKind::Thigh), l.thigh_mass_kg, None),
+            hull_collider(robot.mesh(PartKind::Thigh), l.thigh_mass_kg, None)
+                .collision_groups(leg_link_groups),
             thigh,
             &mut world.bodies,
         );
@@ -197,7 +215,8 @@ pub fn build_world(
                     0.0,
                     -(l.shank_com_below_knee_mm * 1e-3) as f32,
                 )),
-            ),
+            )
+            .collision_groups(leg_link_groups),
             shank,
             &mut world.bodies,
         );
@@ -260,7 +279,7 @@ pub fn build_world(
         floor,
         parts,
     };
-    pose_multibody(&mut world, &handles, start_joints_rad, servo.armature_kgm2);
+    pose_multibody(&mut world, &handles, start_joints_rad, servo);
     Ok((world, handles))
 }
 
@@ -271,7 +290,7 @@ fn pose_multibody(
     world: &mut PhysicsWorld,
     handles: &RobotHandles,
     start_joints_rad: [[f32; 2]; 4],
-    armature_kgm2: f64,
+    servo: &ServoConfig,
 ) {
     let Some((multibody, _)) = world.multibody_joints.get_mut(handles.hips[0]) else {
         return;
@@ -284,18 +303,30 @@ fn pose_multibody(
             .into_iter()
             .enumerate()
         {
-            if let Some(link) = multibody.links().find(|l| l.rigid_body_handle() == body) {
+            let q0 = start_joints_rad[leg.index()][j];
+            if let Some(link) = multibody
+                .links_mut()
+                .find(|l| l.rigid_body_handle() == body)
+            {
                 let dof = link.assembly_id();
-                displacement[dof] = start_joints_rad[leg.index()][j];
+                displacement[dof] = q0;
                 dof_of.push(dof);
+                if servo.model == ServoModel::Spring {
+                    link.joint
+                        .set_spring(SERVO_DOF_AXIS, servo.stiffness_nm_per_rad as f32, q0);
+                }
             }
         }
     }
     multibody.apply_displacements(&displacement);
-    // rapier's default multibody damping (0.1) would add an unmodelled viscous joint friction.
+    // rapier's default multibody damping (0.1) would add an unmodelled viscous joint friction;
+    // the spring servo model puts its derivative gain here instead.
     multibody.damping_mut().fill(0.0);
     for dof in dof_of {
-        multibody.armature_mut()[dof] = armature_kgm2 as f32;
+        multibody.armature_mut()[dof] = servo.armature_kgm2 as f32;
+        if servo.model == ServoModel::Spring {
+            multibody.damping_mut()[dof] = servo.damping_nms_per_rad as f32;
+        }
     }
     multibody.forward_kinematics(&world.bodies, true);
     multibody.update_rigid_bodies(&mut world.bodies, true);

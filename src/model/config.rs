@@ -90,16 +90,23 @@ impl ConfigOverride {
             path: PathBuf::from("--set"),
             message: format!("unknown config key '{}'", self.key),
         };
-        let mut parts: Vec<&str> = self.key.split('.').collect();
-        let last = parts.pop().ok_or_else(unknown)?;
-        let mut t = table;
-        for p in parts {
-            t = t
-                .get_mut(p)
-                .and_then(toml::Value::as_table_mut)
-                .ok_or_else(unknown)?;
+        // Walk the dotted path; a numeric part indexes an array (`body.com_mm.0`).
+        let mut slot: &mut toml::Value = table
+            .get_mut(self.key.split('.').next().unwrap_or_default())
+            .ok_or_else(unknown)?;
+        for part in self.key.split('.').skip(1) {
+            slot = match slot {
+                toml::Value::Table(t) => t.get_mut(part).ok_or_else(unknown)?,
+                toml::Value::Array(a) => {
+                    let i: usize = part.parse().map_err(|_| unknown())?;
+                    a.get_mut(i).ok_or_else(unknown)?
+                }
+                _ => return Err(unknown()),
+            };
         }
-        let slot = t.get_mut(last).ok_or_else(unknown)?;
+        if slot.is_table() {
+            return Err(unknown());
+        }
         // Integers in the file stay integers when set from a float that is whole (and back).
         *slot = match (&*slot, &self.value) {
             (toml::Value::Integer(_), toml::Value::Float(f)) if f.fract() == 0.0 => {
@@ -231,10 +238,25 @@ pub struct LegConfig {
     pub knee_hind: KneeDirection,
 }
 
+/// How the position servo is put into the physics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ServoModel {
+    /// rapier's joint motor: a PD constraint solved with the contacts, torque-limited exactly.
+    Motor,
+    /// A joint spring and damper integrated implicitly in the multibody dynamics (no solver
+    /// constraint); the torque limit clamps the spring's rest angle to within τ_max/k of the
+    /// joint's angle at each step.
+    Spring,
+}
+
 /// `[servo]`: position-controlled joints with a torque limit.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ServoConfig {
+    /// How the servo is simulated.
+    #[serde(default = "default_servo_model")]
+    pub model: ServoModel,
     /// Proportional gain.
     pub stiffness_nm_per_rad: f64,
     /// Derivative gain.
@@ -245,6 +267,10 @@ pub struct ServoConfig {
     pub armature_kgm2: f64,
 }
 
+fn default_servo_model() -> ServoModel {
+    ServoModel::Motor
+}
+
 /// `[contact]`: toe–floor (and every part–floor) contact.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -253,6 +279,13 @@ pub struct ContactConfig {
     pub friction: f64,
     /// Restitution.
     pub restitution: f64,
+    /// Do thighs and shanks collide with the floor (they touch it only in a fall)?
+    #[serde(default = "default_true")]
+    pub leg_links_collide: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 /// `[trajectory]`: the toe trajectory and its target points (Fig. 6a, not in the text).
@@ -292,6 +325,11 @@ pub struct ControllerConfig {
     pub timing: TimingMode,
     /// Toe force above which a leg counts as in stance (footfalls, duty factor).
     pub contact_threshold_n: f64,
+    /// Each leg's start phase as a lag behind mid-stance, in cycles (LF, LH, RF, RH): leg i
+    /// starts at φ = 3π/2 − 2π·lag_i. The paper starts every leg together (all 0, section 4); a
+    /// walk or trot pattern here asks whether that gait is an attractor of the body and the rule.
+    #[serde(default)]
+    pub start_phase_lag_cycles: [f64; 4],
 }
 
 /// `[physics]`: the simulator.
@@ -460,6 +498,14 @@ impl RobotConfig {
             (1..=1000).contains(&t.swing_points),
             "must be 1..=1000",
         )?;
+        for (i, lag) in self.controller.start_phase_lag_cycles.iter().enumerate() {
+            check(
+                &format!("controller.start_phase_lag_cycles[{i}]"),
+                *lag,
+                (0.0..1.0).contains(lag),
+                "must be in [0, 1)",
+            )?;
+        }
         nonneg(
             "controller.contact_threshold_n",
             self.controller.contact_threshold_n,

@@ -9,7 +9,8 @@ use glam::DVec3;
 use rapier3d::prelude::*;
 
 use crate::controller::{GaitController, GaitParams, JointAngles, PaperController, Phase};
-use crate::model::build::{RobotHandles, build_world};
+use crate::model::build::{RobotHandles, SERVO_DOF_AXIS, build_world};
+use crate::model::config::ServoModel;
 use crate::model::{ConfigError, Leg, Robot};
 
 /// Below this height the body has gone through the floor: the simulation has blown up.
@@ -63,6 +64,8 @@ pub struct Simulation {
     dt_s: f64,
     step_index: u64,
     servo_gains: (f32, f32),
+    servo_model: ServoModel,
+    servo_max_torque_nm: f32,
 }
 
 impl Simulation {
@@ -86,6 +89,8 @@ impl Simulation {
                 config.servo.stiffness_nm_per_rad as f32,
                 config.servo.damping_nms_per_rad as f32,
             ),
+            servo_model: config.servo.model,
+            servo_max_torque_nm: config.servo.max_torque_nm as f32,
         })
     }
 
@@ -167,6 +172,8 @@ impl Simulation {
     /// Sets every servo's position target.
     pub fn command_servos(&mut self, targets: [JointAngles; 4]) {
         let (kp, kd) = self.servo_gains;
+        let spring = self.servo_model == ServoModel::Spring;
+        let max_error = self.servo_max_torque_nm / kp.max(f32::EPSILON);
         for leg in Leg::ALL {
             let q = targets[leg.index()];
             for (handle, target) in [
@@ -176,9 +183,16 @@ impl Simulation {
                 if let Some((mb, id)) = self.world.multibody_joints.get_mut(handle)
                     && let Some(link) = mb.link_mut(id)
                 {
-                    link.joint
-                        .data
-                        .set_motor_position(JointAxis::AngX, target as f32, kp, kd);
+                    if spring {
+                        // Torque limit: the spring never pulls harder than τ_max.
+                        let q = link.joint.coords()[SERVO_DOF_AXIS];
+                        let rest = q + (target as f32 - q).clamp(-max_error, max_error);
+                        link.joint.set_spring(SERVO_DOF_AXIS, kp, rest);
+                    } else {
+                        link.joint
+                            .data
+                            .set_motor_position(JointAxis::AngX, target as f32, kp, kd);
+                    }
                 }
             }
         }
