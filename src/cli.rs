@@ -60,7 +60,7 @@ pub struct ParamArgs {
     /// Robot configuration (TOML); default: the shipped assets/robot.toml.
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
-    /// Change one robot-config value, e.g. `--set trajectory.stance_length_mm=80` (repeatable).
+    /// Change one robot-config value, e.g. `--set trajectory.stance_length_hind_mm=80` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = ConfigOverride::parse)]
     pub overrides: Vec<ConfigOverride>,
 }

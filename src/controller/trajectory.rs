@@ -38,16 +38,13 @@ impl Trajectory {
     pub fn of(config: &RobotConfig, leg: Leg) -> Result<Self, ConfigError> {
         let t = &config.trajectory;
         let geometry = LegGeometry::of(config, leg);
-        let centre_mm = if leg.is_front() {
-            t.stance_centre_front_mm
+        let (centre_mm, length_mm) = if leg.is_front() {
+            (t.stance_centre_front_mm, t.stance_length_front_mm)
         } else {
-            t.stance_centre_hind_mm
+            (t.stance_centre_hind_mm, t.stance_length_hind_mm)
         };
         let z_mm = -(t.stance_height_mm - config.leg.toe_radius_mm);
-        let (rear_mm, front_mm) = (
-            centre_mm - t.stance_length_mm / 2.0,
-            centre_mm + t.stance_length_mm / 2.0,
-        );
+        let (rear_mm, front_mm) = (centre_mm - length_mm / 2.0, centre_mm + length_mm / 2.0);
         let solve = |phase_rad: f64, x_mm: f64, z_mm: f64| {
             let toe_m = DVec2::new(x_mm, z_mm) * 1e-3;
             let joints = geometry
@@ -68,7 +65,7 @@ impl Trajectory {
             points.push(match t.swing_shape {
                 SwingShape::Cartesian => solve(
                     phase_rad,
-                    rear_mm + t.stance_length_mm * u,
+                    rear_mm + length_mm * u,
                     z_mm + t.swing_clearance_mm * (PI * u).sin(),
                 )?,
                 SwingShape::JointSpace => {
@@ -95,7 +92,7 @@ impl Trajectory {
             let u = j as f64 / segments as f64;
             points.push(solve(
                 PI + PI * u,
-                front_mm - t.stance_length_mm * u,
+                front_mm - length_mm * u,
                 z_mm - t.stance_sag_mm * (PI * u).sin(),
             )?);
         }

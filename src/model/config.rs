@@ -294,8 +294,10 @@ fn default_true() -> bool {
 pub struct TrajectoryConfig {
     /// Hip axis to ground at mid-stance.
     pub stance_height_mm: f64,
-    /// Toe travel during stance.
-    pub stance_length_mm: f64,
+    /// Toe travel during stance, front legs.
+    pub stance_length_front_mm: f64,
+    /// Toe travel during stance, hind legs.
+    pub stance_length_hind_mm: f64,
     /// How much lower the toe is at mid-stance than at the stance ends (a sagging stance arc);
     /// negative raises mid-stance. 0: a straight stance line.
     pub stance_sag_mm: f64,
@@ -473,7 +475,11 @@ impl RobotConfig {
         )?;
         let t = &self.trajectory;
         pos("trajectory.stance_height_mm", t.stance_height_mm)?;
-        pos("trajectory.stance_length_mm", t.stance_length_mm)?;
+        pos(
+            "trajectory.stance_length_front_mm",
+            t.stance_length_front_mm,
+        )?;
+        pos("trajectory.stance_length_hind_mm", t.stance_length_hind_mm)?;
         finite(
             "trajectory.stance_centre_front_mm",
             t.stance_centre_front_mm,
