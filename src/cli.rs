@@ -15,6 +15,7 @@ use clap::{Args, Parser, Subcommand};
 use crate::analysis::{DEFAULT_TOLERANCE_RAD, Gait, GaitAnalyzer, gait_name};
 use crate::controller::GaitParams;
 use crate::experiment::{ConditionResult, Ending, run_condition};
+use crate::model::config::ControllerKind;
 use crate::model::{ConfigOverride, Leg, Robot, RobotConfig};
 use crate::output::RunCsvWriter;
 use crate::sweep::{Shard, SweepAxis};
@@ -63,6 +64,16 @@ pub struct ParamArgs {
     /// Change one robot-config value, e.g. `--set trajectory.stance_length_hind_mm=80` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = ConfigOverride::parse)]
     pub overrides: Vec<ConfigOverride>,
+    /// Gait rule: `paper` (T' = T1 + N·σ') or `tegotae` (dφ/dt = ω − σ·N·cos φ, Owaki &
+    /// Ishiguro); sets `controller.kind` (default: the config's, `paper` in the shipped one).
+    #[arg(long, value_name = "paper|tegotae", value_parser = parse_controller)]
+    pub controller: Option<ControllerKind>,
+    /// Tegotae ω: intrinsic phase rate, rad/s; sets `tegotae.omega_rad_s`.
+    #[arg(long, value_parser = parse_omega_rad_s, allow_negative_numbers = true)]
+    pub omega_rad_s: Option<f64>,
+    /// Tegotae σ: own-load feedback gain, rad/s per newton; sets `tegotae.sigma_rad_per_s_per_n`.
+    #[arg(long, value_parser = parse_sigma_tegotae, allow_negative_numbers = true)]
+    pub sigma_tegotae: Option<f64>,
 }
 
 impl ParamArgs {
@@ -75,10 +86,29 @@ impl ParamArgs {
         }
     }
 
-    /// Loads the robot named by `--robot` (or the default).
+    /// Every config change these flags ask for: the `--set`s in order, then `--controller`,
+    /// `--omega-rad-s` and `--sigma-tegotae` (which so win over a `--set` of the same key).
+    pub fn config_overrides(&self) -> Vec<ConfigOverride> {
+        let mut all = self.overrides.clone();
+        if let Some(kind) = self.controller {
+            all.push(ConfigOverride {
+                key: "controller.kind".into(),
+                value: toml::Value::String(kind.name().into()),
+            });
+        }
+        if let Some(v) = self.omega_rad_s {
+            all.push(ConfigOverride::number("tegotae.omega_rad_s", v));
+        }
+        if let Some(v) = self.sigma_tegotae {
+            all.push(ConfigOverride::number("tegotae.sigma_rad_per_s_per_n", v));
+        }
+        all
+    }
+
+    /// Loads the robot named by `--robot` (or the default), with every config change applied.
     pub fn load_robot(&self) -> Result<Robot> {
         let path = self.robot.clone().unwrap_or_else(RobotConfig::default_path);
-        Ok(Robot::load_with(&path, &self.overrides)?)
+        Ok(Robot::load_with(&path, &self.config_overrides())?)
     }
 }
 
@@ -239,6 +269,31 @@ fn parse_sigma(s: &str) -> Result<f64, String> {
     }
 }
 
+fn parse_controller(s: &str) -> Result<ControllerKind, String> {
+    ControllerKind::from_name(s)
+        .ok_or_else(|| format!("controller must be 'paper' or 'tegotae', got '{s}'"))
+}
+
+fn parse_omega_rad_s(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if v > 0.0 && v <= 1000.0 {
+        Ok(v)
+    } else {
+        Err(format!("omega must be in (0, 1000] rad/s, got {v}"))
+    }
+}
+
+fn parse_sigma_tegotae(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if (0.0..=1000.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!(
+            "Tegotae sigma must be in [0, 1000] rad/s/N, got {v}"
+        ))
+    }
+}
+
 fn parse_duration_s(s: &str) -> Result<f64, String> {
     let v = parse_f64(s)?;
     if v > 0.0 && v <= 1.0e7 {
@@ -326,7 +381,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
         w.flush()?;
     }
     let wall_s = wall.elapsed().as_secs_f64();
-    say(&summary(&result, wall_s));
+    say(&run_summary(&result, &robot.config, wall_s));
     if let (Some(path), Some(w)) = (&args.out, &writer) {
         sayln!("wrote {} rows to {}", w.rows(), path.display());
     }
@@ -347,22 +402,51 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     })
 }
 
-/// The end-of-run report: maintained episodes, cycle counts, duty factors, speed, wall time.
+/// The end-of-run report of the paper's rule: its parameters, then [`summary_body`].
 pub fn summary(result: &ConditionResult, wall_s: f64) -> String {
-    use std::fmt::Write;
     let p = result.params;
-    let a: &GaitAnalyzer = &result.analyzer;
-    let mut out = String::new();
     let sim_s = result.steps as f64 * 0.01;
-    let _ = writeln!(
-        out,
-        "theta' = {:.2} deg, T1 = {} ms, sigma' = {} ms/N (omega0 = {:.1} deg/s); {:.0} s simulated",
+    let head = format!(
+        "theta' = {:.2} deg, T1 = {} ms, sigma' = {} ms/N (omega0 = {:.1} deg/s); {:.0} s simulated\n",
         p.theta_deg,
         p.t1_ms,
         p.sigma_ms_per_n,
         p.omega0_deg_s(),
         sim_s
     );
+    head + &summary_body(result, wall_s)
+}
+
+/// The end-of-run report of whichever rule `config` ran: for the paper's rule [`summary`]; for
+/// Tegotae a first line naming the rule, ω, σ, A, A′ and B, then [`summary_body`].
+pub fn run_summary(result: &ConditionResult, config: &RobotConfig, wall_s: f64) -> String {
+    match config.controller.kind {
+        ControllerKind::Paper => summary(result, wall_s),
+        ControllerKind::Tegotae => {
+            let g = &config.tegotae;
+            let sim_s = result.steps as f64 * 0.01;
+            let head = format!(
+                "controller tegotae (dphi/dt = omega - sigma N cos phi): omega = {} rad/s ({:.3} Hz), \
+                 sigma = {} rad/s/N, A = {} mm, A' = {} mm, B = {} mm; {:.0} s simulated\n",
+                g.omega_rad_s,
+                g.omega_rad_s / std::f64::consts::TAU,
+                g.sigma_rad_per_s_per_n,
+                g.amplitude_swing_mm,
+                g.amplitude_stance_mm,
+                g.half_stroke_mm,
+                sim_s
+            );
+            head + &summary_body(result, wall_s)
+        }
+    }
+}
+
+/// The rule-independent part of the report: maintained episodes, cycle counts, duty factors,
+/// speed, fall, wall time.
+pub fn summary_body(result: &ConditionResult, wall_s: f64) -> String {
+    use std::fmt::Write;
+    let a: &GaitAnalyzer = &result.analyzer;
+    let mut out = String::new();
     let maintained = a.maintained();
     if maintained.is_empty() {
         let _ = writeln!(out, "maintained gaits (> 5 LF cycles): none");
@@ -516,7 +600,7 @@ fn sweep(args: SweepArgs) -> Result<ExitCode> {
             .robot
             .clone()
             .unwrap_or_else(RobotConfig::default_path),
-        overrides: args.params.overrides.clone(),
+        overrides: args.params.config_overrides(),
         duration_s: args.duration_s,
         jobs,
         shard,
@@ -569,7 +653,17 @@ fn sweep(args: SweepArgs) -> Result<ExitCode> {
         wall.elapsed().as_secs_f64(),
         jobs
     );
-    draw_sweep_charts(&args.out, &plan.param_keys(), &outcome.rows)?;
+    if shard.count > 1 {
+        // Shards share the directory on a cluster: one chart per shard would race and show a
+        // part of the sweep. `merge --chart` draws the whole.
+        sayln!(
+            "shard {}/{}: merge the shard tables to draw fig12.png",
+            shard.index,
+            shard.count
+        );
+    } else {
+        draw_sweep_charts(&args.out, &plan.param_keys(), &outcome.rows)?;
+    }
     if outcome.interrupted {
         eprintln!("interrupted: rerun the same command to resume");
         return Ok(ExitCode::from(130));

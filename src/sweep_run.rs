@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use crate::controller::GaitParams;
 use crate::experiment::run_condition;
+use crate::model::config::ControllerKind;
 use crate::model::{ConfigOverride, Robot, RobotConfig, RobotError};
 use crate::sweep::{
     Condition, Shard, SweepAxis, SweepRow, conditions, header, read_table, sort_rows, write_table,
@@ -77,6 +78,13 @@ impl SweepPlan {
             match key.as_str() {
                 "t1_ms" => params.t1_ms = *v,
                 "sigma" | "sigma_ms_per_n" => params.sigma_ms_per_n = *v,
+                // The Tegotae rule's ω and σ live in the robot config (`[tegotae]`).
+                "omega_rad_s" => {
+                    overrides.push(ConfigOverride::number("tegotae.omega_rad_s", *v));
+                }
+                "sigma_tegotae" | "sigma_rad_per_s_per_n" => {
+                    overrides.push(ConfigOverride::number("tegotae.sigma_rad_per_s_per_n", *v))
+                }
                 _ => overrides.push(ConfigOverride::number(key, *v)),
             }
         }
@@ -159,10 +167,19 @@ pub fn run_sweep(
                         .build(&base_robot, c)
                         .map_err(|e| e.to_string())
                         .and_then(|(params, robot)| {
+                            // Fig. 12's x axis is the unloaded angular velocity: θ'/T1 for the
+                            // paper's rule, the oscillator's ω (as deg/s of phase) for Tegotae.
+                            let omega0_deg_s = match robot.config.controller.kind {
+                                ControllerKind::Paper => params.omega0_deg_s(),
+                                ControllerKind::Tegotae => {
+                                    robot.config.tegotae.omega_rad_s.to_degrees()
+                                }
+                            };
                             run_condition(&robot, params, plan.duration_s, stop, |_| Ok(()))
+                                .map(|r| (r, omega0_deg_s))
                                 .map_err(|e| e.to_string())
                         });
-                    let result = match outcome {
+                    let (result, omega0_deg_s) = match outcome {
                         Ok(r) => r,
                         Err(e) => {
                             if let Ok(mut f) = failure.lock() {
@@ -175,12 +192,8 @@ pub fn run_sweep(
                     if matches!(result.ending, crate::experiment::Ending::Interrupted) {
                         break;
                     }
-                    let row = SweepRow::from_result(
-                        c.theta_deg,
-                        c.params.clone(),
-                        result.params.omega0_deg_s(),
-                        &result,
-                    );
+                    let row =
+                        SweepRow::from_result(c.theta_deg, c.params.clone(), omega0_deg_s, &result);
                     let Ok(mut guard) = sink.lock() else { break };
                     let (writer, rows) = &mut *guard;
                     let written = writer

@@ -6,10 +6,12 @@
 
 pub mod kinematics;
 pub mod paper;
+pub mod tegotae;
 pub mod trajectory;
 
 pub use kinematics::{JointAngles, LegGeometry};
 pub use paper::PaperController;
+pub use tegotae::{TegotaeController, TegotaeParams};
 pub use trajectory::{TargetPoint, Trajectory};
 
 use std::f64::consts::TAU;

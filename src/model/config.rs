@@ -119,6 +119,35 @@ impl ConfigOverride {
     }
 }
 
+/// Gives a parsed file the optional keys it leaves out (`controller.kind`, the `[tegotae]`
+/// section), with the values serde would default them to, so that `--set tegotae.omega_rad_s=4`
+/// and `--set controller.kind=tegotae` work on config files written before those keys existed.
+/// Keys the file has are left alone; a file without `[controller]` still fails to parse.
+fn insert_optional_defaults(table: &mut toml::Table) {
+    if let Some(toml::Value::Table(controller)) = table.get_mut("controller") {
+        controller
+            .entry("kind")
+            .or_insert_with(|| toml::Value::String(ControllerKind::default().name().to_owned()));
+    }
+    if let toml::Value::Table(tegotae) = table
+        .entry("tegotae")
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+    {
+        let d = TegotaeConfig::DEFAULT;
+        for (key, value) in [
+            ("amplitude_swing_mm", d.amplitude_swing_mm),
+            ("amplitude_stance_mm", d.amplitude_stance_mm),
+            ("half_stroke_mm", d.half_stroke_mm),
+            ("omega_rad_s", d.omega_rad_s),
+            ("sigma_rad_per_s_per_n", d.sigma_rad_per_s_per_n),
+        ] {
+            tegotae
+                .entry(key)
+                .or_insert_with(|| toml::Value::Float(value));
+        }
+    }
+}
+
 /// Which way a knee points (decides the inverse-kinematics branch).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -319,10 +348,43 @@ pub struct TrajectoryConfig {
     pub joint_stepping: JointStepping,
 }
 
+/// Which gait rule drives the legs (`controller.kind`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerKind {
+    /// The paper's rule: θ' per actuation period T' = T1 + N·σ' (Takei et al., Eq. 5–6).
+    #[default]
+    Paper,
+    /// Owaki & Ishiguro's phase oscillators with Tegotae feedback, dφ/dt = ω − σ·N·cos φ
+    /// (J. R. Soc. Interface 10:20120669, 2013; Sci. Rep. 7:277, 2017), see `[tegotae]`.
+    Tegotae,
+}
+
+impl ControllerKind {
+    /// Every kind, in a fixed order.
+    pub const ALL: [ControllerKind; 2] = [ControllerKind::Paper, ControllerKind::Tegotae];
+
+    /// The name used in the config file and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::Paper => "paper",
+            ControllerKind::Tegotae => "tegotae",
+        }
+    }
+
+    /// Parses a name written by [`ControllerKind::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name.trim())
+    }
+}
+
 /// `[controller]`: settings of the paper's rule that are not its three parameters.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
+    /// Which gait rule drives the legs; old files without the key get the paper's rule.
+    #[serde(default)]
+    pub kind: ControllerKind,
     /// Reading of "the period has elapsed".
     pub timing: TimingMode,
     /// Toe force above which a leg counts as in stance (footfalls, duty factor).
@@ -332,6 +394,43 @@ pub struct ControllerConfig {
     /// walk or trot pattern here asks whether that gait is an attractor of the body and the rule.
     #[serde(default)]
     pub start_phase_lag_cycles: [f64; 4],
+}
+
+/// `[tegotae]`: the toe trajectory and the two parameters of the Tegotae rule (Owaki & Ishiguro,
+/// J. R. Soc. Interface 10:20120669, 2013; Sci. Rep. 7:277, 2017): the toe target
+/// is `x = x_c − B·cos φ`, `z = z_ground + A·sin φ` in swing (0 ≤ φ < π) and
+/// `z = z_ground + A′·sin φ` in stance, and `dφ/dt = ω − σ·N·cos φ`. Used only when
+/// `controller.kind = "tegotae"`; a file without the section gets these defaults.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TegotaeConfig {
+    /// A: toe lift at mid-swing above the ground line.
+    pub amplitude_swing_mm: f64,
+    /// A′: toe depth at mid-stance below the ground line (≥ 0; sin φ < 0 in stance).
+    pub amplitude_stance_mm: f64,
+    /// B: half the fore–aft toe stroke, about the stance centre of `[trajectory]`.
+    pub half_stroke_mm: f64,
+    /// ω: the oscillators' intrinsic angular velocity (unloaded leg), rad/s.
+    pub omega_rad_s: f64,
+    /// σ: Tegotae feedback gain on the leg's own toe normal force, rad/s per newton.
+    pub sigma_rad_per_s_per_n: f64,
+}
+
+impl TegotaeConfig {
+    /// Why each default: see `[tegotae]` in `assets/robot.toml`.
+    pub const DEFAULT: TegotaeConfig = TegotaeConfig {
+        amplitude_swing_mm: 20.0,
+        amplitude_stance_mm: 3.0,
+        half_stroke_mm: 30.0,
+        omega_rad_s: 2.65,
+        sigma_rad_per_s_per_n: 0.75,
+    };
+}
+
+impl Default for TegotaeConfig {
+    fn default() -> Self {
+        TegotaeConfig::DEFAULT
+    }
 }
 
 /// `[physics]`: the simulator.
@@ -364,6 +463,9 @@ pub struct RobotConfig {
     pub trajectory: TrajectoryConfig,
     /// Controller settings.
     pub controller: ControllerConfig,
+    /// The Tegotae rule's trajectory and parameters (`controller.kind = "tegotae"`).
+    #[serde(default)]
+    pub tegotae: TegotaeConfig,
     /// Simulator settings.
     pub physics: PhysicsConfig,
 }
@@ -395,6 +497,9 @@ impl RobotConfig {
         };
         let mut table: toml::Table =
             toml::from_str(text).map_err(|e: toml::de::Error| parse_error(e.message().into()))?;
+        if !overrides.is_empty() {
+            insert_optional_defaults(&mut table);
+        }
         for o in overrides {
             o.apply(&mut table)?;
         }
@@ -515,6 +620,39 @@ impl RobotConfig {
         nonneg(
             "controller.contact_threshold_n",
             self.controller.contact_threshold_n,
+        )?;
+        // The Tegotae section is checked whichever rule runs, so a bad value never waits for the
+        // day it is used. Reach is checked against the leg when the controller is built.
+        let g = &self.tegotae;
+        check(
+            "tegotae.amplitude_swing_mm",
+            g.amplitude_swing_mm,
+            (0.0..=200.0).contains(&g.amplitude_swing_mm),
+            "must be in [0, 200]",
+        )?;
+        check(
+            "tegotae.amplitude_stance_mm",
+            g.amplitude_stance_mm,
+            (0.0..=200.0).contains(&g.amplitude_stance_mm),
+            "must be in [0, 200]",
+        )?;
+        check(
+            "tegotae.half_stroke_mm",
+            g.half_stroke_mm,
+            g.half_stroke_mm > 0.0 && g.half_stroke_mm <= 200.0,
+            "must be in (0, 200]",
+        )?;
+        check(
+            "tegotae.omega_rad_s",
+            g.omega_rad_s,
+            g.omega_rad_s > 0.0 && g.omega_rad_s <= 1000.0,
+            "must be in (0, 1000]",
+        )?;
+        check(
+            "tegotae.sigma_rad_per_s_per_n",
+            g.sigma_rad_per_s_per_n,
+            (0.0..=1000.0).contains(&g.sigma_rad_per_s_per_n),
+            "must be in [0, 1000]",
         )?;
         let p = &self.physics;
         check(

@@ -8,9 +8,11 @@
 use glam::DVec3;
 use rapier3d::prelude::*;
 
-use crate::controller::{GaitController, GaitParams, JointAngles, PaperController, Phase};
+use crate::controller::{
+    GaitController, GaitParams, JointAngles, PaperController, Phase, TegotaeController,
+};
 use crate::model::build::{RobotHandles, SERVO_DOF_AXIS, build_world};
-use crate::model::config::ServoModel;
+use crate::model::config::{ControllerKind, ServoModel};
 use crate::model::{ConfigError, Leg, Robot};
 
 /// Below this height the body has gone through the floor: the simulation has blown up.
@@ -56,11 +58,74 @@ impl StepSample {
     }
 }
 
-/// One robot in its world, driven by the paper's rule.
+/// The gait rule a simulation runs, chosen by `controller.kind`: one interface, either rule.
+#[derive(Clone, Debug)]
+pub enum Controller {
+    /// The paper's rule, T' = T1 + N·σ' (Takei et al., Eq. 5–6).
+    Paper(PaperController),
+    /// Owaki & Ishiguro's Tegotae oscillators, dφ/dt = ω − σ·N·cos φ.
+    Tegotae(TegotaeController),
+}
+
+impl Controller {
+    /// The rule `config.controller.kind` names, built for `config`.
+    pub fn of(config: &crate::model::RobotConfig, params: GaitParams) -> Result<Self, ConfigError> {
+        Ok(match config.controller.kind {
+            ControllerKind::Paper => Controller::Paper(PaperController::new(config, params)?),
+            ControllerKind::Tegotae => Controller::Tegotae(TegotaeController::new(config, params)?),
+        })
+    }
+
+    /// Which rule this is.
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            Controller::Paper(_) => ControllerKind::Paper,
+            Controller::Tegotae(_) => ControllerKind::Tegotae,
+        }
+    }
+
+    fn rule(&self) -> &dyn GaitController {
+        match self {
+            Controller::Paper(c) => c,
+            Controller::Tegotae(c) => c,
+        }
+    }
+
+    fn rule_mut(&mut self) -> &mut dyn GaitController {
+        match self {
+            Controller::Paper(c) => c,
+            Controller::Tegotae(c) => c,
+        }
+    }
+}
+
+impl GaitController for Controller {
+    fn actuate(&mut self, t_s: f64, normal_forces_n: [f64; 4]) {
+        self.rule_mut().actuate(t_s, normal_forces_n);
+    }
+
+    fn joint_targets(&self) -> [JointAngles; 4] {
+        self.rule().joint_targets()
+    }
+
+    fn phases(&self) -> [Phase; 4] {
+        self.rule().phases()
+    }
+
+    fn set_params(&mut self, params: GaitParams) {
+        self.rule_mut().set_params(params);
+    }
+
+    fn params(&self) -> GaitParams {
+        self.rule().params()
+    }
+}
+
+/// One robot in its world, driven by the paper's rule or the Tegotae rule (`controller.kind`).
 pub struct Simulation {
     world: PhysicsWorld,
     handles: RobotHandles,
-    controller: PaperController,
+    controller: Controller,
     dt_s: f64,
     step_index: u64,
     servo_gains: (f32, f32),
@@ -69,15 +134,26 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// A robot standing at mid-stance (φ = 3π/2 on every leg), every actuation period 0.
+    /// A robot standing at its start phases (φ = 3π/2 on every leg by default), driven by the
+    /// rule `controller.kind` names; `params` are the paper rule's (stored, unused, by Tegotae).
     pub fn new(robot: &Robot, params: GaitParams) -> Result<Self, ConfigError> {
         let config = &robot.config;
-        let controller = PaperController::new(config, params)?;
+        let controller = Controller::of(config, params)?;
         let start = controller
             .joint_targets()
             .map(|q| [q.hip_rad as f32, q.knee_rad as f32]);
         // Toes 0.5 mm above the floor: no initial penetration, no noticeable drop.
-        let body_height_m = (config.trajectory.stance_height_mm + 0.5) * 1e-3;
+        let body_height_m = match &controller {
+            Controller::Paper(_) => (config.trajectory.stance_height_mm + 0.5) * 1e-3,
+            // The lowest start target (A′ below the ground line at mid-stance) 0.5 mm up.
+            Controller::Tegotae(c) => {
+                let lowest_m = Leg::ALL
+                    .iter()
+                    .map(|&leg| c.leg(leg).toe_target_m().y)
+                    .fold(f64::INFINITY, f64::min);
+                0.5e-3 + config.leg.toe_radius_mm * 1e-3 - lowest_m
+            }
+        };
         let (world, handles) = build_world(robot, start, body_height_m as f32)?;
         Ok(Simulation {
             world,
@@ -114,9 +190,15 @@ impl Simulation {
         self.controller.set_params(params);
     }
 
-    /// The gait rule.
-    pub fn controller(&self) -> &PaperController {
+    /// The gait rule, whichever it is: a [`GaitController`] (bring the trait into scope for
+    /// `joint_targets()`, `phases()`, ...), and an enum for rule-specific state.
+    pub fn controller(&self) -> &Controller {
         &self.controller
+    }
+
+    /// The gait rule, writable (e.g. to change the Tegotae parameters while it runs).
+    pub fn controller_mut(&mut self) -> &mut Controller {
+        &mut self.controller
     }
 
     /// Normal force each toe receives from the floor, from the last solved contact (section 3.2:
