@@ -1,0 +1,49 @@
+//! The reproduction itself, as a regression test: on the shipped robot trot emerges at the
+//! paper's trot condition; on the walk variant (`assets/robot-walk.toml`, σ' = 12) walk emerges
+//! from the same start (all legs together at mid-stance). Both from nothing programmed: if a change
+//! to the model, the rule or the physics settings breaks emergence, this fails.
+
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+use quadgait::analysis::Gait;
+use quadgait::controller::GaitParams;
+use quadgait::experiment::{Ending, run_condition};
+use quadgait::model::Robot;
+
+fn longest(robot: &Robot, params: GaitParams, duration_s: f64, gait: Gait) -> usize {
+    let stop = AtomicBool::new(false);
+    let r = run_condition(robot, params, duration_s, &stop, |_| Ok(())).expect("runs");
+    assert!(matches!(r.ending, Ending::Completed), "{:?}", r.ending);
+    assert!(!r.analyzer.fell());
+    r.analyzer
+        .maintained()
+        .iter()
+        .filter(|e| e.gait == gait)
+        .map(|e| e.cycles)
+        .max()
+        .unwrap_or(0)
+}
+
+#[test]
+fn trot_emerges_on_the_shipped_robot() {
+    let robot = Robot::load_default().expect("robot");
+    let cycles = longest(&robot, GaitParams::PAPER_TROT, 120.0, Gait::Trot);
+    // Measured: trot from 11.0 s for the rest of the run (~50 cycles in 120 s).
+    assert!(cycles >= 30, "trot held only {cycles} cycles");
+}
+
+#[test]
+fn walk_emerges_on_the_walk_variant() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robot-walk.toml");
+    let robot = Robot::load(&path).expect("walk variant loads");
+    let params = GaitParams {
+        theta_deg: 0.4,
+        t1_ms: 20.0,
+        sigma_ms_per_n: 12.0,
+    };
+    let cycles = longest(&robot, params, 200.0, Gait::Walk);
+    // Measured: walk from 46.1 s, held 54 cycles (392 s) in a 600 s run.
+    assert!(cycles >= 12, "walk held only {cycles} cycles");
+    assert!((robot.config.total_mass_kg() - 1.0).abs() <= 0.02);
+}
