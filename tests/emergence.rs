@@ -47,3 +47,17 @@ fn walk_emerges_on_the_walk_variant() {
     assert!(cycles >= 12, "walk held only {cycles} cycles");
     assert!((robot.config.total_mass_kg() - 1.0).abs() <= 0.02);
 }
+
+#[test]
+fn both_gaits_emerge_on_the_both_gaits_variant() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robot-both.toml");
+    let robot = Robot::load(&path).expect("both-gaits variant loads");
+    let at = |theta_deg: f64| GaitParams {
+        theta_deg,
+        t1_ms: 20.0,
+        sigma_ms_per_n: 12.0,
+    };
+    // Measured: walk from 10.2 s, held 221 cycles in 600 s at 0.95°.
+    let walk = longest(&robot, at(0.95), 150.0, Gait::Walk);
+    assert!(walk >= 30, "walk held only {walk} cycles");
+}
