@@ -465,7 +465,9 @@ pub fn fig12_chart(path: &Path, rows: &[SweepRow], title: &str) -> Result<(), Ch
             .x_labels(12)
             .y_labels(Gait::ALL.len() + 1)
             .y_label_formatter(&band_label)
-            .x_desc("unloaded angular velocity ω0 (deg/s): θ'/T1 for the paper's rule, ω for Tegotae")
+            .x_desc(
+                "unloaded angular velocity ω0 (deg/s): θ'/T1 for the paper's rule, ω for Tegotae",
+            )
             .y_desc("gait maintained (> 5 LF cycles)")
             .label_style(font(14))
             .axis_desc_style(font(15))
