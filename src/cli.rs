@@ -405,7 +405,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
 /// The end-of-run report of the paper's rule: its parameters, then [`summary_body`].
 pub fn summary(result: &ConditionResult, wall_s: f64) -> String {
     let p = result.params;
-    let sim_s = result.steps as f64 * 0.01;
+    let sim_s = result.simulated_s();
     let head = format!(
         "theta' = {:.2} deg, T1 = {} ms, sigma' = {} ms/N (omega0 = {:.1} deg/s); {:.0} s simulated\n",
         p.theta_deg,
@@ -424,7 +424,7 @@ pub fn run_summary(result: &ConditionResult, config: &RobotConfig, wall_s: f64) 
         ControllerKind::Paper => summary(result, wall_s),
         ControllerKind::Tegotae => {
             let g = &config.tegotae;
-            let sim_s = result.steps as f64 * 0.01;
+            let sim_s = result.simulated_s();
             let head = format!(
                 "controller tegotae (dphi/dt = omega - sigma N cos phi): omega = {} rad/s ({:.3} Hz), \
                  sigma = {} rad/s/N, A = {} mm, A' = {} mm, B = {} mm; {:.0} s simulated\n",

@@ -32,8 +32,17 @@ pub struct ConditionResult {
     pub analyzer: GaitAnalyzer,
     /// Steps taken.
     pub steps: u64,
+    /// The time step they were taken with.
+    pub dt_s: f64,
     /// How it ended.
     pub ending: Ending,
+}
+
+impl ConditionResult {
+    /// Simulated time covered by the steps taken.
+    pub fn simulated_s(&self) -> f64 {
+        self.steps as f64 * self.dt_s
+    }
 }
 
 /// Runs `params` on `robot` for `duration_s` of simulated time, feeding every sample to `sink`.
@@ -64,6 +73,7 @@ pub fn run_simulation(
     mut sink: impl FnMut(&StepSample) -> Result<(), String>,
 ) -> ConditionResult {
     let params = sim.params();
+    let dt_s = sim.dt_s();
     let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, contact_threshold_n);
     let steps_total = (duration_s / sim.dt_s()).round() as u64;
     let mut steps = 0;
@@ -92,6 +102,7 @@ pub fn run_simulation(
         params,
         analyzer,
         steps,
+        dt_s,
         ending,
     }
 }
