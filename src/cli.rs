@@ -238,35 +238,38 @@ fn parse_f64(s: &str) -> Result<f64, String> {
     }
 }
 
-fn parse_theta_deg(s: &str) -> Result<f64, String> {
+/// A number that `valid` accepts, or the usage error `why, got <value>`.
+fn parse_checked(s: &str, valid: fn(f64) -> bool, why: &str) -> Result<f64, String> {
     let v = parse_f64(s)?;
-    if v > 0.0 && v <= 30.0 {
+    if valid(v) {
         Ok(v)
     } else {
-        Err(format!(
-            "theta' must be in (0, 30] degrees (the paper sweeps 0.20-1.70), got {v}"
-        ))
+        Err(format!("{why}, got {v}"))
     }
+}
+
+fn parse_theta_deg(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        GaitParams::theta_deg_valid,
+        "theta' must be in (0, 30] degrees (the paper sweeps 0.20-1.70)",
+    )
 }
 
 fn parse_t1_ms(s: &str) -> Result<f64, String> {
-    let v = parse_f64(s)?;
-    if v > 0.0 && v <= 10_000.0 {
-        Ok(v)
-    } else {
-        Err(format!("T1 must be in (0, 10000] ms (paper: 20), got {v}"))
-    }
+    parse_checked(
+        s,
+        GaitParams::t1_ms_valid,
+        "T1 must be in (0, 10000] ms (paper: 20)",
+    )
 }
 
 fn parse_sigma(s: &str) -> Result<f64, String> {
-    let v = parse_f64(s)?;
-    if (0.0..=10_000.0).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!(
-            "sigma' must be in [0, 10000] ms/N (paper: 8.0), got {v}"
-        ))
-    }
+    parse_checked(
+        s,
+        GaitParams::sigma_ms_per_n_valid,
+        "sigma' must be in [0, 10000] ms/N (paper: 8.0)",
+    )
 }
 
 fn parse_controller(s: &str) -> Result<ControllerKind, String> {
@@ -275,32 +278,27 @@ fn parse_controller(s: &str) -> Result<ControllerKind, String> {
 }
 
 fn parse_omega_rad_s(s: &str) -> Result<f64, String> {
-    let v = parse_f64(s)?;
-    if v > 0.0 && v <= 1000.0 {
-        Ok(v)
-    } else {
-        Err(format!("omega must be in (0, 1000] rad/s, got {v}"))
-    }
+    parse_checked(
+        s,
+        |v| v > 0.0 && v <= 1000.0,
+        "omega must be in (0, 1000] rad/s",
+    )
 }
 
 fn parse_sigma_tegotae(s: &str) -> Result<f64, String> {
-    let v = parse_f64(s)?;
-    if (0.0..=1000.0).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!(
-            "Tegotae sigma must be in [0, 1000] rad/s/N, got {v}"
-        ))
-    }
+    parse_checked(
+        s,
+        |v| (0.0..=1000.0).contains(&v),
+        "Tegotae sigma must be in [0, 1000] rad/s/N",
+    )
 }
 
 fn parse_duration_s(s: &str) -> Result<f64, String> {
-    let v = parse_f64(s)?;
-    if v > 0.0 && v <= 1.0e7 {
-        Ok(v)
-    } else {
-        Err(format!("duration must be in (0, 1e7] seconds, got {v}"))
-    }
+    parse_checked(
+        s,
+        |v| v > 0.0 && v <= 1.0e7,
+        "duration must be in (0, 1e7] seconds",
+    )
 }
 
 /// Entry point: parses arguments, runs, reports one line on failure.

@@ -52,20 +52,36 @@ impl GaitParams {
         self.theta_deg / (self.t1_ms * 1e-3)
     }
 
+    /// θ' in (0, 30]°: positive, and far below a cycle's joint travel (the paper sweeps 0.20–1.70).
+    pub fn theta_deg_valid(v: f64) -> bool {
+        v.is_finite() && v > 0.0 && v <= 30.0
+    }
+
+    /// T1 in (0, 10000] ms.
+    pub fn t1_ms_valid(v: f64) -> bool {
+        v.is_finite() && v > 0.0 && v <= 10_000.0
+    }
+
+    /// σ' in [0, 10000] ms/N (0: no load feedback).
+    pub fn sigma_ms_per_n_valid(v: f64) -> bool {
+        v.is_finite() && (0.0..=10_000.0).contains(&v)
+    }
+
     /// Checks the ranges in which the rule is meaningful; the message names the parameter.
+    /// The CLI's flag parsers use the same predicates.
     pub fn validate(&self) -> Result<(), String> {
         let GaitParams {
             theta_deg,
             t1_ms,
             sigma_ms_per_n,
         } = *self;
-        if !(theta_deg.is_finite() && theta_deg > 0.0 && theta_deg <= 30.0) {
+        if !Self::theta_deg_valid(theta_deg) {
             return Err(format!("theta' = {theta_deg} deg must be in (0, 30]"));
         }
-        if !(t1_ms.is_finite() && t1_ms > 0.0 && t1_ms <= 10_000.0) {
+        if !Self::t1_ms_valid(t1_ms) {
             return Err(format!("T1 = {t1_ms} ms must be in (0, 10000]"));
         }
-        if !(sigma_ms_per_n.is_finite() && (0.0..=10_000.0).contains(&sigma_ms_per_n)) {
+        if !Self::sigma_ms_per_n_valid(sigma_ms_per_n) {
             return Err(format!(
                 "sigma' = {sigma_ms_per_n} ms/N must be in [0, 10000]"
             ));
