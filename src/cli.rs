@@ -18,15 +18,56 @@ use crate::experiment::{ConditionResult, Ending, run_condition};
 use crate::model::config::ControllerKind;
 use crate::model::{ConfigOverride, Leg, Robot, RobotConfig};
 use crate::output::RunCsvWriter;
+use crate::render::CameraPreset;
 use crate::sweep::{Shard, SweepAxis};
 
 /// quadgait: gaits that emerge from T' = T1 + N·σ' (Takei et al.), simulated and analysed.
+/// With no subcommand, opens the interactive app.
 #[derive(Debug, Parser)]
-#[command(name = "quadgait", version, about, long_about = None)]
+#[command(name = "quadgait", version, about, long_about = None, args_conflicts_with_subcommands = true)]
 pub struct Cli {
-    /// What to do.
+    /// What to do (none: the app).
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
+    /// The app's options.
+    #[command(flatten)]
+    pub app: AppArgs,
+}
+
+/// The app (`quadgait` with no subcommand).
+#[derive(Debug, Args)]
+pub struct AppArgs {
+    /// Parameters (preset the sliders) and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Start paused.
+    #[arg(long)]
+    pub paused: bool,
+    /// Start speed: a real-time factor (0.25, 1, 4, …) or `max`.
+    #[arg(long, default_value = "1", value_parser = parse_speed)]
+    pub speed: crate::worker::Speed,
+    /// Window size, WIDTHxHEIGHT (logical pixels).
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Quit after this many frames (for tests and scripted demos).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub exit_after_frames: Option<u64>,
+    /// Write the last frame (panels and 3D view, as the window shows them) to this PNG on exit;
+    /// needs `--exit-after-frames`.
+    #[arg(long, requires = "exit_after_frames")]
+    pub screenshot: Option<PathBuf>,
+}
+
+fn parse_speed(s: &str) -> Result<crate::worker::Speed, String> {
+    if s.eq_ignore_ascii_case("max") {
+        return Ok(crate::worker::Speed::Max);
+    }
+    parse_checked(
+        s,
+        |v| v > 0.0 && v <= 1000.0,
+        "speed must be in (0, 1000] or `max`",
+    )
+    .map(crate::worker::Speed::RealTime)
 }
 
 /// The subcommands.
@@ -42,8 +83,11 @@ pub enum Command {
     Merge(MergeArgs),
     /// Describe the robot: masses, toe trajectory target points, joint travel of swing and stance.
     Robot(RobotArgs),
-    /// Measure steps per second of the headless simulation (controller + sensing + physics).
+    /// Measure steps per second of the headless simulation (controller + sensing + physics), or
+    /// with `--render` the offscreen renderer's milliseconds per frame.
     Bench(BenchArgs),
+    /// Simulate headless to a time and draw the robot offscreen to PNG (or a numbered sequence).
+    Capture(CaptureArgs),
 }
 
 /// The paper's three parameters on the command line.
@@ -212,6 +256,66 @@ pub struct BenchArgs {
     /// Simulated seconds per repeat.
     #[arg(long, default_value_t = 30.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
     pub seconds: f64,
+    /// Measure the offscreen renderer instead: draw and read back frames, print `ms_per_frame`.
+    #[arg(long)]
+    pub render: bool,
+    /// Frame size for `--render`, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Frames measured with `--render` (after 3 warm-up frames); the median is reported.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100000))]
+    pub frames: u32,
+}
+
+/// `quadgait capture`: frames drawn offscreen.
+#[derive(Debug, Args)]
+pub struct CaptureArgs {
+    /// Parameters and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Simulate to this time, then draw (the first frame of a sequence).
+    #[arg(long, default_value_t = 5.0, value_parser = parse_time_s, allow_negative_numbers = true)]
+    pub at_s: f64,
+    /// With `--until-s`: a frame every this many seconds, written as OUT_0000.png, OUT_0001.png, …
+    #[arg(long, requires = "until_s", value_parser = parse_duration_s, allow_negative_numbers = true)]
+    pub every_s: Option<f64>,
+    /// Last frame time of a sequence.
+    #[arg(long, requires = "every_s", value_parser = parse_time_s, allow_negative_numbers = true)]
+    pub until_s: Option<f64>,
+    /// Frame size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Camera placement (it follows the robot).
+    #[arg(long, value_enum, default_value_t = CameraPreset::ThreeQuarter)]
+    pub camera: CameraPreset,
+    /// Draw the 3D view alone, without the app's panels.
+    #[arg(long)]
+    pub no_ui: bool,
+    /// The PNG to write.
+    #[arg(long, default_value = "frame.png")]
+    pub out: PathBuf,
+}
+
+/// Largest frame side accepted: wgpu's guaranteed 2D texture limit.
+pub const MAX_FRAME_SIDE: u32 = 8192;
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("size must be WIDTHxHEIGHT, each 1..={MAX_FRAME_SIDE}, got {s:?}");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if !(1..=MAX_FRAME_SIDE).contains(&w) || !(1..=MAX_FRAME_SIDE).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+fn parse_time_s(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        |v| (0.0..=1.0e7).contains(&v),
+        "time must be in [0, 1e7] seconds",
+    )
 }
 
 /// Prints a line to stdout; a closed pipe (`quadgait run | head`) is not an error worth a panic.
@@ -336,13 +440,17 @@ fn one_line(e: &anyhow::Error) -> String {
 }
 
 fn dispatch(cli: Cli) -> Result<ExitCode> {
-    match cli.command {
+    let Some(command) = cli.command else {
+        return app(cli.app);
+    };
+    match command {
         Command::Run(args) => run(args),
         Command::Bench(args) => bench(args),
         Command::Robot(args) => describe_robot(args),
         Command::Sweep(args) => sweep(args),
         Command::Merge(args) => merge(args),
         Command::Plot(args) => plot(args),
+        Command::Capture(args) => capture(args),
     }
 }
 
@@ -513,6 +621,9 @@ pub fn summary_body(result: &ConditionResult, wall_s: f64) -> String {
 fn bench(args: BenchArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     let params = args.params.params();
+    if args.render {
+        return bench_render(&robot, params, args.size, args.frames);
+    }
     let stop = AtomicBool::new(false);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     sayln!(
@@ -532,6 +643,81 @@ fn bench(args: BenchArgs) -> Result<ExitCode> {
     rates.sort_by(f64::total_cmp);
     let median = rates[rates.len() / 2];
     sayln!("steps_per_s: {median:.0}");
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bench_render(
+    robot: &Robot,
+    params: GaitParams,
+    size: (u32, u32),
+    frames: u32,
+) -> Result<ExitCode> {
+    let b = crate::capture::bench_render(robot, params, size, frames)?;
+    let ms = &b.ms_per_frame;
+    sayln!(
+        "bench --render: {} frames of {}x{} (shadow map {}², {}x MSAA), draw + readback, on {}",
+        ms.len(),
+        size.0,
+        size.1,
+        crate::render::SHADOW_MAP_SIZE,
+        crate::render::SAMPLE_COUNT,
+        b.adapter
+    );
+    sayln!(
+        "  min {:.1} ms, max {:.1} ms; {} triangles per frame (robot in the shadow and main passes, floor)",
+        ms[0],
+        ms[ms.len() - 1],
+        b.triangles
+    );
+    sayln!("ms_per_frame: {:.1}", b.median_ms());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn app(args: AppArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    let params = args.params.params();
+    params.validate().map_err(anyhow::Error::msg)?;
+    crate::app::run(
+        robot,
+        crate::app::AppOptions {
+            params,
+            paused: args.paused,
+            speed: args.speed,
+            size: args.size,
+            exit_after_frames: args.exit_after_frames,
+            screenshot: args.screenshot,
+        },
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn capture(args: CaptureArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    let params = args.params.params();
+    params.validate().map_err(anyhow::Error::msg)?;
+    if let Some(until) = args.until_s
+        && until < args.at_s
+    {
+        anyhow::bail!("--until-s {until} is before --at-s {}", args.at_s);
+    }
+    let times = crate::capture::capture_times(args.at_s, args.every_s.zip(args.until_s));
+    let written =
+        crate::capture::capture(&robot, params, &times, args.size, args.camera, &args.out)?;
+    match written.as_slice() {
+        [one] => sayln!(
+            "wrote {} ({}x{}, t = {} s)",
+            one.display(),
+            args.size.0,
+            args.size.1,
+            args.at_s
+        ),
+        many => sayln!(
+            "wrote {} frames {} … {}",
+            many.len(),
+            many[0].display(),
+            many[many.len() - 1].display()
+        ),
+    }
     Ok(ExitCode::SUCCESS)
 }
 

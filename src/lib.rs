@@ -6,17 +6,23 @@
 //! colliders; `sim` steps that world every 10 ms, sensing each toe's normal force and letting
 //! `controller` (which sees only its own leg's force) command the servos; each step yields a plain
 //! [`sim::StepSample`] that `analysis` turns into phase differences, gaits, episodes and duty
-//! factors, and `output` streams to CSV. The `cli` runs all of it headless. The simulation core
-//! (model, controller, sim, analysis) knows nothing of rendering or windows.
+//! factors, and `output` streams to CSV. A [`sim::Snapshot`] (plain glam poses) is all that `render`
+//! (wgpu) sees of a simulation; `capture` draws it offscreen. The `cli` runs all of it headless.
+//! The simulation core (model, controller, sim, analysis) knows nothing of rendering or windows.
 
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod app;
+pub mod capture;
 pub mod cli;
 pub mod controller;
 pub mod experiment;
 pub mod model;
 pub mod output;
+pub mod render;
 pub mod sim;
 pub mod sweep;
 pub mod sweep_run;
+pub mod ui;
+pub mod worker;

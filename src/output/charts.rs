@@ -57,7 +57,7 @@ pub const EPISODE_SHADE_ALPHA: f64 = 0.2;
 /// The family name under which the embedded font is registered with plotters.
 const FONT: &str = "sans-serif";
 
-static DEJAVU_SANS: &[u8] = include_bytes!(concat!(
+pub(crate) static DEJAVU_SANS: &[u8] = include_bytes!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/assets/fonts/DejaVuSans.ttf"
 ));

@@ -15,6 +15,9 @@ use crate::model::build::{RobotHandles, SERVO_DOF_AXIS, build_world};
 use crate::model::config::{ControllerKind, ServoModel};
 use crate::model::{ConfigError, Leg, Robot};
 
+mod snapshot;
+pub use snapshot::{PartPose, Snapshot};
+
 /// Below this height the body has gone through the floor: the simulation has blown up.
 pub const BODY_BELOW_FLOOR_M: f64 = -0.05;
 
@@ -300,6 +303,11 @@ impl Simulation {
             body_up_z: up.z.into(),
             body_heading_xy: heading,
         }
+    }
+
+    /// Steps taken since the start.
+    pub fn step_index(&self) -> u64 {
+        self.step_index
     }
 
     /// The current state as a sample (phases and forces as they are now).

@@ -1,0 +1,182 @@
+//! Offscreen frames of a simulation: simulate headless to a time, draw the scene with the same
+//! [`Renderer`] the window uses, read it back, write PNGs. `quadgait capture` and
+//! `quadgait bench --render` run through here.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+
+use crate::controller::GaitParams;
+use crate::model::Robot;
+use crate::render::offscreen::{Gpu, Image, OFFSCREEN_FORMAT, OffscreenTarget};
+use crate::render::{Camera, CameraPreset, Frame, Renderer};
+use crate::sim::{Simulation, Snapshot};
+
+/// The scene renderer on a headless device, with its offscreen target.
+pub struct OffscreenScene {
+    /// The device.
+    pub gpu: Gpu,
+    /// The renderer.
+    pub renderer: Renderer,
+    target: OffscreenTarget,
+}
+
+impl OffscreenScene {
+    /// A headless device and a renderer of `robot` drawing `size` frames.
+    pub fn new(robot: &Robot, size: (u32, u32)) -> Result<Self> {
+        let gpu = Gpu::headless()?;
+        let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, robot);
+        let target = OffscreenTarget::new(&gpu.device, size);
+        Ok(OffscreenScene {
+            gpu,
+            renderer,
+            target,
+        })
+    }
+
+    /// Draws one frame and reads it back.
+    pub fn draw(&mut self, snapshot: &Snapshot, camera: Camera) -> Image {
+        let Gpu { device, queue, .. } = &self.gpu;
+        let frame = Frame { snapshot, camera };
+        self.renderer
+            .prepare(device, queue, self.target.size(), &frame);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("capture"),
+        });
+        self.renderer.render(&mut encoder, self.target.view());
+        self.target.copy_to_readback(&mut encoder);
+        queue.submit([encoder.finish()]);
+        self.target.read(device)
+    }
+}
+
+/// The camera of a preset, following the robot in `snapshot`.
+pub fn camera_for(preset: CameraPreset, snapshot: &Snapshot) -> Camera {
+    let mut cam = Camera::preset(preset, snapshot.body_position_m);
+    cam.track(snapshot.body_position_m);
+    cam
+}
+
+/// The times to capture at: `at_s`, then every `every_s` up to `until_s` (inclusive, to 1 µs).
+pub fn capture_times(at_s: f64, every: Option<(f64, f64)>) -> Vec<f64> {
+    match every {
+        None => vec![at_s],
+        Some((every_s, until_s)) => {
+            let n = ((until_s - at_s) / every_s + 1e-6).floor().max(0.0) as u64;
+            (0..=n).map(|i| at_s + i as f64 * every_s).collect()
+        }
+    }
+}
+
+/// The file of frame `i` of a sequence: `frame.png` → `frame_0007.png`.
+pub fn sequence_path(out: &Path, i: usize) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map_or("frame".into(), |s| s.to_string_lossy());
+    let ext = out
+        .extension()
+        .map_or("png".into(), |s| s.to_string_lossy());
+    out.with_file_name(format!("{stem}_{i:04}.{ext}"))
+}
+
+/// Simulates `params` on `robot` and hands a snapshot to `on_frame` at each of `times_s`
+/// (ascending). Stops with an error if the simulation diverges; frames already handed over stay.
+pub fn simulate_to_times(
+    robot: &Robot,
+    params: GaitParams,
+    times_s: &[f64],
+    mut on_frame: impl FnMut(usize, &Snapshot) -> Result<()>,
+) -> Result<()> {
+    let mut sim = Simulation::new(robot, params)?;
+    for (i, &t) in times_s.iter().enumerate() {
+        let steps = (t / sim.dt_s()).round() as u64;
+        while sim.step_index() < steps {
+            sim.step()
+                .with_context(|| format!("simulating to {t} s for frame {i}"))?;
+        }
+        on_frame(i, &sim.snapshot())?;
+    }
+    Ok(())
+}
+
+/// `quadgait capture`: the frames at `times_s`, to `out` (one time) or a numbered sequence.
+pub fn capture(
+    robot: &Robot,
+    params: GaitParams,
+    times_s: &[f64],
+    size: (u32, u32),
+    preset: CameraPreset,
+    out: &Path,
+) -> Result<Vec<PathBuf>> {
+    if times_s.is_empty() {
+        bail!("no frame times");
+    }
+    let mut scene = OffscreenScene::new(robot, size)?;
+    let mut written = Vec::new();
+    let sequence = times_s.len() > 1;
+    simulate_to_times(robot, params, times_s, |i, snap| {
+        let image = scene.draw(snap, camera_for(preset, snap));
+        let path = if sequence {
+            sequence_path(out, i)
+        } else {
+            out.to_owned()
+        };
+        image.save_png(&path)?;
+        written.push(path);
+        Ok(())
+    })?;
+    Ok(written)
+}
+
+/// What `bench --render` measured.
+#[derive(Clone, Debug)]
+pub struct RenderBench {
+    /// Milliseconds per frame (draw + readback), sorted.
+    pub ms_per_frame: Vec<f64>,
+    /// Triangles drawn per frame.
+    pub triangles: u32,
+    /// The adapter.
+    pub adapter: String,
+}
+
+impl RenderBench {
+    /// The median frame time.
+    pub fn median_ms(&self) -> f64 {
+        self.ms_per_frame[self.ms_per_frame.len() / 2]
+    }
+}
+
+/// Draws and reads back `frames` frames of the robot walking (one simulation step between
+/// frames, so every frame's poses differ), after 3 unmeasured warm-up frames.
+pub fn bench_render(
+    robot: &Robot,
+    params: GaitParams,
+    size: (u32, u32),
+    frames: u32,
+) -> Result<RenderBench> {
+    let mut scene = OffscreenScene::new(robot, size)?;
+    let mut sim = Simulation::new(robot, params)?;
+    for _ in 0..200 {
+        sim.step()?;
+    }
+    let mut ms = Vec::new();
+    for i in 0..frames + 3 {
+        sim.step()?;
+        let snap = sim.snapshot();
+        let cam = camera_for(CameraPreset::ThreeQuarter, &snap);
+        let start = Instant::now();
+        let image = scene.draw(&snap, cam);
+        let elapsed = start.elapsed().as_secs_f64() * 1e3;
+        std::hint::black_box(image);
+        if i >= 3 {
+            ms.push(elapsed);
+        }
+    }
+    ms.sort_by(f64::total_cmp);
+    Ok(RenderBench {
+        ms_per_frame: ms,
+        triangles: scene.renderer.triangles_per_frame(),
+        adapter: scene.gpu.describe(),
+    })
+}

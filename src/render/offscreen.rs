@@ -1,0 +1,354 @@
+//! Headless GPU access and frame readback: the device with no window (the software Vulkan adapter,
+//! Mesa's lavapipe, on machines without a GPU), an offscreen colour texture, and its copy back
+//! into an [`Image`] with wgpu's 256-byte row alignment undone.
+
+use std::path::Path;
+
+/// The format of offscreen frames: 8-bit sRGB, what a PNG holds.
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// What stops us getting a GPU.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    /// No adapter at all.
+    #[error(
+        "no GPU adapter found ({0}); install a Vulkan driver — on a machine without a GPU, Mesa's \
+         software one: `apt-get install mesa-vulkan-drivers` — or choose one with WGPU_BACKEND / \
+         WGPU_ADAPTER_NAME"
+    )]
+    NoAdapter(String),
+    /// `WGPU_ADAPTER_NAME` names no adapter.
+    #[error("WGPU_ADAPTER_NAME={0:?} matches none of the adapters: {1}")]
+    NoSuchAdapter(String, String),
+    /// The adapter refused a device.
+    #[error("the GPU adapter {0} refused a device: {1}")]
+    Device(String, String),
+}
+
+/// A device and queue, with the adapter they came from.
+pub struct Gpu {
+    /// The instance (kept for surfaces).
+    pub instance: wgpu::Instance,
+    /// The adapter chosen.
+    pub adapter: wgpu::Adapter,
+    /// The device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+}
+
+impl Gpu {
+    /// A device with no window: backends from `WGPU_BACKEND`, the adapter named by
+    /// `WGPU_ADAPTER_NAME` if set, else the default one (`WGPU_POWER_PREF` honoured).
+    pub fn headless() -> Result<Self, GpuError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends: default_backends(),
+            ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
+        });
+        Self::from_instance(instance, None)
+    }
+
+    /// The adapter and device for `instance`, compatible with `surface` if given.
+    pub fn from_instance(
+        instance: wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Self, GpuError> {
+        let adapter = pollster::block_on(choose_adapter(&instance, surface))?;
+        let info = adapter.get_info();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("quadgait"),
+            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| GpuError::Device(info.name.clone(), e.to_string()))?;
+        Ok(Gpu {
+            instance,
+            adapter,
+            device,
+            queue,
+        })
+    }
+
+    /// One line naming the adapter: "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)".
+    pub fn describe(&self) -> String {
+        let info = self.adapter.get_info();
+        format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+    }
+}
+
+/// `WGPU_BACKEND` if set, else the primary backends (Vulkan, Metal, DX12): the GL backend's EGL
+/// probing prints Wayland errors on machines without a display and adds no adapter that lavapipe
+/// does not already give.
+pub fn default_backends() -> wgpu::Backends {
+    wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY)
+}
+
+async fn choose_adapter(
+    instance: &wgpu::Instance,
+    surface: Option<&wgpu::Surface<'_>>,
+) -> Result<wgpu::Adapter, GpuError> {
+    if let Ok(wanted) = std::env::var("WGPU_ADAPTER_NAME") {
+        let adapters = instance.enumerate_adapters(wgpu::Backends::all()).await;
+        let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+        return adapters
+            .into_iter()
+            .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
+            .find(|a| {
+                a.get_info()
+                    .name
+                    .to_lowercase()
+                    .contains(&wanted.to_lowercase())
+            })
+            .ok_or_else(|| GpuError::NoSuchAdapter(wanted, names.join(", ")));
+    }
+    instance
+        .request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::from_env().unwrap_or_default(),
+            compatible_surface: surface,
+            force_fallback_adapter: false,
+            apply_limit_buckets: false,
+        })
+        .await
+        .map_err(|e| GpuError::NoAdapter(e.to_string()))
+}
+
+/// An 8-bit RGBA image, rows top to bottom.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width × height × 4` bytes.
+    pub rgba: Vec<u8>,
+}
+
+/// Reading or writing a PNG.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageError {
+    /// The file.
+    #[error("{path}: {source}")]
+    Io {
+        /// Which file.
+        path: std::path::PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Encoding.
+    #[error("{path}: {why}")]
+    Png {
+        /// Which file.
+        path: std::path::PathBuf,
+        /// Why.
+        why: String,
+    },
+}
+
+impl Image {
+    /// The pixel at (x, y).
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = ((y * self.width + x) * 4) as usize;
+        [
+            self.rgba[i],
+            self.rgba[i + 1],
+            self.rgba[i + 2],
+            self.rgba[i + 3],
+        ]
+    }
+
+    /// Writes the image as an 8-bit RGBA PNG (sRGB).
+    pub fn save_png(&self, path: &Path) -> Result<(), ImageError> {
+        let io = |source| ImageError::Io {
+            path: path.to_owned(),
+            source,
+        };
+        let png = |e: png::EncodingError| ImageError::Png {
+            path: path.to_owned(),
+            why: e.to_string(),
+        };
+        let file = std::fs::File::create(path).map_err(io)?;
+        let mut enc = png::Encoder::new(std::io::BufWriter::new(file), self.width, self.height);
+        enc.set_color(png::ColorType::Rgba);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        let mut writer = enc.write_header().map_err(png)?;
+        writer.write_image_data(&self.rgba).map_err(png)?;
+        writer.finish().map_err(png)
+    }
+
+    /// Reads an 8-bit RGB or RGBA PNG.
+    pub fn load_png(path: &Path) -> Result<Self, ImageError> {
+        let bad = |why: String| ImageError::Png {
+            path: path.to_owned(),
+            why,
+        };
+        let file = std::fs::File::open(path).map_err(|source| ImageError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+            .read_info()
+            .map_err(|e| bad(e.to_string()))?;
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader
+            .next_frame(&mut buf)
+            .map_err(|e| bad(e.to_string()))?;
+        if info.bit_depth != png::BitDepth::Eight {
+            return Err(bad(format!(
+                "{:?} bits per channel, want 8",
+                info.bit_depth
+            )));
+        }
+        let rgba = match info.color_type {
+            png::ColorType::Rgba => buf[..info.buffer_size()].to_vec(),
+            png::ColorType::Rgb => buf[..info.buffer_size()]
+                .chunks_exact(3)
+                .flat_map(|p| [p[0], p[1], p[2], 255])
+                .collect(),
+            other => return Err(bad(format!("colour type {other:?}, want RGB or RGBA"))),
+        };
+        Ok(Image {
+            width: info.width,
+            height: info.height,
+            rgba,
+        })
+    }
+}
+
+/// An offscreen colour texture of [`OFFSCREEN_FORMAT`] and the buffer it is read back through.
+pub struct OffscreenTarget {
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    padded_row_bytes: u32,
+    size: (u32, u32),
+    bgra: bool,
+}
+
+impl OffscreenTarget {
+    /// A target of `size` (each side ≥ 1), usable as a render attachment and a texture.
+    pub fn new(device: &wgpu::Device, size: (u32, u32)) -> Self {
+        Self::with_format(device, size, OFFSCREEN_FORMAT).unwrap_or_else(|| unreachable!())
+    }
+
+    /// A target of another format (a window surface's twin, for screenshots): 8-bit RGBA or BGRA
+    /// only, `None` for others.
+    pub fn with_format(
+        device: &wgpu::Device,
+        size: (u32, u32),
+        format: wgpu::TextureFormat,
+    ) -> Option<Self> {
+        use wgpu::TextureFormat as F;
+        if !matches!(
+            format,
+            F::Rgba8Unorm | F::Rgba8UnormSrgb | F::Bgra8Unorm | F::Bgra8UnormSrgb
+        ) {
+            return None;
+        }
+        let bgra = matches!(format, F::Bgra8Unorm | F::Bgra8UnormSrgb);
+        let size = (size.0.max(1), size.1.max(1));
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("offscreen frame"),
+            size: wgpu::Extent3d {
+                width: size.0,
+                height: size.1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let padded_row_bytes = (size.0 * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame readback"),
+            size: u64::from(padded_row_bytes) * u64::from(size.1),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Some(OffscreenTarget {
+            texture,
+            view,
+            readback,
+            padded_row_bytes,
+            size,
+            bgra,
+        })
+    }
+
+    /// The view to draw into.
+    pub fn view(&self) -> &wgpu::TextureView {
+        &self.view
+    }
+
+    /// The texture (e.g. to show it in egui).
+    pub fn texture(&self) -> &wgpu::Texture {
+        &self.texture
+    }
+
+    /// Width and height.
+    pub fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    /// Records the copy of the texture into the readback buffer.
+    pub fn copy_to_readback(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.copy_texture_to_buffer(
+            self.texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row_bytes),
+                    rows_per_image: Some(self.size.1),
+                },
+            },
+            wgpu::Extent3d {
+                width: self.size.0,
+                height: self.size.1,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+
+    /// Waits for the GPU and reads back what `copy_to_readback` copied, rows unpadded.
+    pub fn read(&self, device: &wgpu::Device) -> Image {
+        let slice = self.readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        // Waiting on the device runs the map callback; a lost device leaves the mapping unset,
+        // which `get_mapped_range` would panic on, so that case reads as a black frame.
+        let ok = device.poll(wgpu::PollType::wait_indefinitely()).is_ok();
+        let (w, h) = self.size;
+        let mut rgba = vec![0u8; (w * h * 4) as usize];
+        if ok {
+            let Ok(data) = slice.get_mapped_range() else {
+                return Image {
+                    width: w,
+                    height: h,
+                    rgba,
+                };
+            };
+            for (row, out) in rgba.chunks_exact_mut((w * 4) as usize).enumerate() {
+                let start = row * self.padded_row_bytes as usize;
+                out.copy_from_slice(&data[start..start + (w * 4) as usize]);
+            }
+            drop(data);
+            self.readback.unmap();
+            if self.bgra {
+                for p in rgba.chunks_exact_mut(4) {
+                    p.swap(0, 2);
+                }
+            }
+        }
+        Image {
+            width: w,
+            height: h,
+            rgba,
+        }
+    }
+}

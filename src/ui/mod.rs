@@ -1,0 +1,546 @@
+//! The app's panels, in egui and nothing else (no winit, no wgpu): the parameter sliders, the
+//! live plots of phase differences, toe forces and footfalls, the gait badge and the status line.
+//! [`UiState::show`] draws a frame and returns the [`Action`]s the user asked for; the app (or a
+//! headless capture, or a test) decides what they do. The 3D view is an egui image of a texture
+//! the app renders the scene into.
+
+pub mod compose;
+
+use std::f64::consts::TAU;
+
+use egui::{Color32, RichText};
+use egui_plot::{Legend, Line, MarkerShape, Plot, PlotPoints, Points};
+
+use crate::analysis::{MAINTAINED_MIN_CYCLES, footfalls, gait_name, phase_differences};
+use crate::controller::GaitParams;
+use crate::render::{Camera, CameraPreset};
+use crate::sim::{Snapshot, StepSample};
+use crate::worker::{CurrentGait, SPEEDS, Speed, Status, Telemetry};
+
+/// Adds the shipped DejaVu Sans as the fallback of egui's fonts: the panels write θ′, σ′, ω0,
+/// ¾ and →, which egui's own fonts lack. Call once per context.
+pub fn install_fonts(ctx: &egui::Context) {
+    ctx.add_font(egui::epaint::text::FontInsert {
+        name: "DejaVuSans".into(),
+        data: egui::FontData::from_static(crate::output::charts::DEJAVU_SANS),
+        families: [egui::FontFamily::Proportional, egui::FontFamily::Monospace]
+            .into_iter()
+            .map(|family| egui::epaint::text::InsertFontFamily {
+                family,
+                priority: egui::epaint::text::FontPriority::Lowest,
+            })
+            .collect(),
+    });
+}
+
+/// What the user asked for in one frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// The sliders changed.
+    SetParams(GaitParams),
+    /// Space, or the button.
+    Pause,
+    /// Space again.
+    Resume,
+    /// → while paused.
+    Step,
+    /// Backspace.
+    Reset,
+    /// The speed box.
+    SetSpeed(Speed),
+    /// Save the composited frame as PNG.
+    Screenshot,
+    /// Save the run so far as CSV.
+    ExportCsv,
+}
+
+/// Slider ranges: θ' is the paper's sweep; T1 and σ' span a few times the paper's values.
+pub const THETA_RANGE_DEG: std::ops::RangeInclusive<f64> = 0.20..=1.70;
+/// T1 slider range, ms.
+pub const T1_RANGE_MS: std::ops::RangeInclusive<f64> = 5.0..=60.0;
+/// σ' slider range, ms/N.
+pub const SIGMA_RANGE_MS_PER_N: std::ops::RangeInclusive<f64> = 0.0..=30.0;
+
+/// Plot time spans on offer, seconds; `None` is the whole run.
+pub const SPANS_S: [Option<f64>; 5] = [Some(5.0), Some(20.0), Some(60.0), Some(300.0), None];
+
+/// Most points drawn per plotted series (the history is decimated to this).
+pub const MAX_PLOT_POINTS: usize = 4000;
+
+/// Leg colours in the plots (LF, LH, RF, RH), after the paper's figures.
+pub const LEG_COLOURS: [Color32; 4] = [
+    Color32::from_rgb(220, 60, 50),
+    Color32::from_rgb(40, 150, 60),
+    Color32::from_rgb(50, 100, 220),
+    Color32::from_rgb(200, 140, 20),
+];
+const LEG_NAMES: [&str; 4] = ["LF", "LH", "RF", "RH"];
+
+/// The run's series as the plots want them, appended from the worker's samples.
+#[derive(Clone, Debug, Default)]
+pub struct History {
+    /// Sample times.
+    pub t_s: Vec<f64>,
+    /// Δφ of LH, RF, RH relative to LF, in [0, 2π).
+    pub dphi: [Vec<f64>; 3],
+    /// N_i.
+    pub forces_n: [Vec<f64>; 4],
+    /// Stance by toe force.
+    pub stance: [Vec<bool>; 4],
+}
+
+impl History {
+    /// Appends samples.
+    pub fn extend(&mut self, samples: &[StepSample], contact_threshold_n: f64) {
+        for s in samples {
+            self.t_s.push(s.t_s);
+            let d = phase_differences(s.phases);
+            for (k, v) in d.iter().enumerate() {
+                self.dphi[k].push(v.rem_euclid(TAU));
+            }
+            let st = footfalls(s.normal_forces_n, contact_threshold_n);
+            for (i, stance) in st.into_iter().enumerate() {
+                self.forces_n[i].push(s.normal_forces_n[i]);
+                self.stance[i].push(stance);
+            }
+        }
+    }
+
+    /// Index range of samples within the last `span_s` (all for `None`), and a stride that keeps
+    /// it under [`MAX_PLOT_POINTS`].
+    fn window(&self, span_s: Option<f64>) -> (usize, usize, usize) {
+        let end = self.t_s.len();
+        let start = match (span_s, self.t_s.last()) {
+            (Some(span), Some(&last)) => self.t_s.partition_point(|&t| t < last - span),
+            _ => 0,
+        };
+        let stride = (end - start).div_ceil(MAX_PLOT_POINTS).max(1);
+        (start, end, stride)
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t_s.len()
+    }
+
+    /// No samples yet.
+    pub fn is_empty(&self) -> bool {
+        self.t_s.is_empty()
+    }
+}
+
+/// Everything the panels show and edit.
+pub struct UiState {
+    /// The sliders' values (sent to the worker when they change).
+    pub params: GaitParams,
+    /// Paused (as the worker last said, or as just asked).
+    pub paused: bool,
+    /// Speed asked for.
+    pub speed: Speed,
+    /// The 3D camera.
+    pub camera: Camera,
+    /// Plot span (`None`: whole run).
+    pub span_s: Option<f64>,
+    /// The plots' data.
+    pub history: History,
+    /// The latest snapshot.
+    pub snapshot: Option<Snapshot>,
+    /// The worker's status.
+    pub status: Status,
+    /// The current gait.
+    pub gait: CurrentGait,
+    /// Sim time / wall time.
+    pub real_time_factor: f64,
+    /// Steps per second of the worker.
+    pub steps_per_s: f64,
+    /// The app's frame time, ms (shown in the status line).
+    pub frame_ms: f64,
+    /// The last messages (exports, screenshots).
+    pub notices: Vec<String>,
+    /// The size in physical pixels the 3D view had in the last frame: the app renders the scene
+    /// at this size.
+    pub view_px: (u32, u32),
+    run_id: u64,
+    contact_threshold_n: f64,
+}
+
+impl UiState {
+    /// Sliders preset to `params`.
+    pub fn new(params: GaitParams, contact_threshold_n: f64) -> Self {
+        UiState {
+            params,
+            paused: false,
+            speed: Speed::RealTime(1.0),
+            camera: Camera::preset(CameraPreset::ThreeQuarter, glam::Vec3::ZERO),
+            span_s: Some(20.0),
+            history: History::default(),
+            snapshot: None,
+            status: Status::Running,
+            gait: CurrentGait {
+                gait: None,
+                cycles: 0,
+            },
+            real_time_factor: 0.0,
+            steps_per_s: 0.0,
+            frame_ms: 0.0,
+            notices: Vec::new(),
+            view_px: (640, 480),
+            run_id: 0,
+            contact_threshold_n,
+        }
+    }
+
+    /// Takes in what the worker published.
+    pub fn absorb(&mut self, t: Telemetry) {
+        if t.run_id != self.run_id {
+            self.history = History::default();
+            self.run_id = t.run_id;
+        }
+        self.history.extend(&t.samples, self.contact_threshold_n);
+        self.camera.track(t.snapshot.body_position_m);
+        self.snapshot = Some(t.snapshot);
+        self.paused = matches!(t.status, Status::Paused);
+        self.status = t.status;
+        self.speed = t.speed;
+        self.gait = t.gait;
+        self.real_time_factor = t.real_time_factor;
+        self.steps_per_s = t.steps_per_s;
+        self.notices.extend(t.notices);
+    }
+
+    /// Takes in samples and a snapshot directly (headless captures, no worker).
+    pub fn absorb_samples(&mut self, samples: &[StepSample], snapshot: Snapshot) {
+        self.history.extend(samples, self.contact_threshold_n);
+        self.camera.track(snapshot.body_position_m);
+        self.snapshot = Some(snapshot);
+    }
+
+    /// Draws one frame of the panels around a central 3D view showing `scene` (a texture of the
+    /// size asked for in [`UiState::view_px`]). Returns what the user did.
+    pub fn show(&mut self, ui: &mut egui::Ui, scene: Option<egui::TextureId>) -> Vec<Action> {
+        let mut actions = Vec::new();
+        self.shortcuts(ui.ctx(), &mut actions);
+        egui::Panel::top("status").show(ui, |ui| self.status_bar(ui));
+        egui::Panel::right("controls")
+            .resizable(false)
+            .exact_size(300.0)
+            .show(ui, |ui| self.controls(ui, &mut actions));
+        egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(330.0)
+            .min_size(200.0)
+            .show(ui, |ui| self.plots(ui));
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| self.view(ui, scene));
+        actions
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let (space, right, back) = ctx.input(|i| {
+            (
+                i.key_pressed(egui::Key::Space),
+                i.key_pressed(egui::Key::ArrowRight),
+                i.key_pressed(egui::Key::Backspace),
+            )
+        });
+        if space {
+            actions.push(self.toggle_pause());
+        }
+        if right && self.paused {
+            actions.push(Action::Step);
+        }
+        if back {
+            actions.push(Action::Reset);
+        }
+    }
+
+    fn toggle_pause(&mut self) -> Action {
+        self.paused = !self.paused;
+        if self.paused {
+            Action::Pause
+        } else {
+            Action::Resume
+        }
+    }
+
+    fn status_bar(&self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            let t = self.snapshot.as_ref().map_or(0.0, |s| s.t_s);
+            ui.label(RichText::new(format!("t = {t:8.2} s")).monospace());
+            ui.separator();
+            ui.label(format!("{:.2}× real time", self.real_time_factor));
+            ui.separator();
+            ui.label(format!("{:.0} steps/s", self.steps_per_s));
+            ui.separator();
+            ui.label(format!("frame {:.1} ms", self.frame_ms));
+            ui.separator();
+            match &self.status {
+                Status::Running => {
+                    ui.label(RichText::new("running").color(Color32::from_rgb(40, 150, 60)))
+                }
+                Status::Paused => {
+                    ui.label(RichText::new("paused").color(Color32::from_rgb(200, 140, 20)))
+                }
+                Status::Faulted(why) => ui.label(
+                    RichText::new(format!("simulation failed: {why} — Backspace resets"))
+                        .color(Color32::from_rgb(220, 50, 40))
+                        .strong(),
+                ),
+            };
+        });
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        ui.heading("Gait");
+        let gait = gait_name(self.gait.gait);
+        ui.horizontal(|ui| {
+            ui.label(RichText::new(gait).size(22.0).strong());
+            if self.gait.gait.is_some() {
+                ui.label(format!("{} cycles", self.gait.cycles));
+                if self.gait.cycles >= MAINTAINED_MIN_CYCLES {
+                    egui::Frame::new()
+                        .fill(Color32::from_rgb(40, 150, 60))
+                        .corner_radius(4.0)
+                        .inner_margin(egui::Margin::symmetric(6, 2))
+                        .show(ui, |ui| {
+                            ui.label(RichText::new("maintained").color(Color32::WHITE).strong())
+                        });
+                }
+            }
+        });
+        ui.separator();
+        ui.heading("Rule T′ = T1 + N·σ′");
+        let before = self.params;
+        ui.add(
+            egui::Slider::new(&mut self.params.theta_deg, THETA_RANGE_DEG)
+                .step_by(0.01)
+                .fixed_decimals(2)
+                .text("θ′ (deg)"),
+        );
+        ui.add(
+            egui::Slider::new(&mut self.params.t1_ms, T1_RANGE_MS)
+                .step_by(0.5)
+                .text("T1 (ms)"),
+        );
+        ui.add(
+            egui::Slider::new(&mut self.params.sigma_ms_per_n, SIGMA_RANGE_MS_PER_N)
+                .step_by(0.1)
+                .text("σ′ (ms/N)"),
+        );
+        ui.label(format!(
+            "unloaded ω0 = θ′/T1 = {:.1} deg/s",
+            self.params.omega0_deg_s()
+        ));
+        ui.horizontal(|ui| {
+            if ui.button("paper: walk 0.99°").clicked() {
+                self.params = GaitParams::PAPER_WALK;
+            }
+            if ui.button("trot 1.09°").clicked() {
+                self.params = GaitParams::PAPER_TROT;
+            }
+        });
+        if self.params != before && self.params.validate().is_ok() {
+            actions.push(Action::SetParams(self.params));
+        }
+        ui.separator();
+        ui.heading("Simulation");
+        ui.horizontal(|ui| {
+            let label = if self.paused { "resume" } else { "pause" };
+            if ui.button(label).on_hover_text("Space").clicked() {
+                actions.push(self.toggle_pause());
+            }
+            if ui
+                .add_enabled(self.paused, egui::Button::new("step"))
+                .on_hover_text("→")
+                .clicked()
+            {
+                actions.push(Action::Step);
+            }
+            if ui.button("reset").on_hover_text("Backspace").clicked() {
+                actions.push(Action::Reset);
+            }
+        });
+        egui::ComboBox::from_label("speed")
+            .selected_text(self.speed.label())
+            .show_ui(ui, |ui| {
+                for s in SPEEDS {
+                    if ui.selectable_label(self.speed == s, s.label()).clicked() {
+                        self.speed = s;
+                        actions.push(Action::SetSpeed(s));
+                    }
+                }
+            });
+        ui.separator();
+        ui.heading("View");
+        ui.checkbox(&mut self.camera.follow, "camera follows the robot");
+        ui.horizontal_wrapped(|ui| {
+            for (name, p) in [
+                ("side", CameraPreset::Side),
+                ("front", CameraPreset::Front),
+                ("top", CameraPreset::Top),
+                ("¾", CameraPreset::ThreeQuarter),
+            ] {
+                if ui.button(name).clicked() {
+                    let follow = self.camera.follow;
+                    self.camera = Camera::preset(p, self.camera.target_m);
+                    self.camera.follow = follow;
+                }
+            }
+        });
+        ui.label(RichText::new("drag: orbit · scroll: zoom").weak());
+        ui.separator();
+        ui.horizontal(|ui| {
+            if ui.button("screenshot").clicked() {
+                actions.push(Action::Screenshot);
+            }
+            if ui.button("export CSV").clicked() {
+                actions.push(Action::ExportCsv);
+            }
+        });
+        for n in self.notices.iter().rev().take(3) {
+            ui.label(RichText::new(n).small());
+        }
+        ui.separator();
+        ui.label(
+            RichText::new("Space pause/resume · → step · Backspace reset")
+                .small()
+                .weak(),
+        );
+    }
+
+    fn plots(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.label("span");
+            for span in SPANS_S {
+                let name = span.map_or("whole run".into(), |s| format!("{s:.0} s"));
+                if ui.selectable_label(self.span_s == span, name).clicked() {
+                    self.span_s = span;
+                }
+            }
+            ui.label(RichText::new(format!("{} samples", self.history.len())).weak());
+        });
+        let h = &self.history;
+        let (start, end, stride) = h.window(self.span_s);
+        let series = |v: &[f64]| -> PlotPoints<'static> {
+            (start..end)
+                .step_by(stride)
+                .map(|i| [h.t_s[i], v[i]])
+                .collect()
+        };
+        let (x0, x1) = match (h.t_s.get(start), h.t_s.last()) {
+            (Some(&a), Some(&b)) => (a, b.max(a + 1.0)),
+            _ => (0.0, 1.0),
+        };
+        let x0 = match self.span_s {
+            Some(span) => x0.min(x1 - span).max(0.0).min(x1 - span),
+            None => x0,
+        };
+        let avail = ui.available_height();
+        Plot::new("dphi")
+            .height(avail * 0.5)
+            .legend(Legend::default())
+            .include_y(0.0)
+            .include_y(TAU)
+            .default_x_bounds(x0, x1)
+            .default_y_bounds(0.0, TAU)
+            .y_axis_label("Δφ vs LF (rad)")
+            .allow_drag(false)
+            .allow_zoom(false)
+            .allow_scroll(false)
+            .show(ui, |p| {
+                p.set_plot_bounds_x(x0..=x1);
+                p.set_plot_bounds_y(0.0..=TAU);
+                for k in 0..3 {
+                    p.points(
+                        Points::new(LEG_NAMES[k + 1], series(&h.dphi[k]))
+                            .color(LEG_COLOURS[k + 1])
+                            .radius(1.5),
+                    );
+                }
+            });
+        let avail = ui.available_height();
+        ui.columns(2, |cols| {
+            Plot::new("forces")
+                .height(avail)
+                .legend(Legend::default())
+                .y_axis_label("N (newtons)")
+                .allow_drag(false)
+                .allow_zoom(false)
+                .allow_scroll(false)
+                .show(&mut cols[0], |p| {
+                    p.set_plot_bounds_x(x0..=x1);
+                    p.set_plot_bounds_y(-0.5..=10.0);
+                    for i in 0..4 {
+                        p.line(
+                            Line::new(LEG_NAMES[i], series(&h.forces_n[i])).color(LEG_COLOURS[i]),
+                        );
+                    }
+                });
+            Plot::new("footfalls")
+                .height(avail)
+                .y_axis_label("stance")
+                .show_grid([true, false])
+                .allow_drag(false)
+                .allow_zoom(false)
+                .allow_scroll(false)
+                .y_axis_formatter(|m, _| {
+                    let i = m.value.round() as i64;
+                    if (0..4).contains(&i) && (m.value - i as f64).abs() < 1e-6 {
+                        LEG_NAMES[3 - i as usize].into()
+                    } else {
+                        String::new()
+                    }
+                })
+                .show(&mut cols[1], |p| {
+                    p.set_plot_bounds_x(x0..=x1);
+                    p.set_plot_bounds_y(-0.6..=3.6);
+                    for i in 0..4 {
+                        let row = (3 - i) as f64;
+                        let pts: PlotPoints<'static> = (start..end)
+                            .step_by(stride)
+                            .filter(|&j| h.stance[i][j])
+                            .map(|j| [h.t_s[j], row])
+                            .collect();
+                        p.points(
+                            Points::new(LEG_NAMES[i], pts)
+                                .shape(MarkerShape::Square)
+                                .radius(2.5)
+                                .color(LEG_COLOURS[i]),
+                        );
+                    }
+                });
+        });
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, scene: Option<egui::TextureId>) {
+        let rect = ui.available_rect_before_wrap();
+        let ppp = ui.ctx().pixels_per_point();
+        self.view_px = (
+            (rect.width() * ppp).round().max(1.0) as u32,
+            (rect.height() * ppp).round().max(1.0) as u32,
+        );
+        let response = ui.allocate_rect(rect, egui::Sense::drag());
+        if let Some(id) = scene {
+            ui.painter().image(
+                id,
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                Color32::WHITE,
+            );
+        }
+        if response.dragged() {
+            let d = response.drag_delta();
+            self.camera.orbit(-d.x * 0.4, d.y * 0.3);
+        }
+        if response.hovered() {
+            let scroll = ui.ctx().input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.camera.zoom((-scroll * 0.002).exp());
+            }
+        }
+    }
+}

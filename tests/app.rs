@@ -1,0 +1,328 @@
+//! The app's pieces: the worker thread (commands in, telemetry out, faults reported), the panels'
+//! logic through egui_kittest, and the real window under Xvfb on the software adapter.
+
+use std::path::Path;
+use std::process::Command as Process;
+use std::sync::atomic::Ordering;
+use std::sync::mpsc::{Receiver, channel};
+use std::time::Duration;
+
+use quadgait::controller::GaitParams;
+use quadgait::model::Robot;
+use quadgait::render::offscreen::Image;
+use quadgait::sim::Simulation;
+use quadgait::ui::{Action, UiState};
+use quadgait::worker::{Command, Speed, Status, Telemetry, Worker};
+
+/// A worker whose waker signals a channel: tests wait on that, never on a sleep.
+fn worker(paused: bool, speed: Speed) -> (Worker, Receiver<()>) {
+    let (tx, rx) = channel();
+    let robot = Robot::load_default().expect("robot");
+    let w = Worker::spawn(robot, GaitParams::PAPER_WALK, paused, speed, move || {
+        let _ = tx.send(());
+    })
+    .expect("spawns");
+    (w, rx)
+}
+
+/// Waits (on the waker) for telemetry satisfying `done`; gives up after 60 s of silence.
+fn wait_for(w: &Worker, rx: &Receiver<()>, mut done: impl FnMut(&Telemetry) -> bool) -> Telemetry {
+    loop {
+        if let Some(t) = w.take()
+            && done(&t)
+        {
+            return t;
+        }
+        rx.recv_timeout(Duration::from_secs(60))
+            .expect("the worker keeps publishing");
+    }
+}
+
+#[test]
+fn a_parameter_change_reaches_the_running_simulation() {
+    let (w, rx) = worker(false, Speed::Max);
+    let trot = GaitParams {
+        theta_deg: 1.37,
+        t1_ms: 25.0,
+        sigma_ms_per_n: 11.5,
+    };
+    w.send(Command::SetParams(trot));
+    let t = wait_for(&w, &rx, |t| t.params == trot);
+    assert_eq!(t.params, trot);
+    // And the simulation runs on with them.
+    let t0 = t.snapshot.t_s;
+    let t = wait_for(&w, &rx, |t| t.snapshot.t_s > t0 + 0.5);
+    assert_eq!(t.params, trot);
+    // An invalid one is refused, the old ones stay.
+    w.send(Command::SetParams(GaitParams {
+        theta_deg: -1.0,
+        ..trot
+    }));
+    w.send(Command::SetSpeed(Speed::Max));
+    let t = wait_for(&w, &rx, |_| true);
+    assert_eq!(t.params, trot);
+}
+
+#[test]
+fn pause_stops_sim_time_and_step_advances_one_step() {
+    let (w, rx) = worker(false, Speed::Max);
+    wait_for(&w, &rx, |t| t.snapshot.t_s > 0.3);
+    w.send(Command::Pause);
+    let paused = wait_for(&w, &rx, |t| t.status == Status::Paused);
+    let t_paused = paused.snapshot.t_s;
+    // Any command answers with fresh telemetry; time has not moved.
+    w.send(Command::SetSpeed(Speed::Max));
+    let again = wait_for(&w, &rx, |_| true);
+    assert_eq!(again.status, Status::Paused);
+    assert_eq!(again.snapshot.t_s, t_paused);
+    w.send(Command::Step);
+    let stepped = wait_for(&w, &rx, |_| true);
+    assert_eq!(stepped.snapshot.step_index, paused.snapshot.step_index + 1);
+    w.send(Command::Resume);
+    let resumed = wait_for(&w, &rx, |t| t.snapshot.t_s > stepped.snapshot.t_s);
+    assert_eq!(resumed.status, Status::Running);
+}
+
+#[test]
+fn reset_restores_the_start_state() {
+    let (w, rx) = worker(false, Speed::Max);
+    wait_for(&w, &rx, |t| t.snapshot.t_s > 1.0);
+    w.send(Command::Pause);
+    w.send(Command::Reset);
+    let t = wait_for(&w, &rx, |t| t.run_id == 1);
+    let robot = Robot::load_default().expect("robot");
+    let fresh = Simulation::new(&robot, GaitParams::PAPER_WALK).expect("sim");
+    assert_eq!(
+        t.snapshot,
+        fresh.snapshot(),
+        "reset gives the start state exactly"
+    );
+    assert!(t.samples.is_empty(), "the new run has no samples yet");
+}
+
+#[test]
+fn dropping_the_worker_joins_its_thread() {
+    let (w, rx) = worker(false, Speed::RealTime(1.0));
+    wait_for(&w, &rx, |_| true);
+    let alive = w.alive_flag();
+    assert!(alive.load(Ordering::SeqCst));
+    drop(w);
+    assert!(
+        !alive.load(Ordering::SeqCst),
+        "the thread ended before drop returned"
+    );
+}
+
+#[test]
+fn a_nan_simulation_is_reported_and_reset_recovers() {
+    let (w, rx) = worker(false, Speed::Max);
+    wait_for(&w, &rx, |t| t.snapshot.t_s > 0.2);
+    w.send(Command::Probe(Box::new(|sim: &mut Simulation| {
+        let body = sim.handles().body;
+        sim.world_mut().bodies[body].set_translation(glam::Vec3::NAN, false);
+    })));
+    let t = wait_for(&w, &rx, |t| matches!(t.status, Status::Faulted(_)));
+    let Status::Faulted(why) = &t.status else {
+        unreachable!()
+    };
+    assert!(
+        why.contains("NaN") || why.contains("diverged") || why.contains("panicked"),
+        "{why}"
+    );
+    assert!(w.is_alive(), "a failed simulation does not end the worker");
+    w.send(Command::Reset);
+    let t = wait_for(&w, &rx, |t| {
+        t.run_id == 1 && t.status == Status::Running && t.snapshot.t_s > 0.1
+    });
+    assert!(t.snapshot.body_position_m.is_finite());
+}
+
+#[test]
+fn a_panicking_simulation_is_reported_not_a_crash() {
+    let (w, rx) = worker(true, Speed::RealTime(1.0));
+    wait_for(&w, &rx, |_| true);
+    w.send(Command::Probe(Box::new(|_: &mut Simulation| {
+        panic!("injected failure")
+    })));
+    let t = wait_for(&w, &rx, |t| matches!(t.status, Status::Faulted(_)));
+    assert_eq!(
+        t.status,
+        Status::Faulted("the simulation panicked: injected failure".into())
+    );
+    assert!(w.is_alive());
+}
+
+#[test]
+fn export_writes_the_run_so_far_in_the_run_schema() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("run.csv");
+    let (w, rx) = worker(false, Speed::Max);
+    wait_for(&w, &rx, |t| t.snapshot.t_s > 0.5);
+    w.send(Command::Pause);
+    let t = wait_for(&w, &rx, |t| t.status == Status::Paused);
+    w.send(Command::ExportCsv(path.clone()));
+    let n = wait_for(&w, &rx, |t| !t.notices.is_empty());
+    assert!(n.notices[0].starts_with("wrote"), "{:?}", n.notices);
+    let text = std::fs::read_to_string(&path).expect("written");
+    let rows = text.lines().count() - 1;
+    assert_eq!(rows as u64, t.snapshot.step_index, "one row per step taken");
+    assert!(
+        text.starts_with("t_s,"),
+        "the run CSV's header: {}",
+        text.lines().next().unwrap_or_default()
+    );
+}
+
+// --- The panels, driven through egui_kittest -------------------------------------------------
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::{Queryable, by};
+
+struct Panels {
+    ui: UiState,
+    actions: Vec<Action>,
+}
+
+fn harness() -> Harness<'static, Panels> {
+    let state = Panels {
+        ui: UiState::new(GaitParams::PAPER_WALK, 0.05),
+        actions: Vec::new(),
+    };
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 720.0))
+        .with_context_setup(quadgait::ui::install_fonts)
+        .build_ui_state(
+            |ui, s: &mut Panels| {
+                let a = s.ui.show(ui, None);
+                s.actions.extend(a);
+            },
+            state,
+        )
+}
+
+#[test]
+fn the_theta_slider_sends_new_params_that_the_worker_applies() {
+    let mut h = harness();
+    h.run();
+    let slider = h.get(
+        by().role(egui::accesskit::Role::Slider)
+            .label_contains("θ′"),
+    );
+    slider.set_value_accesskit(1.23);
+    h.run();
+    let sent: Vec<GaitParams> = h
+        .state()
+        .actions
+        .iter()
+        .filter_map(|a| match a {
+            Action::SetParams(p) => Some(*p),
+            _ => None,
+        })
+        .collect();
+    let last = *sent.last().expect("the slider sent parameters");
+    assert!((last.theta_deg - 1.23).abs() < 1e-9, "{last:?}");
+    assert_eq!((last.t1_ms, last.sigma_ms_per_n), (20.0, 8.0));
+    // The worker applies what the UI sent.
+    let (w, rx) = worker(true, Speed::RealTime(1.0));
+    w.send(Command::SetParams(last));
+    let t = wait_for(&w, &rx, |t| t.params == last);
+    assert_eq!(t.params.theta_deg, 1.23);
+}
+
+#[test]
+fn the_trot_button_and_keyboard_shortcuts_become_actions() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("trot 1.09°").click();
+    h.run();
+    assert!(
+        h.state()
+            .actions
+            .contains(&Action::SetParams(GaitParams::PAPER_TROT))
+    );
+    h.state_mut().actions.clear();
+    h.key_press(egui::Key::Space);
+    h.run();
+    assert_eq!(h.state().actions, vec![Action::Pause]);
+    assert!(h.state().ui.paused);
+    h.state_mut().actions.clear();
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    h.key_press(egui::Key::Backspace);
+    h.run();
+    assert_eq!(h.state().actions, vec![Action::Step, Action::Reset]);
+}
+
+// --- The real window ---------------------------------------------------------------------------
+
+fn app_screenshot(dir: &Path, name: &str, frames: u32) -> Image {
+    let shot = dir.join(name);
+    let o = Process::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x800x24"])
+        .arg(env!("CARGO_BIN_EXE_quadgait"))
+        .args(["--speed", "max", "--size", "1024x640"])
+        .args(["--exit-after-frames", &frames.to_string(), "--screenshot"])
+        .arg(&shot)
+        .output()
+        .expect("xvfb-run is installed (apt-get install xvfb; .ci/run does)");
+    assert!(
+        o.status.success(),
+        "the app under Xvfb: {}\n{}",
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    Image::load_png(&shot).expect("the screenshot is a PNG")
+}
+
+/// Pixels in `region` (x0, y0, x1, y1) satisfying `pred`, as a fraction.
+fn fraction(img: &Image, region: [u32; 4], pred: impl Fn([u8; 4]) -> bool) -> f64 {
+    let [x0, y0, x1, y1] = region;
+    let mut n = 0;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            n += usize::from(pred(img.pixel(x, y)));
+        }
+    }
+    n as f64 / ((x1 - x0) * (y1 - y0)) as f64
+}
+
+#[test]
+fn the_window_shows_the_3d_view_and_live_plots_under_xvfb() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let early = app_screenshot(dir.path(), "early.png", 40);
+    let late = app_screenshot(dir.path(), "late.png", 160);
+    assert_eq!((late.width, late.height), (1024, 640));
+    // The window is 1024×640: status bar on top, controls (300 px) on the right, plots along
+    // the bottom (330 px), the 3D view in the middle. Regions well inside each.
+    let view = [40, 60, 680, 280];
+    let plots = [60, 360, 680, 620];
+    let panel = late.pixel(1010, 630);
+    let not_panel = |p: [u8; 4]| (0..3).any(|i| p[i].abs_diff(panel[i]) > 12);
+    let sat = |p: [u8; 4]| {
+        let max = p[0].max(p[1]).max(p[2]) as f32;
+        let min = p[0].min(p[1]).min(p[2]) as f32;
+        max > 40.0 && (max - min) / max > 0.35
+    };
+    let v = fraction(&late, view, not_panel);
+    assert!(
+        v > 0.9,
+        "the 3D view is drawn (sky, floor, robot): {v:.3} of it differs from the panels"
+    );
+    let robot = fraction(&late, view, sat);
+    assert!(robot > 0.005, "the robot is in the view: {robot:.4}");
+    let dots = fraction(&late, plots, sat);
+    assert!(dots > 0.003, "the plots have data drawn: {dots:.4}");
+    // Different sim times: the plots differ.
+    let [x0, y0, x1, y1] = plots;
+    let mut changed = 0;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let (a, b) = (early.pixel(x, y), late.pixel(x, y));
+            changed += usize::from((0..3).any(|i| a[i].abs_diff(b[i]) > 24));
+        }
+    }
+    assert!(
+        changed > 500,
+        "the plots changed between the two screenshots: {changed} pixels"
+    );
+}
