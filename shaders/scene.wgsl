@@ -2,7 +2,9 @@
 // shadow from one directional light (a shadow map sampled with a comparison sampler).
 //
 // Entry points: `vs_shadow` (depth-only pass from the light), `vs_mesh`/`fs_mesh` (the parts),
-// `vs_ground`/`fs_ground` (the floor, generated from the vertex index: no buffer).
+// `vs_ground` with `fs_ground` (the floor, unshadowed) or `fs_ground_shadowed` (the square around
+// the robot where its shadow can fall), both generated from the vertex index: no buffer;
+// `vs_blit`/`fs_blit` (copies the resolved 4x-MSAA rectangle around the robot into the frame).
 // World frame: Z up, X forward, metres.
 
 struct Globals {
@@ -16,11 +18,17 @@ struct Globals {
     ground: vec4<f32>,
     // rgb: sky colour (what the ground fades into).
     sky: vec4<f32>,
+    // xy: centre of the shadowed square of floor; z: its half extent.
+    square: vec4<f32>,
+    // The MSAA rectangle in frame pixels: x0, y0, width, height.
+    rect: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> globals: Globals;
 @group(1) @binding(0) var shadow_map: texture_depth_2d;
 @group(1) @binding(1) var shadow_sampler: sampler_comparison;
+// The blit pass's source: the resolved MSAA rectangle.
+@group(2) @binding(0) var resolved: texture_2d<f32>;
 
 struct Instance {
     @location(2) model_0: vec4<f32>,
@@ -100,14 +108,21 @@ struct GroundOut {
 };
 
 @vertex
-fn vs_ground(@builtin(vertex_index) index: u32) -> GroundOut {
-    // Two triangles covering the square of half extent `ground.z` around `ground.xy`.
+fn vs_ground(@builtin(vertex_index) index: u32, @builtin(instance_index) which: u32) -> GroundOut {
+    // Two triangles covering a square: instance 0 the whole floor (half extent `ground.z` around
+    // `ground.xy`), instance 1 the shadowed square.
     var corners = array<vec2<f32>, 6>(
         vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
         vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
     );
     let c = corners[index];
-    let world = vec3<f32>(globals.ground.xy + c * globals.ground.z, 0.0);
+    var centre = globals.ground.xy;
+    var half = globals.ground.z;
+    if (which == 1u) {
+        centre = globals.square.xy;
+        half = globals.square.z;
+    }
+    let world = vec3<f32>(centre + c * half, 0.0);
     var out: GroundOut;
     out.clip = globals.view_proj * vec4<f32>(world, 1.0);
     out.world = world;
@@ -123,9 +138,8 @@ fn grid_line(xy: vec2<f32>, cell_m: f32, width_px: f32) -> f32 {
     return line;
 }
 
-@fragment
-fn fs_ground(in: GroundOut) -> @location(0) vec4<f32> {
-    let xy = in.world.xy;
+fn ground_colour(world: vec3<f32>, lit: f32) -> vec4<f32> {
+    let xy = world.xy;
     // Metric grid: 10 cm cells, a stronger line every metre; a faint 1 m checker underneath so
     // distance travelled reads even where lines merge in the distance.
     let minor = grid_line(xy, 0.1, 1.0);
@@ -136,9 +150,33 @@ fn fs_ground(in: GroundOut) -> @location(0) vec4<f32> {
     base = mix(base, vec3<f32>(0.52, 0.52, 0.50), minor * 0.6);
     base = mix(base, vec3<f32>(0.30, 0.30, 0.29), major);
     let ambient = globals.light_dir.w;
-    let diffuse = max(globals.light_dir.z, 0.0) * lit_fraction(in.world);
+    let diffuse = max(globals.light_dir.z, 0.0) * lit;
     let rgb = base * (ambient + (1.0 - ambient) * diffuse);
-    let dist = distance(globals.camera_pos.xyz, in.world);
+    let dist = distance(globals.camera_pos.xyz, world);
     let fog = clamp(dist / globals.ground.w, 0.0, 1.0);
     return vec4<f32>(mix(rgb, globals.sky.rgb, fog * fog), 1.0);
+}
+
+// The floor where no shadow can fall: no shadow-map lookups (most of the frame's pixels).
+@fragment
+fn fs_ground(in: GroundOut) -> @location(0) vec4<f32> {
+    return ground_colour(in.world, 1.0);
+}
+
+@fragment
+fn fs_ground_shadowed(in: GroundOut) -> @location(0) vec4<f32> {
+    return ground_colour(in.world, lit_fraction(in.world));
+}
+
+// A full-screen triangle; the viewport limits it to the MSAA rectangle.
+@vertex
+fn vs_blit(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+@fragment
+fn fs_blit(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let texel = vec2<i32>(floor(pos.xy - globals.rect.xy));
+    return textureLoad(resolved, texel, 0);
 }

@@ -138,6 +138,8 @@ pub struct RenderBench {
     pub triangles: u32,
     /// The adapter.
     pub adapter: String,
+    /// The 4× MSAA rectangle of the last frame.
+    pub msaa_rect: Option<crate::render::PixelRect>,
 }
 
 impl RenderBench {
@@ -178,5 +180,6 @@ pub fn bench_render(
         ms_per_frame: ms,
         triangles: scene.renderer.triangles_per_frame(),
         adapter: scene.gpu.describe(),
+        msaa_rect: scene.renderer.msaa_rect(),
     })
 }

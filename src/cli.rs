@@ -664,11 +664,19 @@ fn bench_render(
         b.adapter
     );
     sayln!(
-        "  min {:.1} ms, max {:.1} ms; {} triangles per frame (robot in the shadow and main passes, floor)",
+        "  min {:.1} ms, max {:.1} ms; {} triangles per frame (robot in the shadow and MSAA passes, floor x3, blit)",
         ms[0],
         ms[ms.len() - 1],
         b.triangles
     );
+    if let Some(r) = b.msaa_rect {
+        sayln!(
+            "  4x MSAA rectangle around the robot: {}x{} px ({:.0} % of the frame)",
+            r.w,
+            r.h,
+            100.0 * f64::from(r.w * r.h) / f64::from(size.0 * size.1)
+        );
+    }
     sayln!("ms_per_frame: {:.1}", b.median_ms());
     Ok(ExitCode::SUCCESS)
 }

@@ -4,9 +4,18 @@
 //! its target format: the window's 3D panel and the offscreen capture go through the same
 //! [`Renderer::render`].
 //!
-//! One light, two passes: a depth-only pass from the light into a 1024² shadow map fitted around
-//! the robot, then one 4× MSAA pass drawing the parts and the ground (whose grid is computed in the
-//! fragment shader, so the floor is two triangles).
+//! One light and four short passes, shaped by what a software rasteriser (lavapipe, in CI and on
+//! machines without a GPU) pays for:
+//! 1. depth-only from the light into a 1024² shadow map fitted around the robot;
+//! 2. the floor, one sample per pixel, straight into the target: its grid lines are anti-aliased
+//!    analytically (`fwidth`), so MSAA would add nothing there; only the square around the robot
+//!    where its shadow can fall samples the shadow map;
+//! 3. the robot and the floor behind it at 4× MSAA, only inside the robot's projected bounding
+//!    rectangle — every geometric edge in the frame is in there;
+//! 4. that rectangle, resolved, copied into the target.
+//!
+//! Measured at 1280×720 on lavapipe (2 cores): one 4× MSAA pass over the whole frame with the
+//! shadow lookup everywhere took 80 ms; this takes a third of that (see `bench --render`).
 
 pub mod camera;
 pub mod offscreen;
@@ -96,6 +105,8 @@ struct Globals {
     light_dir: [f32; 4],
     ground: [f32; 4],
     sky: [f32; 4],
+    square: [f32; 4],
+    rect: [f32; 4],
 }
 
 /// What one frame shows.
@@ -107,29 +118,65 @@ pub struct Frame<'a> {
     pub camera: Camera,
 }
 
-struct Targets {
+/// The MSAA rectangle's textures, sized to the (rounded-up) rectangle.
+struct RectTargets {
     size: (u32, u32),
     msaa: wgpu::TextureView,
     depth: wgpu::TextureView,
+    resolved: wgpu::TextureView,
+    blit_group: wgpu::BindGroup,
+}
+
+/// MSAA rectangle sizes are rounded up to this many pixels, so its textures are not re-made
+/// every frame as the robot moves.
+const RECT_QUANTUM_PX: u32 = 64;
+/// Slack around the projected bounding box, pixels (MSAA edge samples).
+const RECT_MARGIN_PX: f32 = 2.0;
+
+/// A rectangle of the frame in pixels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelRect {
+    /// Left.
+    pub x0: u32,
+    /// Top.
+    pub y0: u32,
+    /// Width.
+    pub w: u32,
+    /// Height.
+    pub h: u32,
 }
 
 /// The scene renderer; see the module docs.
 pub struct Renderer {
     format: wgpu::TextureFormat,
     mesh_pipeline: wgpu::RenderPipeline,
+    /// The floor at one sample, unshadowed / shadowed.
     ground_pipeline: wgpu::RenderPipeline,
+    ground_shadowed_pipeline: wgpu::RenderPipeline,
+    /// The floor inside the MSAA rectangle.
+    ground_msaa_pipeline: wgpu::RenderPipeline,
     shadow_pipeline: wgpu::RenderPipeline,
+    blit_pipeline: wgpu::RenderPipeline,
+    blit_layout: wgpu::BindGroupLayout,
     vertices: wgpu::Buffer,
     /// Vertex range of each mesh, indexed like [`PartKind::ALL`].
     mesh_ranges: [Range<u32>; 6],
+    /// Bounding box of each mesh in its own frame.
+    mesh_bounds: [(Vec3, Vec3); 6],
     instances: wgpu::Buffer,
     /// Mesh index of each instance written by the last `prepare`.
     drawn: Vec<usize>,
+    /// Globals of the whole frame and of the MSAA rectangle (its sub-frustum).
     globals: wgpu::Buffer,
     globals_group: wgpu::BindGroup,
+    rect_globals: wgpu::Buffer,
+    rect_globals_group: wgpu::BindGroup,
     shadow_view: wgpu::TextureView,
     shadow_group: wgpu::BindGroup,
-    targets: Option<Targets>,
+    rect_targets: Option<RectTargets>,
+    /// The frame size and MSAA rectangle of the last `prepare`.
+    frame_size: Option<(u32, u32)>,
+    rect: Option<PixelRect>,
 }
 
 fn flat_shaded(mesh: &TriMesh, out: &mut Vec<Vertex>) {
@@ -181,12 +228,17 @@ impl Renderer {
             usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let globals = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("globals"),
-            size: std::mem::size_of::<Globals>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let mesh_bounds: [(Vec3, Vec3); 6] = std::array::from_fn(|i| robot.meshes[i].aabb());
+        let uniform = |label| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: std::mem::size_of::<Globals>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let globals = uniform("globals");
+        let rect_globals = uniform("MSAA rectangle globals");
 
         let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("globals"),
@@ -222,12 +274,29 @@ impl Renderer {
                 },
             ],
         });
-        let globals_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("globals"),
-            layout: &globals_layout,
-            entries: &[wgpu::BindGroupEntry {
+        let globals_group_of = |buffer: &wgpu::Buffer| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("globals"),
+                layout: &globals_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buffer.as_entire_binding(),
+                }],
+            })
+        };
+        let globals_group = globals_group_of(&globals);
+        let rect_globals_group = globals_group_of(&rect_globals);
+        let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("blit source"),
+            entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
-                resource: globals.as_entire_binding(),
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
             }],
         });
         let shadow_texture = device.create_texture(&wgpu::TextureDescriptor {
@@ -272,6 +341,11 @@ impl Renderer {
         let scene_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
             bind_group_layouts: &[Some(&globals_layout), Some(&shadow_layout)],
+            immediate_size: 0,
+        });
+        let blit_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("blit"),
+            bind_group_layouts: &[Some(&globals_layout), None, Some(&blit_layout)],
             immediate_size: 0,
         });
         let shadow_pipeline_layout =
@@ -360,21 +434,55 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
-        let ground_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("ground"),
-            layout: Some(&scene_layout),
+        let ground = |label, entry_point, msaa_pass: bool| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&scene_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_ground"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: if msaa_pass {
+                    depth(wgpu::DepthBiasState::default())
+                } else {
+                    None
+                },
+                multisample: if msaa_pass {
+                    msaa
+                } else {
+                    wgpu::MultisampleState::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(entry_point),
+                    compilation_options: Default::default(),
+                    targets: &colour_target,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let ground_pipeline = ground("floor", "fs_ground", false);
+        let ground_shadowed_pipeline = ground("floor, shadowed", "fs_ground_shadowed", false);
+        let ground_msaa_pipeline = ground("floor, MSAA", "fs_ground_shadowed", true);
+        let blit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("blit"),
+            layout: Some(&blit_pipeline_layout),
             vertex: wgpu::VertexState {
                 module: &module,
-                entry_point: Some("vs_ground"),
+                entry_point: Some("vs_blit"),
                 compilation_options: Default::default(),
                 buffers: &[],
             },
             primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: depth(wgpu::DepthBiasState::default()),
-            multisample: msaa,
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &module,
-                entry_point: Some("fs_ground"),
+                entry_point: Some("fs_blit"),
                 compilation_options: Default::default(),
                 targets: &colour_target,
             }),
@@ -386,16 +494,25 @@ impl Renderer {
             format,
             mesh_pipeline,
             ground_pipeline,
+            ground_shadowed_pipeline,
+            ground_msaa_pipeline,
             shadow_pipeline,
+            blit_pipeline,
+            blit_layout,
             vertices,
             mesh_ranges,
+            mesh_bounds,
             instances,
             drawn: Vec::new(),
             globals,
             globals_group,
+            rect_globals,
+            rect_globals_group,
             shadow_view,
             shadow_group,
-            targets: None,
+            rect_targets: None,
+            frame_size: None,
+            rect: None,
         }
     }
 
@@ -404,14 +521,20 @@ impl Renderer {
         self.format
     }
 
-    /// Triangles drawn per frame: the parts twice (shadow pass and main pass) and the floor.
+    /// Triangles drawn per frame: the parts twice (shadow pass and MSAA pass), the floor three
+    /// times (whole, shadowed square, behind the robot) and the blit's one.
     pub fn triangles_per_frame(&self) -> u32 {
         let parts: u32 = self
             .drawn
             .iter()
             .map(|&m| self.mesh_ranges[m].len() as u32 / 3)
             .sum();
-        2 * parts + 2
+        2 * parts + 6 + 1
+    }
+
+    /// The MSAA rectangle of the last `prepare` (`None`: the robot is out of view).
+    pub fn msaa_rect(&self) -> Option<PixelRect> {
+        self.rect
     }
 
     /// Writes the frame's data and (re)creates the size-dependent targets. `size` is the size of
@@ -424,9 +547,7 @@ impl Renderer {
         frame: &Frame<'_>,
     ) {
         let size = (size.0.max(1), size.1.max(1));
-        if self.targets.as_ref().is_none_or(|t| t.size != size) {
-            self.targets = Some(self.create_targets(device, size));
-        }
+        self.frame_size = Some(size);
         let snap = frame.snapshot;
         let instances: Vec<Instance> = snap
             .parts
@@ -451,15 +572,26 @@ impl Renderer {
 
         let cam = frame.camera;
         let aspect = size.0 as f32 / size.1 as f32;
+        let view_proj = cam.view_proj(aspect);
         let light = LIGHT_DIR.normalize();
         let centre = Vec3::new(snap.body_position_m.x, snap.body_position_m.y, 0.05);
         let light_view =
             glam::camera::rh::view::look_at_mat4(centre + light * 2.0, centre, Vec3::X);
         let e = SHADOW_HALF_EXTENT_M;
         let light_proj = glam::camera::rh::proj::directx::orthographic(-e, e, -e, e, 0.5, 4.0);
+        // Shadows fall from the parts (≤ 0.15 m up) away from the light: the shadowed square is
+        // the shadow map's square, shifted along the light's ground direction.
+        let shift = -Vec3::new(light.x, light.y, 0.0) / light.z * 0.08;
         let eye = cam.eye_m();
-        let globals = Globals {
-            view_proj: cam.view_proj(aspect).to_cols_array_2d(),
+        self.rect = self.robot_rect(snap, view_proj, size);
+        let rect = self.rect.unwrap_or(PixelRect {
+            x0: 0,
+            y0: 0,
+            w: size.0,
+            h: size.1,
+        });
+        let mut globals = Globals {
+            view_proj: view_proj.to_cols_array_2d(),
             light_view_proj: (light_proj * light_view).to_cols_array_2d(),
             camera_pos: [eye.x, eye.y, eye.z, 1.0],
             light_dir: [light.x, light.y, light.z, AMBIENT],
@@ -470,12 +602,82 @@ impl Renderer {
                 FOG_DISTANCE_M,
             ],
             sky: [SKY_RGB[0], SKY_RGB[1], SKY_RGB[2], 1.0],
+            square: [
+                centre.x + shift.x,
+                centre.y + shift.y,
+                SHADOW_HALF_EXTENT_M,
+                0.0,
+            ],
+            rect: [rect.x0 as f32, rect.y0 as f32, rect.w as f32, rect.h as f32],
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        globals.view_proj = (sub_frustum(rect, size) * view_proj).to_cols_array_2d();
+        queue.write_buffer(&self.rect_globals, 0, bytemuck::bytes_of(&globals));
+        if self.rect.is_some()
+            && self
+                .rect_targets
+                .as_ref()
+                .is_none_or(|t| t.size != (rect.w, rect.h))
+        {
+            self.rect_targets = Some(self.create_rect_targets(device, (rect.w, rect.h)));
+        }
     }
 
-    fn create_targets(&self, device: &wgpu::Device, size: (u32, u32)) -> Targets {
-        let texture = |label, format| {
+    /// The robot's bounding box projected to the frame, with a margin, rounded up to
+    /// [`RECT_QUANTUM_PX`] and kept inside the frame; the whole frame if a corner is behind the
+    /// camera; `None` if the robot is entirely out of view.
+    fn robot_rect(&self, snap: &Snapshot, view_proj: Mat4, size: (u32, u32)) -> Option<PixelRect> {
+        let (w, h) = (size.0 as f32, size.1 as f32);
+        let mut lo = glam::Vec2::splat(f32::MAX);
+        let mut hi = glam::Vec2::splat(f32::MIN);
+        for (part, &mesh) in snap.parts.iter().zip(&self.drawn) {
+            let (a, b) = self.mesh_bounds[mesh];
+            for i in 0..8 {
+                let c = Vec3::new(
+                    if i & 1 == 0 { a.x } else { b.x },
+                    if i & 2 == 0 { a.y } else { b.y },
+                    if i & 4 == 0 { a.z } else { b.z },
+                );
+                let clip = view_proj * part.pose.transform_point3(c).extend(1.0);
+                if clip.w <= 1e-4 {
+                    return Some(PixelRect {
+                        x0: 0,
+                        y0: 0,
+                        w: size.0,
+                        h: size.1,
+                    });
+                }
+                let px = glam::Vec2::new(
+                    (clip.x / clip.w * 0.5 + 0.5) * w,
+                    (0.5 - clip.y / clip.w * 0.5) * h,
+                );
+                lo = lo.min(px);
+                hi = hi.max(px);
+            }
+        }
+        let lo = (lo - RECT_MARGIN_PX).max(glam::Vec2::ZERO);
+        let hi = (hi + RECT_MARGIN_PX).min(glam::Vec2::new(w, h));
+        if hi.x <= lo.x || hi.y <= lo.y {
+            return None;
+        }
+        let fit = |lo: f32, hi: f32, limit: u32| {
+            let want = (hi.ceil() - lo.floor()) as u32;
+            let len = want.next_multiple_of(RECT_QUANTUM_PX).min(limit);
+            let start = (lo.floor() as u32).saturating_sub((len - want.min(len)) / 2);
+            (start.min(limit - len), len)
+        };
+        let (x0, rw) = fit(lo.x, hi.x, size.0);
+        let (y0, rh) = fit(lo.y, hi.y, size.1);
+        Some(PixelRect {
+            x0,
+            y0,
+            w: rw,
+            h: rh,
+        })
+    }
+
+    fn create_rect_targets(&self, device: &wgpu::Device, size: (u32, u32)) -> RectTargets {
+        let texture = |label, format, samples, usage| {
             device
                 .create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
@@ -485,18 +687,35 @@ impl Renderer {
                         depth_or_array_layers: 1,
                     },
                     mip_level_count: 1,
-                    sample_count: SAMPLE_COUNT,
+                    sample_count: samples,
                     dimension: wgpu::TextureDimension::D2,
                     format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    usage,
                     view_formats: &[],
                 })
                 .create_view(&wgpu::TextureViewDescriptor::default())
         };
-        Targets {
+        let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let resolved = texture(
+            "MSAA rectangle, resolved",
+            self.format,
+            1,
+            attach | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let blit_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("blit source"),
+            layout: &self.blit_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&resolved),
+            }],
+        });
+        RectTargets {
             size,
-            msaa: texture("msaa colour", self.format),
-            depth: texture("depth", DEPTH_FORMAT),
+            msaa: texture("MSAA rectangle", self.format, SAMPLE_COUNT, attach),
+            depth: texture("MSAA rectangle depth", DEPTH_FORMAT, SAMPLE_COUNT, attach),
+            resolved,
+            blit_group,
         }
     }
 
@@ -509,9 +728,9 @@ impl Renderer {
         }
     }
 
-    /// Records the frame into `encoder`, resolving into `view` (of the size given to `prepare`).
+    /// Records the frame into `encoder`, drawing into `view` (of the size given to `prepare`).
     pub fn render(&self, encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView) {
-        let Some(targets) = &self.targets else {
+        let Some(frame_size) = self.frame_size else {
             return;
         };
         {
@@ -535,37 +754,119 @@ impl Renderer {
             self.draw_parts(&mut pass);
         }
         let [r, g, b] = SKY_RGB.map(f64::from);
+        let sky = wgpu::Color { r, g, b, a: 1.0 };
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("floor pass"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(sky),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.globals_group, &[]);
+            pass.set_bind_group(1, &self.shadow_group, &[]);
+            pass.set_pipeline(&self.ground_pipeline);
+            pass.draw(0..6, 0..1);
+            pass.set_pipeline(&self.ground_shadowed_pipeline);
+            pass.draw(0..6, 1..2);
+        }
+        let (Some(rect), Some(targets)) = (self.rect, &self.rect_targets) else {
+            return;
+        };
+        if targets.size != (rect.w, rect.h)
+            || rect.x0 + rect.w > frame_size.0
+            || rect.y0 + rect.h > frame_size.1
+        {
+            return;
+        }
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("robot pass (MSAA rectangle)"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &targets.msaa,
+                    depth_slice: None,
+                    resolve_target: Some(&targets.resolved),
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(sky),
+                        store: wgpu::StoreOp::Discard,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.rect_globals_group, &[]);
+            pass.set_bind_group(1, &self.shadow_group, &[]);
+            // Parts first, so the depth test spares the floor's shading under them.
+            pass.set_pipeline(&self.mesh_pipeline);
+            self.draw_parts(&mut pass);
+            pass.set_pipeline(&self.ground_msaa_pipeline);
+            pass.draw(0..6, 0..1);
+        }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("scene pass"),
+            label: Some("blit MSAA rectangle"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &targets.msaa,
+                view,
                 depth_slice: None,
-                resolve_target: Some(view),
+                resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 1.0 }),
-                    store: wgpu::StoreOp::Discard,
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
                 },
             })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
+            depth_stencil_attachment: None,
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_bind_group(0, &self.globals_group, &[]);
-        pass.set_bind_group(1, &self.shadow_group, &[]);
-        // Parts first, so the depth test spares the floor's shading under them.
-        pass.set_pipeline(&self.mesh_pipeline);
-        self.draw_parts(&mut pass);
-        pass.set_pipeline(&self.ground_pipeline);
-        pass.draw(0..6, 0..1);
+        pass.set_viewport(
+            rect.x0 as f32,
+            rect.y0 as f32,
+            rect.w as f32,
+            rect.h as f32,
+            0.0,
+            1.0,
+        );
+        pass.set_scissor_rect(rect.x0, rect.y0, rect.w, rect.h);
+        pass.set_pipeline(&self.blit_pipeline);
+        pass.set_bind_group(0, &self.rect_globals_group, &[]);
+        pass.set_bind_group(2, &targets.blit_group, &[]);
+        pass.draw(0..3, 0..1);
     }
+}
+
+/// Clip-space transform taking the pixel rectangle `rect` of a `size` frame to the whole of
+/// normalised device coordinates: the sub-frustum the MSAA rectangle is rendered with, so its
+/// pixels line up exactly with the frame's.
+pub fn sub_frustum(rect: PixelRect, size: (u32, u32)) -> Mat4 {
+    let (w, h) = (size.0 as f32, size.1 as f32);
+    let xl = 2.0 * rect.x0 as f32 / w - 1.0;
+    let xr = 2.0 * (rect.x0 + rect.w) as f32 / w - 1.0;
+    let yt = 1.0 - 2.0 * rect.y0 as f32 / h;
+    let yb = 1.0 - 2.0 * (rect.y0 + rect.h) as f32 / h;
+    Mat4::from_cols(
+        glam::Vec4::new(2.0 / (xr - xl), 0.0, 0.0, 0.0),
+        glam::Vec4::new(0.0, 2.0 / (yt - yb), 0.0, 0.0),
+        glam::Vec4::Z,
+        glam::Vec4::new(-(xl + xr) / (xr - xl), -(yt + yb) / (yt - yb), 0.0, 1.0),
+    )
 }
 
 #[cfg(test)]
@@ -594,6 +895,31 @@ mod tests {
             n += 1;
         }
         assert!(n >= 1, "no WGSL found in {}", dir.display());
+    }
+
+    #[test]
+    fn the_sub_frustum_maps_its_rectangle_onto_the_whole_viewport() {
+        let size = (1280, 720);
+        let rect = PixelRect {
+            x0: 320,
+            y0: 128,
+            w: 448,
+            h: 256,
+        };
+        let s = sub_frustum(rect, size);
+        let ndc = |px: f32, py: f32| {
+            glam::Vec2::new(
+                2.0 * px / size.0 as f32 - 1.0,
+                1.0 - 2.0 * py / size.1 as f32,
+            )
+        };
+        let map = |p: glam::Vec2| s.project_point3(p.extend(0.5)).truncate();
+        let tl = map(ndc(320.0, 128.0));
+        let br = map(ndc(768.0, 384.0));
+        assert!((tl - glam::Vec2::new(-1.0, 1.0)).length() < 1e-5, "{tl}");
+        assert!((br - glam::Vec2::new(1.0, -1.0)).length() < 1e-5, "{br}");
+        // Depth is untouched.
+        assert!((s.project_point3(glam::Vec3::new(0.1, 0.2, 0.7)).z - 0.7).abs() < 1e-6);
     }
 
     #[test]
