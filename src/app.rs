@@ -65,6 +65,8 @@ struct App {
     last_frame: Option<Instant>,
     screenshot_requested: bool,
     error: Option<anyhow::Error>,
+    /// Every frame's wall time, ms, for the summary printed on exit.
+    frame_times_ms: Vec<f64>,
 }
 
 /// Runs the app until the window closes (or `exit_after_frames`). No display → an error that
@@ -92,12 +94,16 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<()> {
         last_frame: None,
         screenshot_requested: false,
         error: None,
+        frame_times_ms: Vec::new(),
     };
     event_loop
         .run_app(&mut app)
         .context("the window's event loop failed")?;
     // Joins the simulation thread before returning.
     drop(app.worker.take());
+    if app.options.exit_after_frames.is_some() {
+        println!("{}", app.summary());
+    }
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
@@ -105,6 +111,24 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<()> {
 }
 
 impl App {
+    /// One line for scripted runs: frame times and what the simulation did meanwhile.
+    fn summary(&self) -> String {
+        let mut ms = self.frame_times_ms.clone();
+        ms.sort_by(f64::total_cmp);
+        let median = ms.get(ms.len() / 2).copied().unwrap_or(0.0);
+        let (w, h) = self
+            .gfx
+            .as_ref()
+            .map_or((0, 0), |g| (g.config.width, g.config.height));
+        format!(
+            "app: {} frames at {w}x{h}, frame time median {median:.1} ms; simulation at {:.2}x real time, {:.0} steps/s, t = {:.2} s",
+            self.frames,
+            self.ui.real_time_factor,
+            self.ui.steps_per_s,
+            self.ui.snapshot.as_ref().map_or(0.0, |s| s.t_s)
+        )
+    }
+
     fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
         let (w, h) = self.options.size;
         let window = Arc::new(
@@ -141,7 +165,7 @@ impl App {
             format,
             width: size.width.max(1),
             height: size.height.max(1),
-            present_mode: wgpu::PresentMode::AutoVsync,
+            present_mode: present_mode(&caps, &gpu),
             desired_maximum_frame_latency: 2,
             alpha_mode: caps
                 .alpha_modes
@@ -211,6 +235,7 @@ impl App {
         let now = Instant::now();
         if let Some(last) = self.last_frame {
             let ms = now.duration_since(last).as_secs_f64() * 1e3;
+            self.frame_times_ms.push(ms);
             self.ui.frame_ms = if self.ui.frame_ms == 0.0 {
                 ms
             } else {
@@ -338,6 +363,21 @@ impl App {
         gfx.gpu.queue.submit([encoder.finish()]);
         target.read(&gfx.gpu.device).save_png(path)?;
         Ok(())
+    }
+}
+
+/// On a software adapter (lavapipe, typically under Xvfb, with no vsync to wait for) Immediate:
+/// FIFO and Mailbox there both made frames take 150–160 ms instead of 85 ms at 1280×720.
+/// Otherwise Mailbox where offered (no tearing, never blocks), else FIFO (vsync).
+fn present_mode(caps: &wgpu::SurfaceCapabilities, gpu: &Gpu) -> wgpu::PresentMode {
+    let has = |m| caps.present_modes.contains(&m);
+    let software = gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+    if software && has(wgpu::PresentMode::Immediate) {
+        wgpu::PresentMode::Immediate
+    } else if has(wgpu::PresentMode::Mailbox) {
+        wgpu::PresentMode::Mailbox
+    } else {
+        wgpu::PresentMode::Fifo
     }
 }
 

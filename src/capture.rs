@@ -1,17 +1,22 @@
 //! Offscreen frames of a simulation: simulate headless to a time, draw the scene with the same
-//! [`Renderer`] the window uses, read it back, write PNGs. `quadgait capture` and
-//! `quadgait bench --render` run through here.
+//! [`Renderer`] the window uses (and, unless `--no-ui`, the app's panels through the same
+//! [`Compositor`]), read it back, write PNGs. `quadgait capture` and `quadgait bench --render`
+//! run through here.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 
+use crate::analysis::{DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
 use crate::controller::GaitParams;
 use crate::model::Robot;
 use crate::render::offscreen::{Gpu, Image, OFFSCREEN_FORMAT, OffscreenTarget};
 use crate::render::{Camera, CameraPreset, Frame, Renderer};
-use crate::sim::{Simulation, Snapshot};
+use crate::sim::{Simulation, Snapshot, StepSample};
+use crate::ui::UiState;
+use crate::ui::compose::{Compositor, draw_ui_offscreen};
+use crate::worker::CurrentGait;
 
 /// The scene renderer on a headless device, with its offscreen target.
 pub struct OffscreenScene {
@@ -86,46 +91,98 @@ pub fn simulate_to_times(
     robot: &Robot,
     params: GaitParams,
     times_s: &[f64],
+    on_frame: impl FnMut(usize, &Snapshot) -> Result<()>,
+) -> Result<()> {
+    simulate_with_samples(robot, params, times_s, |_| {}, on_frame)
+}
+
+/// [`simulate_to_times`], also handing every step's sample to `on_sample`.
+pub fn simulate_with_samples(
+    robot: &Robot,
+    params: GaitParams,
+    times_s: &[f64],
+    mut on_sample: impl FnMut(&StepSample),
     mut on_frame: impl FnMut(usize, &Snapshot) -> Result<()>,
 ) -> Result<()> {
     let mut sim = Simulation::new(robot, params)?;
     for (i, &t) in times_s.iter().enumerate() {
         let steps = (t / sim.dt_s()).round() as u64;
         while sim.step_index() < steps {
-            sim.step()
+            let s = sim
+                .step()
                 .with_context(|| format!("simulating to {t} s for frame {i}"))?;
+            on_sample(&s);
         }
         on_frame(i, &sim.snapshot())?;
     }
     Ok(())
 }
 
-/// `quadgait capture`: the frames at `times_s`, to `out` (one time) or a numbered sequence.
+/// `quadgait capture`: the frames at `times_s`, to `out` (one time) or a numbered sequence;
+/// the 3D view alone, or (`with_ui`) the whole app frame with its panels and plots.
 pub fn capture(
     robot: &Robot,
     params: GaitParams,
     times_s: &[f64],
     size: (u32, u32),
     preset: CameraPreset,
+    with_ui: bool,
     out: &Path,
 ) -> Result<Vec<PathBuf>> {
     if times_s.is_empty() {
         bail!("no frame times");
     }
-    let mut scene = OffscreenScene::new(robot, size)?;
     let mut written = Vec::new();
     let sequence = times_s.len() > 1;
-    simulate_to_times(robot, params, times_s, |i, snap| {
-        let image = scene.draw(snap, camera_for(preset, snap));
-        let path = if sequence {
+    let path_of = |i| {
+        if sequence {
             sequence_path(out, i)
         } else {
             out.to_owned()
-        };
-        image.save_png(&path)?;
-        written.push(path);
-        Ok(())
-    })?;
+        }
+    };
+    if !with_ui {
+        let mut scene = OffscreenScene::new(robot, size)?;
+        simulate_to_times(robot, params, times_s, |i, snap| {
+            let path = path_of(i);
+            scene.draw(snap, camera_for(preset, snap)).save_png(&path)?;
+            written.push(path);
+            Ok(())
+        })?;
+        return Ok(written);
+    }
+    let gpu = Gpu::headless()?;
+    let mut compositor = Compositor::new(&gpu.device, OFFSCREEN_FORMAT, robot);
+    let ctx = egui::Context::default();
+    crate::ui::install_fonts(&ctx);
+    let threshold_n = robot.config.controller.contact_threshold_n;
+    let mut state = UiState::new(params, threshold_n);
+    state.camera = Camera::preset(preset, glam::Vec3::ZERO);
+    // The samples since the last frame, and the gait analysis of all of them.
+    let seen = std::cell::RefCell::new((
+        GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, threshold_n),
+        Vec::new(),
+    ));
+    simulate_with_samples(
+        robot,
+        params,
+        times_s,
+        |s| {
+            let mut seen = seen.borrow_mut();
+            seen.0.push(s);
+            seen.1.push(*s);
+        },
+        |i, snap| {
+            let mut seen = seen.borrow_mut();
+            state.absorb_samples(&seen.1, snap.clone());
+            seen.1.clear();
+            state.gait = CurrentGait::of(&seen.0);
+            let path = path_of(i);
+            draw_ui_offscreen(&gpu, &mut compositor, &ctx, &mut state, size).save_png(&path)?;
+            written.push(path);
+            Ok(())
+        },
+    )?;
     Ok(written)
 }
 

@@ -288,7 +288,7 @@ pub struct CaptureArgs {
     /// Camera placement (it follows the robot).
     #[arg(long, value_enum, default_value_t = CameraPreset::ThreeQuarter)]
     pub camera: CameraPreset,
-    /// Draw the 3D view alone, without the app's panels.
+    /// Draw the 3D view alone, without the app's panels and plots.
     #[arg(long)]
     pub no_ui: bool,
     /// The PNG to write.
@@ -709,8 +709,15 @@ fn capture(args: CaptureArgs) -> Result<ExitCode> {
         anyhow::bail!("--until-s {until} is before --at-s {}", args.at_s);
     }
     let times = crate::capture::capture_times(args.at_s, args.every_s.zip(args.until_s));
-    let written =
-        crate::capture::capture(&robot, params, &times, args.size, args.camera, &args.out)?;
+    let written = crate::capture::capture(
+        &robot,
+        params,
+        &times,
+        args.size,
+        args.camera,
+        !args.no_ui,
+        &args.out,
+    )?;
     match written.as_slice() {
         [one] => sayln!(
             "wrote {} ({}x{}, t = {} s)",

@@ -94,6 +94,28 @@ pub struct CurrentGait {
     pub cycles: usize,
 }
 
+impl CurrentGait {
+    /// The gait of the analyzer's latest LF cycle and how many cycles in a row it has held.
+    pub fn of(analyzer: &GaitAnalyzer) -> Self {
+        let cycles = analyzer.cycles();
+        let Some(last) = cycles.last() else {
+            return CurrentGait {
+                gait: None,
+                cycles: 0,
+            };
+        };
+        let held = cycles
+            .iter()
+            .rev()
+            .take_while(|c| c.gait == last.gait)
+            .count();
+        CurrentGait {
+            gait: last.gait,
+            cycles: held,
+        }
+    }
+}
+
 /// Most samples kept waiting for the UI; older ones are dropped from the UI's plots (never from
 /// the worker's run, which the CSV export writes).
 pub const MAX_PENDING_SAMPLES: usize = 200_000;
@@ -403,22 +425,7 @@ impl WorkerState {
     }
 
     fn current_gait(&self) -> CurrentGait {
-        let cycles = self.analyzer.cycles();
-        let Some(last) = cycles.last() else {
-            return CurrentGait {
-                gait: None,
-                cycles: 0,
-            };
-        };
-        let held = cycles
-            .iter()
-            .rev()
-            .take_while(|c| c.gait == last.gait)
-            .count();
-        CurrentGait {
-            gait: last.gait,
-            cycles: held,
-        }
+        CurrentGait::of(&self.analyzer)
     }
 
     fn publish(&mut self) {

@@ -99,6 +99,7 @@ fn a_captured_frame_has_the_requested_size() {
         &[0.5],
         (203, 117),
         CameraPreset::Side,
+        false,
         &out,
     )
     .expect("captures");
@@ -303,4 +304,54 @@ fn bench_render_reports_a_median() {
         .unwrap_or_else(|| panic!("last line is `ms_per_frame: <median>`: {out}"));
     assert!(ms > 0.0 && ms.is_finite());
     assert!(out.contains("triangles"), "{out}");
+}
+
+#[test]
+fn capture_without_no_ui_includes_the_panels() {
+    let robot = Robot::load_default().expect("robot");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let (ui_png, bare_png) = (dir.path().join("ui.png"), dir.path().join("bare.png"));
+    for (path, with_ui) in [(&ui_png, true), (&bare_png, false)] {
+        capture(
+            &robot,
+            paper_walk(),
+            &[3.0],
+            (1024, 640),
+            CameraPreset::ThreeQuarter,
+            with_ui,
+            path,
+        )
+        .expect("captures");
+    }
+    let (ui, bare) = (
+        Image::load_png(&ui_png).expect("png"),
+        Image::load_png(&bare_png).expect("png"),
+    );
+    // The controls panel (right, 300 px) is egui's flat dark fill where the bare frame has floor.
+    let panel = ui.pixel(1015, 630);
+    let flat = (730..1020)
+        .step_by(7)
+        .flat_map(|x| (520..635).step_by(7).map(move |y| (x, y)))
+        .filter(|&(x, y)| ui.pixel(x, y) == panel)
+        .count();
+    assert!(
+        flat > 300,
+        "a flat panel on the right: {flat} matching pixels"
+    );
+    assert!(
+        panel[0] < 80 && panel[1] < 80 && panel[2] < 80,
+        "egui's dark panel: {panel:?}"
+    );
+    assert_ne!(
+        bare.pixel(1015, 630),
+        panel,
+        "the bare frame has no panel there"
+    );
+    // The plots along the bottom have coloured data in them.
+    let coloured = (60..680)
+        .step_by(2)
+        .flat_map(|x| (420..620).step_by(2).map(move |y| (x, y)))
+        .filter(|&(x, y)| is_robot(ui.pixel(x, y)))
+        .count();
+    assert!(coloured > 200, "plot markers drawn: {coloured}");
 }

@@ -9,7 +9,7 @@ pub mod compose;
 use std::f64::consts::TAU;
 
 use egui::{Color32, RichText};
-use egui_plot::{Legend, Line, MarkerShape, Plot, PlotPoints, Points};
+use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
 
 use crate::analysis::{MAINTAINED_MIN_CYCLES, footfalls, gait_name, phase_differences};
 use crate::controller::GaitParams;
@@ -64,8 +64,10 @@ pub const SIGMA_RANGE_MS_PER_N: std::ops::RangeInclusive<f64> = 0.0..=30.0;
 /// Plot time spans on offer, seconds; `None` is the whole run.
 pub const SPANS_S: [Option<f64>; 5] = [Some(5.0), Some(20.0), Some(60.0), Some(300.0), None];
 
-/// Most points drawn per plotted series (the history is decimated to this).
-pub const MAX_PLOT_POINTS: usize = 4000;
+/// Most points drawn per plotted series (the history is decimated to this). Every marker is a
+/// handful of small triangles, which a software rasteriser pays for one by one: 4000 per
+/// series cost 40 ms a frame on lavapipe.
+pub const MAX_PLOT_POINTS: usize = 1500;
 
 /// Leg colours in the plots (LF, LH, RF, RH), after the paper's figures.
 pub const LEG_COLOURS: [Color32; 4] = [
@@ -127,6 +129,26 @@ impl History {
     pub fn is_empty(&self) -> bool {
         self.t_s.is_empty()
     }
+}
+
+/// The (start, end) times of each run of `true` in `stance`.
+pub fn stance_intervals(t_s: &[f64], stance: &[bool]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for (&t, &s) in t_s.iter().zip(stance) {
+        match (s, start) {
+            (true, None) => start = Some(t),
+            (false, Some(a)) => {
+                out.push((a, t));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let (Some(a), Some(&b)) = (start, t_s.last()) {
+        out.push((a, b));
+    }
+    out
 }
 
 /// Everything the panels show and edit.
@@ -498,19 +520,19 @@ impl UiState {
                 .show(&mut cols[1], |p| {
                     p.set_plot_bounds_x(x0..=x1);
                     p.set_plot_bounds_y(-0.6..=3.6);
+                    // One thick bar per stance interval (full resolution, a few dozen shapes).
                     for i in 0..4 {
                         let row = (3 - i) as f64;
-                        let pts: PlotPoints<'static> = (start..end)
-                            .step_by(stride)
-                            .filter(|&j| h.stance[i][j])
-                            .map(|j| [h.t_s[j], row])
-                            .collect();
-                        p.points(
-                            Points::new(LEG_NAMES[i], pts)
-                                .shape(MarkerShape::Square)
-                                .radius(2.5)
-                                .color(LEG_COLOURS[i]),
-                        );
+                        let intervals =
+                            stance_intervals(&h.t_s[start..end], &h.stance[i][start..end]);
+                        for (k, (a, b)) in intervals.into_iter().enumerate() {
+                            p.line(
+                                Line::new(LEG_NAMES[i], vec![[a, row], [b, row]])
+                                    .id(("stance", i, k))
+                                    .width(7.0)
+                                    .color(LEG_COLOURS[i]),
+                            );
+                        }
                     }
                 });
         });
