@@ -61,3 +61,21 @@ fn both_gaits_emerge_on_the_both_gaits_variant() {
     let walk = longest(&robot, at(0.95), 150.0, Gait::Walk);
     assert!(walk >= 30, "walk held only {walk} cycles");
 }
+
+/// The paper's order with the paper's constants (T1 = 20 ms, σ' = 8.0) on the σ'=8 variant
+/// (`assets/robot-sigma8.toml`): walk at low θ', trot at high θ', nothing falling.
+#[test]
+fn walk_at_low_and_trot_at_high_theta_on_the_sigma8_variant() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robot-sigma8.toml");
+    let robot = Robot::load(&path).expect("sigma8 variant loads");
+    let at = |theta_deg| GaitParams {
+        theta_deg,
+        ..GaitParams::PAPER_WALK
+    };
+    // Measured: walk from 45 s for the rest of a 3000 s run (559 of 566 cycles).
+    let walk = longest(&robot, at(0.4), 300.0, Gait::Walk);
+    assert!(walk >= 20, "walk held only {walk} cycles at 0.4 deg");
+    // Measured: trot maintained from 401.6 s, 20 cycles, in a 600 s run; no walk there.
+    let trot = longest(&robot, at(1.5), 600.0, Gait::Trot);
+    assert!(trot >= 6, "trot held only {trot} cycles at 1.5 deg");
+}
