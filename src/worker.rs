@@ -116,6 +116,10 @@ impl CurrentGait {
     }
 }
 
+/// Most samples of a run the worker keeps for "export CSV": 10 000 s at 10 ms, 120 MB. Longer
+/// runs (hours at `Speed::Max`) export their last 10 000 s; `quadgait run` streams any length.
+pub const HISTORY_CAP: usize = 1_000_000;
+
 /// Most samples kept waiting for the UI; older ones are dropped from the UI's plots (never from
 /// the worker's run, which the CSV export writes).
 pub const MAX_PENDING_SAMPLES: usize = 200_000;
@@ -231,7 +235,8 @@ struct WorkerState {
     speed: Speed,
     fault: Option<String>,
     analyzer: GaitAnalyzer,
-    history: Vec<StepSample>,
+    /// The run's samples, the newest [`HISTORY_CAP`] of them.
+    history: std::collections::VecDeque<StepSample>,
     pending: Vec<StepSample>,
     notices: Vec<String>,
     /// Wall time and simulated time at the last (re)start of the schedule.
@@ -267,7 +272,7 @@ impl WorkerState {
             speed: Speed::RealTime(1.0),
             fault: None,
             analyzer,
-            history: Vec::new(),
+            history: std::collections::VecDeque::new(),
             pending: Vec::new(),
             notices: Vec::new(),
             schedule: (now, 0.0),
@@ -348,7 +353,10 @@ impl WorkerState {
         match result {
             Ok(Ok(s)) => {
                 self.analyzer.push(&s);
-                self.history.push(s);
+                if self.history.len() == HISTORY_CAP {
+                    self.history.pop_front();
+                }
+                self.history.push_back(s);
                 self.pending.push(s);
             }
             Ok(Err(e)) => self.fault = Some(e.to_string()),
@@ -399,6 +407,11 @@ impl WorkerState {
             }
             Command::ExportCsv(path) => {
                 let msg = match self.export(&path) {
+                    Ok(rows) if self.sim.step_index() > rows => format!(
+                        "wrote {} ({rows} rows: the last {:.0} s of the run)",
+                        path.display(),
+                        rows as f64 * self.sim.dt_s()
+                    ),
                     Ok(rows) => format!("wrote {} ({rows} rows)", path.display()),
                     Err(e) => format!("export failed: {e}"),
                 };

@@ -69,6 +69,9 @@ pub const SPANS_S: [Option<f64>; 5] = [Some(5.0), Some(20.0), Some(60.0), Some(3
 /// series cost 40 ms a frame on lavapipe.
 pub const MAX_PLOT_POINTS: usize = 1500;
 
+/// Most samples the plots keep (≈ 60 MB); see [`History::extend`].
+pub const MAX_HISTORY: usize = 1_000_000;
+
 /// Leg colours in the plots (LF, LH, RF, RH), after the paper's figures.
 pub const LEG_COLOURS: [Color32; 4] = [
     Color32::from_rgb(220, 60, 50),
@@ -92,8 +95,12 @@ pub struct History {
 }
 
 impl History {
-    /// Appends samples.
+    /// Appends samples; past [`MAX_HISTORY`] the older half is thinned to every other sample, so
+    /// an hours-long run keeps its whole-run view in bounded memory.
     pub fn extend(&mut self, samples: &[StepSample], contact_threshold_n: f64) {
+        if self.t_s.len() + samples.len() > MAX_HISTORY {
+            self.thin_older_half();
+        }
         for s in samples {
             self.t_s.push(s.t_s);
             let d = phase_differences(s.phases);
@@ -105,6 +112,26 @@ impl History {
                 self.forces_n[i].push(s.normal_forces_n[i]);
                 self.stance[i].push(stance);
             }
+        }
+    }
+
+    fn thin_older_half(&mut self) {
+        let half = self.t_s.len() / 2;
+        fn thin<T: Copy>(v: &mut Vec<T>, half: usize) {
+            let recent = v.split_off(half);
+            let mut kept: Vec<T> = v.iter().step_by(2).copied().collect();
+            kept.extend(recent);
+            *v = kept;
+        }
+        thin(&mut self.t_s, half);
+        for v in &mut self.dphi {
+            thin(v, half);
+        }
+        for v in &mut self.forces_n {
+            thin(v, half);
+        }
+        for v in &mut self.stance {
+            thin(v, half);
         }
     }
 
@@ -564,5 +591,54 @@ impl UiState {
                 self.camera.zoom((-scroll * 0.002).exp());
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::Phase;
+
+    fn sample(t_s: f64) -> StepSample {
+        StepSample {
+            t_s,
+            phases: [Phase(0.0), Phase(1.0), Phase(2.0), Phase(3.0)],
+            normal_forces_n: [1.0, 0.0, 2.0, 0.0],
+            body_position_m: glam::DVec3::ZERO,
+            body_up_z: 1.0,
+            body_heading_xy: glam::DVec2::X,
+        }
+    }
+
+    #[test]
+    fn a_long_history_is_thinned_not_grown() {
+        let mut h = History::default();
+        let batch: Vec<StepSample> = (0..1000).map(|i| sample(i as f64 * 0.01)).collect();
+        for k in 0..1500 {
+            let b: Vec<StepSample> = batch
+                .iter()
+                .map(|s| sample(s.t_s + k as f64 * 10.0))
+                .collect();
+            h.extend(&b, 0.05);
+        }
+        assert!(h.len() <= MAX_HISTORY, "{}", h.len());
+        assert_eq!(h.t_s[0], 0.0, "the start of the run is kept");
+        let n = h.len();
+        assert!(
+            (h.t_s[n - 1] - h.t_s[n - 2] - 0.01).abs() < 1e-9,
+            "recent samples at full rate"
+        );
+        assert!(h.t_s.windows(2).all(|w| w[1] > w[0]), "still in time order");
+        assert_eq!(h.stance[0].len(), n);
+    }
+
+    #[test]
+    fn stance_intervals_are_the_runs_of_contact() {
+        let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let s = [true, true, false, true, false, true];
+        assert_eq!(
+            stance_intervals(&t, &s),
+            vec![(0.0, 2.0), (3.0, 4.0), (5.0, 5.0)]
+        );
     }
 }
