@@ -72,12 +72,20 @@ struct App {
 /// Runs the app until the window closes (or `exit_after_frames`). No display → an error that
 /// says what to do instead.
 pub fn run(robot: Robot, options: AppOptions) -> Result<()> {
-    let event_loop = EventLoop::<UserEvent>::with_user_event().build().map_err(|e| {
-        anyhow::anyhow!(
-            "cannot open a window ({e}); without a display use `quadgait run` or `quadgait capture`, \
-             or a virtual display: `xvfb-run quadgait`"
-        )
-    })?;
+    let event_loop = EventLoop::<UserEvent>::with_user_event()
+        .build()
+        .map_err(|e| {
+            // winit's text starts with the source location of the failure; keep only the reason.
+            let text = e.to_string();
+            let why = text
+                .rsplit_once(": ")
+                .map_or(text.as_str(), |(_, why)| why)
+                .trim_end_matches(['.', ')']);
+            anyhow::anyhow!(
+                "cannot open a window ({why}); without a display use `quadgait run` or \
+             `quadgait capture`, or a virtual display: `xvfb-run quadgait`"
+            )
+        })?;
     let proxy = event_loop.create_proxy();
     let ui = UiState::new(options.params, robot.config.controller.contact_threshold_n);
     let ctx = egui::Context::default();

@@ -289,8 +289,8 @@ fn fraction(img: &Image, region: [u32; 4], pred: impl Fn([u8; 4]) -> bool) -> f6
 #[test]
 fn the_window_shows_the_3d_view_and_live_plots_under_xvfb() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let early = app_screenshot(dir.path(), "early.png", 40);
-    let late = app_screenshot(dir.path(), "late.png", 160);
+    let early = app_screenshot(dir.path(), "early.png", 60);
+    let late = app_screenshot(dir.path(), "late.png", 300);
     assert_eq!((late.width, late.height), (1024, 640));
     // The window is 1024×640: status bar on top, controls (300 px) on the right, plots along
     // the bottom (330 px), the 3D view in the middle. Regions well inside each.
@@ -324,5 +324,54 @@ fn the_window_shows_the_3d_view_and_live_plots_under_xvfb() {
     assert!(
         changed > 500,
         "the plots changed between the two screenshots: {changed} pixels"
+    );
+}
+
+#[test]
+fn a_failed_simulation_shows_in_the_status_bar() {
+    let mut h = harness();
+    h.run();
+    assert!(h.query_by_label_contains("simulation failed").is_none());
+    let robot = Robot::load_default().expect("robot");
+    let snapshot = Simulation::new(&robot, GaitParams::PAPER_WALK)
+        .expect("sim")
+        .snapshot();
+    h.state_mut().ui.absorb(Telemetry {
+        run_id: 0,
+        snapshot,
+        samples: Vec::new(),
+        params: GaitParams::PAPER_WALK,
+        status: Status::Faulted("the body's pose is NaN".into()),
+        speed: Speed::RealTime(1.0),
+        real_time_factor: 0.0,
+        steps_per_s: 0.0,
+        gait: quadgait::worker::CurrentGait {
+            gait: None,
+            cycles: 0,
+        },
+        notices: Vec::new(),
+    });
+    h.run();
+    h.get_by_label_contains("simulation failed");
+    assert!(
+        h.query_by_label_contains("the body's pose is NaN")
+            .is_some()
+    );
+}
+
+#[test]
+fn without_a_display_the_app_says_what_to_do_instead() {
+    let o = Process::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(["--exit-after-frames", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    assert!(
+        err.contains("quadgait capture") && err.contains("xvfb-run"),
+        "{err}"
     );
 }
