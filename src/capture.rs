@@ -157,6 +157,7 @@ pub fn capture(
     crate::ui::install_fonts(&ctx);
     let threshold_n = robot.config.controller.contact_threshold_n;
     let mut state = UiState::new(params, threshold_n);
+    state.offscreen = true;
     state.camera = Camera::preset(preset, glam::Vec3::ZERO);
     // The samples since the last frame, and the gait analysis of all of them.
     let seen = std::cell::RefCell::new((

@@ -206,6 +206,9 @@ pub struct UiState {
     pub frame_ms: f64,
     /// The last messages (exports, screenshots).
     pub notices: Vec<String>,
+    /// Drawn by `quadgait capture`, not a live window: the status bar says so instead of showing
+    /// rates that do not exist there.
+    pub offscreen: bool,
     /// The size in physical pixels the 3D view had in the last frame: the app renders the scene
     /// at this size.
     pub view_px: (u32, u32),
@@ -233,6 +236,7 @@ impl UiState {
             steps_per_s: 0.0,
             frame_ms: 0.0,
             notices: Vec::new(),
+            offscreen: false,
             view_px: (640, 480),
             run_id: 0,
             contact_threshold_n,
@@ -321,6 +325,10 @@ impl UiState {
             let t = self.snapshot.as_ref().map_or(0.0, |s| s.t_s);
             ui.label(RichText::new(format!("t = {t:8.2} s")).monospace());
             ui.separator();
+            if self.offscreen {
+                ui.label("offscreen capture (quadgait capture)");
+                return;
+            }
             ui.label(format!("{:.2}× real time", self.real_time_factor));
             ui.separator();
             ui.label(format!("{:.0} steps/s", self.steps_per_s));
