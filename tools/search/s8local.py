@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Local random search around a base --set dict at sigma'=8: score walk at low theta' and trot at
 high theta'. usage: s8local.py BASE.json OUT.jsonl N SEED [DUR]"""
-import csv, json, random, subprocess, sys, shutil
+import json, random, sys
+from s8common import sweep
 base = json.load(open(sys.argv[1])); out = sys.argv[2]; n = int(sys.argv[3]); seed = int(sys.argv[4])
 dur = sys.argv[5] if len(sys.argv) > 5 else "300"
 rng = random.Random(seed)
@@ -18,24 +19,8 @@ def draw():
     if rng.random() < 0.3: s["weight.position_mm.2"] = round(rng.uniform(0, 80), 1)
     if rng.random() < 0.2: s["contact.friction"] = round(rng.uniform(0.6, 1.1), 2)
     return s
-def fmt(v): return f'"{v}"' if isinstance(v, str) else str(v)
-def sweep(s, a, b, d):
-    shutil.rmtree(d, ignore_errors=True)
-    cmd = ["target/release/quadgait", "sweep", "--robot", "assets/robot.toml", "--sigma", "8",
-           "--from-deg", a, "--to-deg", b, "--step-deg", "0.15", "--duration-s", dur,
-           "--jobs", "1", "--quiet", "--out", d]
-    for k, v in s.items(): cmd += ["--set", f"{k}={fmt(v)}"]
-    r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    res = []
-    if r.returncode == 0:
-        for row in csv.DictReader(open(d + "/sweep.csv")):
-            res.append({"th": float(row["theta_deg"]), "w": int(row["longest_walk_cycles"] or 0),
-                        "t": int(row["longest_trot_cycles"] or 0), "fw": float(row["frac_walk"]),
-                        "ft": float(row["frac_trot"]), "fell": row["fell"] != "0"})
-    shutil.rmtree(d, ignore_errors=True)
-    return res
 for i in range(n):
     s = draw() if i > 0 else dict(base)
-    res = sweep(s, "0.4", "0.85", f"/tmp/s8/loc/{seed}_{i}a") + sweep(s, "1.25", "1.7", f"/tmp/s8/loc/{seed}_{i}b")
+    res = sweep(s, "0.4", "0.85", "0.15", dur, f"/tmp/s8/loc/{seed}_{i}a") + sweep(s, "1.25", "1.7", "0.15", dur, f"/tmp/s8/loc/{seed}_{i}b")
     with open(out, "a") as f:
         f.write(json.dumps({"seed": seed, "i": i, "set": s, "res": res}) + "\n")

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Local search 3 around base (json) at sigma'=8: low band 0.4-0.8 by 0.1 at DUR_LO s, high band
 1.3-1.7 by 0.1 at DUR_HI s. usage: s8local3.py BASE.json OUT.jsonl N SEED"""
-import csv, json, random, subprocess, sys, shutil
+import json, random, sys
+from s8common import sweep
 base = json.load(open(sys.argv[1])); out = sys.argv[2]; n = int(sys.argv[3]); seed = int(sys.argv[4])
 rng = random.Random(seed)
 SC = {"servo.stiffness_nm_per_rad": 0.8, "servo.damping_nms_per_rad": 0.05,
@@ -17,24 +18,8 @@ def draw():
     s["servo.damping_nms_per_rad"] = max(0.06, s["servo.damping_nms_per_rad"])
     if rng.random() < 0.2: s["weight.position_mm.2"] = round(rng.uniform(0, 80), 1)
     return s
-def fmt(v): return f'"{v}"' if isinstance(v, str) else str(v)
-def sweep(s, a, b, dur, d):
-    shutil.rmtree(d, ignore_errors=True)
-    cmd = ["target/release/quadgait", "sweep", "--robot", "assets/robot.toml", "--sigma", "8",
-           "--from-deg", a, "--to-deg", b, "--step-deg", "0.1", "--duration-s", dur,
-           "--jobs", "1", "--quiet", "--out", d]
-    for k, v in s.items(): cmd += ["--set", f"{k}={fmt(v)}"]
-    r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    res = []
-    if r.returncode == 0:
-        for row in csv.DictReader(open(d + "/sweep.csv")):
-            res.append({"th": float(row["theta_deg"]), "w": int(row["longest_walk_cycles"] or 0),
-                        "t": int(row["longest_trot_cycles"] or 0), "fw": float(row["frac_walk"]),
-                        "ft": float(row["frac_trot"]), "fell": row["fell"] != "0"})
-    shutil.rmtree(d, ignore_errors=True)
-    return res
 for i in range(n):
     s = draw()
-    res = sweep(s, "0.4", "0.8", "600", f"/tmp/s8/loc/{seed}_{i}a") + sweep(s, "1.3", "1.7", "300", f"/tmp/s8/loc/{seed}_{i}b")
+    res = sweep(s, "0.4", "0.8", "0.1", "600", f"/tmp/s8/loc/{seed}_{i}a") + sweep(s, "1.3", "1.7", "0.1", "300", f"/tmp/s8/loc/{seed}_{i}b")
     with open(out, "a") as f:
         f.write(json.dumps({"seed": seed, "i": i, "set": s, "res": res}) + "\n")
