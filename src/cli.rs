@@ -947,7 +947,11 @@ fn plot(args: PlotArgs) -> Result<ExitCode> {
             .episodes
             .retain(|e| e.start_s + e.duration_s >= a && e.start_s <= b);
     }
-    let title = format!("{}", args.run_csv.display());
+    // The file's name, not the directory it happens to be in.
+    let title = args.run_csv.file_name().map_or_else(
+        || args.run_csv.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
     run_chart(&args.out, &trace, &title)?;
     sayln!("wrote {}", args.out.display());
     Ok(ExitCode::SUCCESS)

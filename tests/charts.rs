@@ -567,16 +567,20 @@ fn run_csv_round_trip_finds_the_simulations_own_episodes() {
     use quadgait::output::RunCsvWriter;
     use std::sync::atomic::AtomicBool;
 
-    // The paper's trot condition for 120 s (about 2 s of wall time in release): the shipped robot
-    // maintains a trot in it. What the CSV gives back must be what the run itself found.
-    let robot = Robot::load_default().expect("shipped robot");
+    // θ' = 0.40° (the default robot's walk band) for 120 s, about 2 s of wall time in release:
+    // the default robot maintains a walk from about 45 s. What the CSV gives back must be what
+    // the run itself found.
+    let robot = Robot::load_default().expect("default robot");
     let dir = tempfile::tempdir().expect("tempdir");
-    let csv = dir.path().join("trot.csv");
+    let csv = dir.path().join("walk.csv");
     let mut writer =
         RunCsvWriter::create(&csv, quadgait::analysis::DEFAULT_TOLERANCE_RAD).expect("csv");
     let result = run_condition(
         &robot,
-        GaitParams::PAPER_TROT,
+        GaitParams {
+            theta_deg: 0.40,
+            ..GaitParams::PAPER_WALK
+        },
         120.0,
         &AtomicBool::new(false),
         |s| writer.write(s).map_err(|e| e.to_string()),

@@ -1,5 +1,6 @@
-//! The reproduction itself, as a regression test: on the shipped robot trot emerges at the
-//! paper's trot condition; on the walk variant (`assets/robot-walk.toml`, σ' = 12) walk emerges
+//! The reproduction itself, as a regression test: on the default robot walk emerges at low θ'
+//! and trot at high θ' with the paper's constants; on the first model (`assets/robot-trot.toml`)
+//! trot emerges at the paper's trot condition; on the walk variant (`assets/robot-walk.toml`, σ' = 12) walk emerges
 //! from the same start (all legs together at mid-stance). Both from nothing programmed: if a change
 //! to the model, the rule or the physics settings breaks emergence, this fails.
 
@@ -26,8 +27,9 @@ fn longest(robot: &Robot, params: GaitParams, duration_s: f64, gait: Gait) -> us
 }
 
 #[test]
-fn trot_emerges_on_the_shipped_robot() {
-    let robot = Robot::load_default().expect("robot");
+fn trot_emerges_on_the_first_model() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robot-trot.toml");
+    let robot = Robot::load(&path).expect("first model loads");
     let cycles = longest(&robot, GaitParams::PAPER_TROT, 120.0, Gait::Trot);
     // Measured: trot from 11.0 s for the rest of the run (~50 cycles in 120 s).
     assert!(cycles >= 30, "trot held only {cycles} cycles");
@@ -62,12 +64,11 @@ fn both_gaits_emerge_on_the_both_gaits_variant() {
     assert!(walk >= 30, "walk held only {walk} cycles");
 }
 
-/// The paper's order with the paper's constants (T1 = 20 ms, σ' = 8.0) on the σ'=8 variant
-/// (`assets/robot-sigma8.toml`): walk at low θ', trot at high θ', nothing falling.
+/// The paper's order with the paper's constants (T1 = 20 ms, σ' = 8.0) on the default robot:
+/// walk at low θ', trot at high θ', nothing falling.
 #[test]
-fn walk_at_low_and_trot_at_high_theta_on_the_sigma8_variant() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robot-sigma8.toml");
-    let robot = Robot::load(&path).expect("sigma8 variant loads");
+fn walk_at_low_and_trot_at_high_theta_on_the_default_robot() {
+    let robot = Robot::load_default().expect("robot");
     let at = |theta_deg| GaitParams {
         theta_deg,
         ..GaitParams::PAPER_WALK

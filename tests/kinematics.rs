@@ -41,6 +41,8 @@ fn fk_ik_round_trip_from_joint_angles() {
     let config = Robot::load_default().expect("robot").config;
     let g = LegGeometry::of(&config, Leg::LF);
     for (h, k) in [(0.0, 0.3), (-0.5, 1.0), (0.4, 0.8), (-0.2, 2.0)] {
+        // On the configured knee branch (the sign of the knee angle says which way it bends).
+        let k = k * g.knee_sign;
         let q = JointAngles {
             hip_rad: h,
             knee_rad: k,
@@ -53,6 +55,7 @@ fn fk_ik_round_trip_from_joint_angles() {
 #[test]
 fn trajectory_points_are_reached_and_phases_cover_the_cycle() {
     let config = Robot::load_default().expect("robot").config;
+    let sag_mm = config.trajectory.stance_sag_mm;
     let h_mm = config.trajectory.stance_height_mm - config.leg.toe_radius_mm;
     for leg in Leg::ALL {
         let t = Trajectory::of(&config, leg).expect("trajectory");
@@ -64,8 +67,11 @@ fn trajectory_points_are_reached_and_phases_cover_the_cycle() {
         for p in &t.points {
             assert!((g.forward(p.joints) - p.toe_m).length() < 1e-9);
             if p.phase_rad >= std::f64::consts::PI {
-                // Stance points lie on the floor line.
-                assert!((p.toe_m.y * 1e3 + h_mm).abs() < 1e-6, "{p:?}");
+                // Stance points lie on the floor line, lowered by the sag (sag·sin πu, u the
+                // fraction of stance done).
+                let u = (p.phase_rad - std::f64::consts::PI) / std::f64::consts::PI;
+                let sag_here_mm = sag_mm * (std::f64::consts::PI * u).sin();
+                assert!((p.toe_m.y * 1e3 + h_mm + sag_here_mm).abs() < 1e-6, "{p:?}");
             } else if p.phase_rad > 0.0 {
                 // Swing points are above it: the toe clears the floor.
                 assert!(

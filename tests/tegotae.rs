@@ -4,7 +4,7 @@
 //! in the paper rule's phase convention; inverse kinematics that reproduces it; the CLI.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use glam::DVec2;
@@ -259,6 +259,7 @@ fn lift_off_and_touchdown_match_the_paper_trajectory() {
         "tegotae.half_stroke_mm=30",
         "trajectory.stance_length_front_mm=60",
         "trajectory.stance_length_hind_mm=60",
+        "trajectory.stance_sag_mm=0",
     ]);
     for leg in Leg::ALL {
         let t = Trajectory::of(&config, leg).expect("trajectory");
@@ -432,13 +433,24 @@ fn unreachable_targets_are_refused_at_construction_and_clamped_at_run_time() {
 fn config_section_parses_validates_and_defaults() {
     let config = config_with(&[]);
     assert_eq!(config.controller.kind, ControllerKind::Paper);
-    // The shipped file documents the same values as the code's defaults.
-    assert_eq!(config.tegotae, TegotaeConfig::default());
-    // B = half the front stance length.
+    // The code's defaults are the values chosen on the first model, and its file documents them.
+    let first_model = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robot-trot.toml");
+    let first = RobotConfig::load(&first_model).expect("first model");
+    assert_eq!(first.tegotae, TegotaeConfig::default());
+    // The default robot differs only in B, which is half the front stance length on both.
     assert_eq!(
-        config.tegotae.half_stroke_mm,
-        config.trajectory.stance_length_front_mm / 2.0
+        TegotaeConfig {
+            half_stroke_mm: TegotaeConfig::default().half_stroke_mm,
+            ..config.tegotae.clone()
+        },
+        TegotaeConfig::default()
     );
+    for c in [&config, &first] {
+        assert_eq!(
+            c.tegotae.half_stroke_mm,
+            c.trajectory.stance_length_front_mm / 2.0
+        );
+    }
     // Old files without `kind` or `[tegotae]` parse to the defaults, and --set still reaches them.
     let text = std::fs::read_to_string(RobotConfig::default_path()).expect("config");
     let start = text.find("\n[tegotae]").expect("section");

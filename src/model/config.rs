@@ -394,6 +394,12 @@ pub struct ControllerConfig {
     /// walk or trot pattern here asks whether that gait is an attractor of the body and the rule.
     #[serde(default)]
     pub start_phase_lag_cycles: [f64; 4],
+    /// Time constant of the toe-force sensor the rule reads: N passes a first-order low-pass
+    /// of this time constant before T' = T1 + N·σ' uses it; 0 reads the last solved contact
+    /// force as it is. The paper does not say how N is measured (section 3.2); a real force
+    /// sensor and its electronics respond in a finite time. Files without the key get 0.
+    #[serde(default)]
+    pub force_filter_ms: f64,
 }
 
 /// `[tegotae]`: the toe trajectory and the two parameters of the Tegotae rule (Owaki & Ishiguro,
@@ -620,6 +626,12 @@ impl RobotConfig {
         nonneg(
             "controller.contact_threshold_n",
             self.controller.contact_threshold_n,
+        )?;
+        check(
+            "controller.force_filter_ms",
+            self.controller.force_filter_ms,
+            (0.0..=10_000.0).contains(&self.controller.force_filter_ms),
+            "must be in [0, 10000]",
         )?;
         // The Tegotae section is checked whichever rule runs, so a bad value never waits for the
         // day it is used. Reach is checked against the leg when the controller is built.

@@ -1144,8 +1144,12 @@ pub fn run_chart(path: &Path, trace: &RunTrace, title: &str) -> Result<(), Chart
         }
         for e in &trace.episodes {
             let text = format!("{} ({} cycles)", label(e.gait), e.cycles);
-            let (x0, y0) = top.px(e.start_s, top.y.end);
-            let (x1, _) = top.px(e.start_s + e.duration_s, top.y.end);
+            // An episode that began before (or ends after) a `--window-s` is labelled inside
+            // the part of it the chart shows.
+            let start_s = e.start_s.max(top.x.start);
+            let end_s = (e.start_s + e.duration_s).min(top.x.end);
+            let (x0, y0) = top.px(start_s, top.y.end);
+            let (x1, _) = top.px(end_s, top.y.end);
             let fits = x1 - x0 >= 7 * text.len() as i32 + 6;
             let text = if fits { text } else { label(e.gait) };
             if x1 - x0 >= 7 * text.len() as i32 + 6 {

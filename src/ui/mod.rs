@@ -60,6 +60,11 @@ pub const THETA_RANGE_DEG: std::ops::RangeInclusive<f64> = 0.20..=1.70;
 pub const T1_RANGE_MS: std::ops::RangeInclusive<f64> = 5.0..=60.0;
 /// σ' slider range, ms/N.
 pub const SIGMA_RANGE_MS_PER_N: std::ops::RangeInclusive<f64> = 0.0..=30.0;
+/// θ' where the default robot (`assets/robot.toml`) holds walk in the reproduced Fig. 12 with
+/// the paper's T1 and σ' (5000 s sweep, docs/reproduction.md): walk from ≈ 45 s on.
+pub const DEFAULT_ROBOT_WALK_THETA_DEG: f64 = 0.40;
+/// θ' in the default robot's trot band of the same sweep (its trot episodes are short: ≈ 6–20 cycles).
+pub const DEFAULT_ROBOT_TROT_THETA_DEG: f64 = 1.50;
 
 /// Plot time spans on offer, seconds; `None` is the whole run.
 pub const SPANS_S: [Option<f64>; 5] = [Some(5.0), Some(20.0), Some(60.0), Some(300.0), None];
@@ -398,6 +403,22 @@ impl UiState {
             }
             if ui.button("trot 1.09°").clicked() {
                 self.params = GaitParams::PAPER_TROT;
+            }
+        });
+        ui.horizontal(|ui| {
+            let hint = "where the default robot holds this gait in the reproduced Fig. 12 \
+                        (docs/reproduction.md)";
+            if ui.button("ours: walk 0.40°").on_hover_text(hint).clicked() {
+                self.params = GaitParams {
+                    theta_deg: DEFAULT_ROBOT_WALK_THETA_DEG,
+                    ..GaitParams::PAPER_WALK
+                };
+            }
+            if ui.button("trot 1.50°").on_hover_text(hint).clicked() {
+                self.params = GaitParams {
+                    theta_deg: DEFAULT_ROBOT_TROT_THETA_DEG,
+                    ..GaitParams::PAPER_WALK
+                };
             }
         });
         if self.params != before && self.params.validate().is_ok() {

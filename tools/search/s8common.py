@@ -7,7 +7,7 @@ def fmt(v):
 
 def sweep(s, a, b, step, dur, d):
     shutil.rmtree(d, ignore_errors=True)
-    cmd = ["target/release/quadgait", "sweep", "--robot", "assets/robot.toml", "--sigma", "8",
+    cmd = ["target/release/quadgait", "sweep", "--robot", "assets/robot-trot.toml", "--sigma", "8",
            "--from-deg", a, "--to-deg", b, "--step-deg", step, "--duration-s", dur,
            "--jobs", "1", "--quiet", "--out", d]
     for k, v in s.items():

@@ -43,7 +43,7 @@ for i in range(n):
     s = draw()
     d = f"/tmp/s8/rand/{seed}_{i}"
     shutil.rmtree(d, ignore_errors=True)
-    cmd = ["target/release/quadgait", "sweep", "--robot", "assets/robot.toml", "--sigma", "8",
+    cmd = ["target/release/quadgait", "sweep", "--robot", "assets/robot-trot.toml", "--sigma", "8",
            "--from-deg", "0.5", "--to-deg", "1.4", "--step-deg", "0.3", "--duration-s", dur,
            "--jobs", "1", "--quiet", "--out", d]
     for k, v in s.items():

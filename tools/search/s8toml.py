@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""Write a robot TOML: assets/robot.toml with the keys of SET.json replaced (each marked with a
-comment giving the shipped value). usage: s8toml.py SET.json OUT.toml HEADER.txt"""
+"""Write a robot TOML: assets/robot-trot.toml (the first model) with the keys of SET.json replaced (each marked with a
+comment giving the first model's value). usage: s8toml.py SET.json OUT.toml HEADER.txt"""
 import json, re, sys
 s = json.load(open(sys.argv[1])); out = sys.argv[2]; header = open(sys.argv[3]).read()
-lines = open("assets/robot.toml").read().split("\n")
+lines = open("assets/robot-trot.toml").read().split("\n")
 section = None; done = set()
 for i, l in enumerate(lines):
     m = re.match(r"^\[(\w+)\]", l)
