@@ -93,9 +93,10 @@ pub enum Command {
 /// The paper's three parameters on the command line.
 #[derive(Debug, Args, Clone)]
 pub struct ParamArgs {
-    /// θ': joint rotation per actuation, degrees (paper: 0.99 walk, 1.09 trot).
-    #[arg(long, default_value_t = 0.99, value_parser = parse_theta_deg, allow_negative_numbers = true)]
-    pub theta_deg: f64,
+    /// θ': joint rotation per actuation, degrees (paper: 0.99 walk, 1.09 trot) [default: 0.99,
+    /// the paper's walk condition; the app opens at 0.40, in the default robot's walk band].
+    #[arg(long, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub theta_deg: Option<f64>,
     /// T1: actuation period with no load, milliseconds.
     #[arg(long, default_value_t = 20.0, value_parser = parse_t1_ms, allow_negative_numbers = true)]
     pub t1_ms: f64,
@@ -121,10 +122,15 @@ pub struct ParamArgs {
 }
 
 impl ParamArgs {
-    /// As the rule's parameters.
+    /// As the rule's parameters; θ' is the paper's walk condition unless given.
     pub fn params(&self) -> GaitParams {
+        self.params_or(GaitParams::PAPER_WALK.theta_deg)
+    }
+
+    /// As the rule's parameters, with `default_theta_deg` where `--theta-deg` is not given.
+    pub fn params_or(&self, default_theta_deg: f64) -> GaitParams {
         GaitParams {
-            theta_deg: self.theta_deg,
+            theta_deg: self.theta_deg.unwrap_or(default_theta_deg),
             t1_ms: self.t1_ms,
             sigma_ms_per_n: self.sigma,
         }
@@ -683,7 +689,11 @@ fn bench_render(
 
 fn app(args: AppArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
-    let params = args.params.params();
+    // The app opens where something emerges on the default robot: its walk forms by ≈ 45 s at
+    // 0.40°, while at the paper's 0.99° it barely holds one (docs/reproduction.md).
+    let params = args
+        .params
+        .params_or(crate::ui::DEFAULT_ROBOT_WALK_THETA_DEG);
     params.validate().map_err(anyhow::Error::msg)?;
     crate::app::run(
         robot,
@@ -955,4 +965,28 @@ fn plot(args: PlotArgs) -> Result<ExitCode> {
     run_chart(&args.out, &trace, &title)?;
     sayln!("wrote {}", args.out.display());
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Cli, Command};
+    use clap::Parser;
+
+    #[test]
+    fn the_app_opens_in_the_walk_band_and_run_at_the_papers_walk_condition() {
+        let app = Cli::try_parse_from(["quadgait"]).expect("parses");
+        assert!(app.command.is_none());
+        let p = app
+            .app
+            .params
+            .params_or(crate::ui::DEFAULT_ROBOT_WALK_THETA_DEG);
+        assert_eq!(p.theta_deg, 0.40);
+        let given = Cli::try_parse_from(["quadgait", "--theta-deg", "1.2"]).expect("parses");
+        assert_eq!(given.app.params.params_or(0.40).theta_deg, 1.2);
+        let run = Cli::try_parse_from(["quadgait", "run"]).expect("parses");
+        let Some(Command::Run(r)) = run.command else {
+            panic!("not run: {:?}", run.command);
+        };
+        assert_eq!(r.params.params(), crate::controller::GaitParams::PAPER_WALK);
+    }
 }
