@@ -862,6 +862,9 @@ fn sweep(args: SweepArgs) -> Result<ExitCode> {
         wall.elapsed().as_secs_f64(),
         jobs
     );
+    for line in crate::sweep::summary_lines(&outcome.rows) {
+        sayln!("  {line}");
+    }
     if shard.count > 1 {
         // Shards share the directory on a cluster: one chart per shard would race and show a
         // part of the sweep. `merge --chart` draws the whole.
@@ -924,6 +927,9 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
         rows.len(),
         args.inputs.len()
     );
+    for line in crate::sweep::summary_lines(&rows) {
+        sayln!("  {line}");
+    }
     if let Some(chart) = &args.chart {
         crate::output::charts::fig12_chart(
             chart,

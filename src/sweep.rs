@@ -140,6 +140,53 @@ impl SweepRow {
     }
 }
 
+/// What a user reads first after a sweep: for each gait maintained anywhere in `rows`, in how
+/// many conditions, over which ω0 (Fig. 12's x axis) and its longest episode; then the falls.
+pub fn summary_lines(rows: &[SweepRow]) -> Vec<String> {
+    let mut lines = Vec::new();
+    for gait in Gait::ALL {
+        let held: Vec<&SweepRow> = rows
+            .iter()
+            .filter(|r| r.episodes.contains_key(&gait))
+            .collect();
+        let mut omega0: Vec<f64> = held.iter().map(|r| r.omega0_deg_s).collect();
+        omega0.sort_by(f64::total_cmp);
+        let (Some(lo), Some(hi)) = (omega0.first(), omega0.last()) else {
+            continue;
+        };
+        let m = omega0.len() / 2;
+        let median = if omega0.len() % 2 == 1 {
+            omega0[m]
+        } else {
+            0.5 * (omega0[m - 1] + omega0[m])
+        };
+        let longest = held
+            .iter()
+            .filter_map(|r| r.episodes.get(&gait))
+            .map(|s| s.longest_cycles)
+            .max()
+            .unwrap_or(0);
+        lines.push(format!(
+            "{:<13} maintained in {} of {} conditions, ω0 {lo:.1}–{hi:.1} °/s (median {median:.1}), longest {longest} cycles",
+            gait.name(),
+            held.len(),
+            rows.len(),
+        ));
+    }
+    if lines.is_empty() {
+        lines.push(format!(
+            "no gait maintained in any of {} conditions",
+            rows.len()
+        ));
+    }
+    lines.push(format!(
+        "fell: {} of {} conditions",
+        rows.iter().filter(|r| r.fell).count(),
+        rows.len()
+    ));
+    lines
+}
+
 /// Header of `sweep.csv` for the given extra keys.
 pub fn header(param_keys: &[String]) -> Vec<String> {
     let mut h = vec!["theta_deg".to_owned()];
@@ -487,4 +534,61 @@ pub fn merge_tables(inputs: &[PathBuf]) -> Result<(Vec<String>, Vec<SweepRow>), 
     let mut rows: Vec<SweepRow> = by_key.into_values().collect();
     sort_rows(&mut rows);
     Ok((header, rows))
+}
+
+#[cfg(test)]
+mod summary_tests {
+    use super::{GaitStats, SweepRow, summary_lines};
+    use crate::analysis::Gait;
+
+    fn row(theta_deg: f64, held: &[(Gait, usize)], fell: bool) -> SweepRow {
+        SweepRow {
+            theta_deg,
+            params: Vec::new(),
+            omega0_deg_s: theta_deg / 0.02,
+            gaits: held.iter().map(|h| h.0).collect(),
+            episodes: held
+                .iter()
+                .map(|&(g, cycles)| {
+                    let stats = GaitStats {
+                        first_s: 10.0,
+                        longest_s: cycles as f64,
+                        longest_cycles: cycles,
+                    };
+                    (g, stats)
+                })
+                .collect(),
+            mean_speed_m_s: 0.01,
+            fell,
+            lf_cycles: 100,
+            cycle_fraction: [0.0; 6],
+        }
+    }
+
+    #[test]
+    fn the_summary_gives_each_gaits_conditions_range_median_and_longest_episode() {
+        let rows = [
+            row(0.3, &[(Gait::Walk, 40)], false),
+            row(0.5, &[(Gait::Walk, 900)], false),
+            row(0.7, &[], false),
+            row(1.5, &[(Gait::Trot, 12), (Gait::Walk, 6)], false),
+            row(1.6, &[(Gait::Trot, 20)], true),
+        ];
+        let lines = summary_lines(&rows);
+        assert_eq!(
+            lines,
+            [
+                "walk          maintained in 3 of 5 conditions, ω0 15.0–75.0 °/s (median 25.0), longest 900 cycles",
+                "trot          maintained in 2 of 5 conditions, ω0 75.0–80.0 °/s (median 77.5), longest 20 cycles",
+                "fell: 1 of 5 conditions",
+            ]
+        );
+        assert_eq!(
+            summary_lines(&rows[2..3]),
+            [
+                "no gait maintained in any of 1 conditions",
+                "fell: 0 of 1 conditions"
+            ]
+        );
+    }
 }
