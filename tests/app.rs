@@ -1,6 +1,9 @@
 //! The app's pieces: the worker thread (commands in, telemetry out, faults reported), the panels'
 //! logic through egui_kittest, and the real window under Xvfb on the software adapter.
 
+mod common;
+
+use common::assert_clean_failure;
 use std::path::Path;
 use std::process::Command as Process;
 use std::sync::atomic::Ordering;
@@ -367,11 +370,6 @@ fn without_a_display_the_app_says_what_to_do_instead() {
         .env_remove("WAYLAND_DISPLAY")
         .output()
         .expect("runs");
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success());
-    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
-    assert!(
-        err.contains("quadgait capture") && err.contains("xvfb-run"),
-        "{err}"
-    );
+    assert_clean_failure(&o, 1, "quadgait capture");
+    assert_clean_failure(&o, 1, "xvfb-run");
 }

@@ -2,6 +2,9 @@
 //! input gets one clear line and a non-zero exit (2 for usage), never a panic; a diverging
 //! simulation stops with a message and keeps the rows already written.
 
+mod common;
+
+use common::assert_clean_failure;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::AtomicBool;
@@ -21,23 +24,6 @@ fn quadgait(args: &[&str]) -> Output {
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A failure the way users should see it: the exit code, one line naming the problem, no panic.
-fn assert_clean_failure(o: &Output, code: i32, mentions: &str) {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(code), "stderr: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    assert!(
-        err.to_lowercase().contains(&mentions.to_lowercase()),
-        "'{mentions}' not in: {err}"
-    );
-    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
-    // clap adds a "Usage:" and a "--help" hint to usage errors; the problem is on the first line.
-    assert!(lines[0].starts_with("error:"), "{err}");
-    if code != 2 {
-        assert_eq!(lines.len(), 1, "more than one line: {err}");
-    }
 }
 
 /// A copy of the shipped assets in a temp dir, with `edit` applied to the config text.

@@ -1,6 +1,9 @@
 //! The offscreen renderer, for real on whatever adapter wgpu finds — in CI Mesa's lavapipe
 //! (software Vulkan, installed by `.ci/run`). No test here skips when there is no adapter: it fails.
 
+mod common;
+
+use common::assert_clean_failure;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -268,25 +271,15 @@ fn no_adapter_is_one_clear_line_and_a_failure() {
         .env("VK_DRIVER_FILES", dir.path().join("none.json"))
         .output()
         .expect("runs");
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success());
-    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
-    assert!(
-        err.contains("mesa-vulkan-drivers"),
-        "says how to get one: {err}"
-    );
+    // One line that says how to get an adapter.
+    assert_clean_failure(&o, 1, "mesa-vulkan-drivers");
 
     let o = quadgait()
         .args(["bench", "--render", "--size", "32x32", "--frames", "1"])
         .env("WGPU_ADAPTER_NAME", "no-such-adapter-anywhere")
         .output()
         .expect("runs");
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success());
-    assert!(
-        err.contains("no-such-adapter-anywhere") && err.trim().lines().count() == 1,
-        "{err}"
-    );
+    assert_clean_failure(&o, 1, "no-such-adapter-anywhere");
 }
 
 #[test]

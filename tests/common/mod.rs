@@ -1,0 +1,20 @@
+//! Helpers the integration tests share.
+
+use std::process::Output;
+
+/// A failure the way users should see it: the exit code, one line naming the problem, no panic.
+pub fn assert_clean_failure(o: &Output, code: i32, mentions: &str) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(code), "stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    assert!(
+        err.to_lowercase().contains(&mentions.to_lowercase()),
+        "'{mentions}' not in: {err}"
+    );
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    // clap adds a "Usage:" and a "--help" hint to usage errors; the problem is on the first line.
+    assert!(lines[0].starts_with("error:"), "{err}");
+    if code != 2 {
+        assert_eq!(lines.len(), 1, "more than one line: {err}");
+    }
+}
