@@ -14,10 +14,13 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::analysis::{DEFAULT_TOLERANCE_RAD, Gait, GaitAnalyzer, gait_name};
 use crate::controller::GaitParams;
-use crate::experiment::{ConditionResult, Ending, run_condition};
+use crate::experiment::{
+    ConditionResult, Ending, ParamChange, run_condition, run_condition_scheduled,
+};
 use crate::model::config::ControllerKind;
 use crate::model::{ConfigOverride, Leg, Robot, RobotConfig};
 use crate::output::RunCsvWriter;
+use crate::output::charts::TimeMark;
 use crate::render::CameraPreset;
 use crate::sweep::{Shard, SweepAxis};
 
@@ -174,6 +177,10 @@ pub struct RunArgs {
     /// Per-step CSV output (t_s, phases, phase differences, toe forces, gait).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// Change parameters during the run, as the app's sliders do: AT_S:KEY=VALUE[,KEY=VALUE...],
+    /// keys theta_deg, t1_ms, sigma (e.g. `--change 300:theta_deg=1.5`); repeatable.
+    #[arg(long = "change", value_name = "AT_S:KEY=VALUE", value_parser = ParamChange::parse)]
+    pub changes: Vec<ParamChange>,
 }
 
 /// `quadgait sweep`.
@@ -226,6 +233,24 @@ pub struct PlotArgs {
     /// Toe force above which a leg counts as in stance.
     #[arg(long, default_value_t = 0.05)]
     pub contact_threshold_n: f64,
+    /// Mark a moment with a dashed line and a label, `AT_S[:LABEL]` (e.g. where `run --change`
+    /// moved θ': `--mark "400:theta' 0.40 -> 1.50"`); repeatable.
+    #[arg(long = "mark", value_name = "AT_S[:LABEL]", value_parser = parse_mark)]
+    pub marks: Vec<TimeMark>,
+}
+
+fn parse_mark(s: &str) -> Result<TimeMark, String> {
+    let (at, label) = s.split_once(':').unwrap_or((s, ""));
+    let t_s = at
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("'{at}' is not a time in seconds (expected AT_S[:LABEL])"))?;
+    Ok(TimeMark {
+        t_s,
+        label: label.to_owned(),
+    })
 }
 
 /// `quadgait merge`.
@@ -470,7 +495,17 @@ fn stop_flag() -> Arc<AtomicBool> {
 }
 
 fn run(args: RunArgs) -> Result<ExitCode> {
+    if let Some(late) = args.changes.iter().find(|c| c.at_s >= args.duration_s) {
+        anyhow::bail!(
+            "--change at {} s is not before the end of the run ({} s)",
+            late.at_s,
+            args.duration_s
+        );
+    }
     let robot = args.params.load_robot()?;
+    if !args.changes.is_empty() && robot.config.controller.kind != ControllerKind::Paper {
+        anyhow::bail!("--change sets the paper rule's theta', T1, sigma'; this robot runs tegotae");
+    }
     let params = args.params.params();
     let mut writer = match &args.out {
         Some(path) => Some(RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD)?),
@@ -478,17 +513,14 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     };
     let stop = stop_flag();
     let wall = Instant::now();
-    let result = run_condition(
-        &robot,
-        params,
-        args.duration_s,
-        &stop,
-        |s| match &mut writer {
-            Some(w) => w.write(s).map_err(|e| e.to_string()),
-            None => Ok(()),
-        },
-    )
-    .context("cannot build the robot")?;
+    let result =
+        run_condition_scheduled(&robot, params, &args.changes, args.duration_s, &stop, |s| {
+            match &mut writer {
+                Some(w) => w.write(s).map_err(|e| e.to_string()),
+                None => Ok(()),
+            }
+        })
+        .context("cannot build the robot")?;
     if let Some(w) = &mut writer {
         w.flush()?;
     }
@@ -526,7 +558,16 @@ pub fn summary(result: &ConditionResult, wall_s: f64) -> String {
         p.omega0_deg_s(),
         sim_s
     );
-    head + &summary_body(result, wall_s)
+    head + &changes_lines(result) + &summary_body(result, wall_s)
+}
+
+/// One "then at T s: ..." line per scheduled change that was applied.
+fn changes_lines(result: &ConditionResult) -> String {
+    result
+        .changes
+        .iter()
+        .map(|c| format!("then {}\n", c.describe()))
+        .collect()
 }
 
 /// The end-of-run report of whichever rule `config` ran: for the paper's rule [`summary`]; for
@@ -944,6 +985,7 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
 fn plot(args: PlotArgs) -> Result<ExitCode> {
     use crate::output::charts::{read_run_csv, run_chart};
     let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;
+    trace.marks = args.marks.clone();
     if let Some(w) = &args.window_s {
         let (a, b) = w
             .split_once(':')

@@ -1,6 +1,8 @@
 //! One condition, run headless: a simulation stepped for a duration, every sample handed to the
 //! analyzer and to an optional sink (the run CSV). `quadgait run`, the sweep and the benchmarks
-//! all go through [`run_condition`], so they measure the same thing.
+//! all go through [`run_condition`], so they measure the same thing. A run may carry a schedule
+//! of [`ParamChange`]s — the app's sliders, scripted — applied through the same
+//! [`Simulation::set_params`] the app's worker calls.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -23,11 +25,116 @@ pub enum Ending {
     SinkFailed(String),
 }
 
+/// A change of θ', T1 and/or σ' at a time into a run: what moving a slider in the app does, so a
+/// headless run can ask whether a running gait turns into another when θ' is raised or lowered.
+/// Like the slider, it takes effect at each leg's next actuation (section 3.2's rule reads the
+/// parameters only when it steps).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamChange {
+    /// Simulated time of the change, seconds from the start.
+    pub at_s: f64,
+    /// New θ', degrees, if it changes.
+    pub theta_deg: Option<f64>,
+    /// New T1, milliseconds, if it changes.
+    pub t1_ms: Option<f64>,
+    /// New σ', ms/N, if it changes.
+    pub sigma_ms_per_n: Option<f64>,
+}
+
+impl ParamChange {
+    /// `params` with this change applied.
+    pub fn apply(&self, params: GaitParams) -> GaitParams {
+        GaitParams {
+            theta_deg: self.theta_deg.unwrap_or(params.theta_deg),
+            t1_ms: self.t1_ms.unwrap_or(params.t1_ms),
+            sigma_ms_per_n: self.sigma_ms_per_n.unwrap_or(params.sigma_ms_per_n),
+        }
+    }
+
+    /// Parses `AT_S:KEY=VALUE[,KEY=VALUE…]`, keys `theta_deg`, `t1_ms`, `sigma` (the flags'
+    /// names), e.g. `300:theta_deg=1.5` or `120:t1_ms=25,sigma=10`. Each value is checked against
+    /// the range its flag accepts.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let form = "expected AT_S:KEY=VALUE[,KEY=VALUE...] with keys theta_deg, t1_ms, sigma, \
+                    e.g. 300:theta_deg=1.5";
+        let (at, rest) = s.split_once(':').ok_or_else(|| format!("'{s}': {form}"))?;
+        let at_s: f64 = at
+            .trim()
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite() && *v >= 0.0)
+            .ok_or_else(|| format!("'{at}' is not a time >= 0 in seconds ({form})"))?;
+        let mut change = ParamChange {
+            at_s,
+            theta_deg: None,
+            t1_ms: None,
+            sigma_ms_per_n: None,
+        };
+        for item in rest.split(',') {
+            let (key, value) = item
+                .split_once('=')
+                .ok_or_else(|| format!("'{item}': {form}"))?;
+            let value: f64 = value
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite())
+                .ok_or_else(|| format!("'{value}' is not a number (in '{s}')"))?;
+            let (slot, valid, range) = match key.trim() {
+                "theta_deg" => (
+                    &mut change.theta_deg,
+                    GaitParams::theta_deg_valid as fn(f64) -> bool,
+                    "theta' must be in (0, 30] degrees",
+                ),
+                "t1_ms" => (
+                    &mut change.t1_ms,
+                    GaitParams::t1_ms_valid as fn(f64) -> bool,
+                    "T1 must be in (0, 10000] ms",
+                ),
+                "sigma" => (
+                    &mut change.sigma_ms_per_n,
+                    GaitParams::sigma_ms_per_n_valid as fn(f64) -> bool,
+                    "sigma' must be in [0, 10000] ms/N",
+                ),
+                other => {
+                    return Err(format!(
+                        "unknown key '{other}' in '{s}' (keys: theta_deg, t1_ms, sigma)"
+                    ));
+                }
+            };
+            if !valid(value) {
+                return Err(format!("{range}, got {value} (in '{s}')"));
+            }
+            if slot.replace(value).is_some() {
+                return Err(format!("'{}' given twice in '{s}'", key.trim()));
+            }
+        }
+        Ok(change)
+    }
+
+    /// "at 300.0 s: theta' = 1.50 deg" (only what changes).
+    pub fn describe(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(v) = self.theta_deg {
+            parts.push(format!("theta' = {v:.2} deg"));
+        }
+        if let Some(v) = self.t1_ms {
+            parts.push(format!("T1 = {v} ms"));
+        }
+        if let Some(v) = self.sigma_ms_per_n {
+            parts.push(format!("sigma' = {v} ms/N"));
+        }
+        format!("at {:.1} s: {}", self.at_s, parts.join(", "))
+    }
+}
+
 /// The result of one condition.
 #[derive(Debug)]
 pub struct ConditionResult {
-    /// The parameters it ran with.
+    /// The parameters it started with.
     pub params: GaitParams,
+    /// The scheduled changes that were applied, in order (empty for a plain condition).
+    pub changes: Vec<ParamChange>,
     /// The analysis of every step that ran.
     pub analyzer: GaitAnalyzer,
     /// Steps taken.
@@ -54,9 +161,23 @@ pub fn run_condition(
     stop: &AtomicBool,
     sink: impl FnMut(&StepSample) -> Result<(), String>,
 ) -> Result<ConditionResult, ConfigError> {
+    run_condition_scheduled(robot, params, &[], duration_s, stop, sink)
+}
+
+/// [`run_condition`] with `changes` applied at their times (in any order; a change at or after
+/// the end never applies).
+pub fn run_condition_scheduled(
+    robot: &Robot,
+    params: GaitParams,
+    changes: &[ParamChange],
+    duration_s: f64,
+    stop: &AtomicBool,
+    sink: impl FnMut(&StepSample) -> Result<(), String>,
+) -> Result<ConditionResult, ConfigError> {
     let sim = Simulation::new(robot, params)?;
-    Ok(run_simulation(
+    Ok(step_and_analyse(
         sim,
+        changes,
         duration_s,
         robot.config.controller.contact_threshold_n,
         stop,
@@ -66,7 +187,19 @@ pub fn run_condition(
 
 /// Steps an existing simulation for `duration_s` more, analysing and sinking every sample.
 pub fn run_simulation(
+    sim: Simulation,
+    duration_s: f64,
+    contact_threshold_n: f64,
+    stop: &AtomicBool,
+    sink: impl FnMut(&StepSample) -> Result<(), String>,
+) -> ConditionResult {
+    step_and_analyse(sim, &[], duration_s, contact_threshold_n, stop, sink)
+}
+
+/// The one stepping loop behind every headless run.
+fn step_and_analyse(
     mut sim: Simulation,
+    changes: &[ParamChange],
     duration_s: f64,
     contact_threshold_n: f64,
     stop: &AtomicBool,
@@ -74,6 +207,15 @@ pub fn run_simulation(
 ) -> ConditionResult {
     let params = sim.params();
     let dt_s = sim.dt_s();
+    // Each change applies before the first step that starts at or after its time; steps are
+    // counted from this call (a fresh simulation starts at 0 s).
+    let mut pending: Vec<(u64, ParamChange)> = changes
+        .iter()
+        .map(|c| (((c.at_s / dt_s) - 1e-9).ceil().max(0.0) as u64, *c))
+        .collect();
+    pending.sort_by_key(|(step, _)| *step);
+    let mut pending = pending.into_iter().peekable();
+    let mut applied = Vec::new();
     let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, contact_threshold_n);
     let steps_total = (duration_s / sim.dt_s()).round() as u64;
     let mut steps = 0;
@@ -82,6 +224,10 @@ pub fn run_simulation(
         if stop.load(Ordering::Relaxed) {
             ending = Ending::Interrupted;
             break;
+        }
+        while let Some((_, change)) = pending.next_if(|(at_step, _)| *at_step <= steps) {
+            sim.set_params(change.apply(sim.params()));
+            applied.push(change);
         }
         match sim.step() {
             Ok(sample) => {
@@ -100,6 +246,7 @@ pub fn run_simulation(
     }
     ConditionResult {
         params,
+        changes: applied,
         analyzer,
         steps,
         dt_s,

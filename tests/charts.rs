@@ -10,7 +10,7 @@ use quadgait::output::RUN_CSV_HEADER;
 use quadgait::output::charts::{
     BACKGROUND_RGB, ChartError, EPISODE_SHADE_ALPHA, FIG12_SIZE, HEATMAP_SIZE_1D, HEATMAP_SIZE_2D,
     NO_GAIT_RGB, PAPER_TROT_OMEGA0_DEG_S, PAPER_WALK_OMEGA0_DEG_S, RUN_CHART_SIZE, RunTrace,
-    fig12_chart, fig12_marker_px, gait_rgb, heatmap_cell_px, heatmap_chart, read_run_csv,
+    TimeMark, fig12_chart, fig12_marker_px, gait_rgb, heatmap_cell_px, heatmap_chart, read_run_csv,
     run_chart,
 };
 use quadgait::sweep::{GaitStats, SweepRow};
@@ -438,6 +438,64 @@ fn run_csv_of_a_trot_yields_a_maintained_trot() {
     // Footfall bars: dark pixels, about half of four rows.
     let dark = img.count(|p| p == [45, 45, 45]);
     assert!(dark > 50_000, "only {dark} stance pixels");
+}
+
+#[test]
+fn marks_are_dashed_lines_where_their_times_are() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = dir.path().join("run.csv");
+    std::fs::write(&csv, trot_csv(30.0)).expect("csv");
+    let plain = read_run_csv(&csv, 0.5).expect("read");
+    let png = dir.path().join("plain.png");
+    run_chart(&png, &plain, "marks").expect("drawn");
+    let base = decode(&png);
+    // The column where a mark at `t_s` draws its line: the column with the most pixels that
+    // are near-black there and not in the unmarked chart.
+    let column = |t_s: f64| -> (i32, usize) {
+        let mut trace = plain.clone();
+        trace.marks = vec![TimeMark {
+            t_s,
+            label: "theta' changed".into(),
+        }];
+        let png = dir.path().join(format!("mark{t_s}.png"));
+        run_chart(&png, &trace, "marks").expect("drawn");
+        let img = decode(&png);
+        let dark = |c: [u8; 3]| c.iter().all(|&v| v < 60);
+        (0..img.w as i32)
+            .map(|x| {
+                let n = (0..RUN_CHART_SIZE.1 as i32 / 2)
+                    .filter(|&y| dark(img.at(x, y)) && !dark(base.at(x, y)))
+                    .count();
+                (x, n)
+            })
+            .max_by_key(|&(_, n)| n)
+            .expect("columns")
+    };
+    let (x1, n1) = column(7.5);
+    let (x2, n2) = column(15.0);
+    let (x3, n3) = column(22.5);
+    // Dashed (6 on, 4 off) over the ~440 px tall panel: about 260 px in its column.
+    for n in [n1, n2, n3] {
+        assert!(
+            (150..=450).contains(&n),
+            "{n} new dark pixels in the mark's column"
+        );
+    }
+    // Equal steps in time are equal steps on the axis (within 2 px of rounding).
+    assert!(x1 < x2 && x2 < x3, "{x1} {x2} {x3}");
+    assert!(((x3 - x2) - (x2 - x1)).abs() <= 2, "{x1} {x2} {x3}");
+    // A mark outside the window is not drawn.
+    let mut outside = plain.clone();
+    outside.marks = vec![TimeMark {
+        t_s: 99.0,
+        label: "later".into(),
+    }];
+    let png = dir.path().join("outside.png");
+    run_chart(&png, &outside, "marks").expect("drawn");
+    assert!(
+        decode(&png).rgb == base.rgb,
+        "a mark outside the run was drawn"
+    );
 }
 
 #[test]

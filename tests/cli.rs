@@ -105,10 +105,49 @@ fn bad_parameters_are_usage_errors() {
         (vec!["run", "--duration-s", "-10"], "duration"),
         (vec!["frobnicate"], "unrecognized subcommand"),
         (vec!["run", "--set", "nonsense"], "KEY=VALUE"),
+        (vec!["run", "--change", "10:speed=2"], "unknown key 'speed'"),
+        (vec!["run", "--change", "10:theta_deg=99"], "theta' must be"),
+        (
+            vec!["plot", "x.csv", "--out", "x.png", "--mark", "soon"],
+            "not a time",
+        ),
     ] {
         let o = quadgait(&args);
         assert_clean_failure(&o, 2, mentions);
     }
+    // A change after the end of the run is refused before anything runs.
+    let late = quadgait(&["run", "--duration-s", "5", "--change", "5:theta_deg=1.5"]);
+    assert_clean_failure(&late, 1, "not before the end of the run");
+}
+
+#[test]
+fn run_reports_its_parameter_changes() {
+    let o = quadgait(&[
+        "run",
+        "--theta-deg",
+        "0.4",
+        "--duration-s",
+        "4",
+        "--change",
+        "2:theta_deg=1.5",
+        "--change",
+        "3:sigma=10,t1_ms=25",
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(lines[0].starts_with("theta' = 0.40 deg"), "{out}");
+    assert_eq!(lines[1], "then at 2.0 s: theta' = 1.50 deg", "{out}");
+    assert_eq!(
+        lines[2], "then at 3.0 s: T1 = 25 ms, sigma' = 10 ms/N",
+        "{out}"
+    );
+    assert!(lines[0].ends_with("; 4 s simulated"), "{out}");
+    assert!(lines[3].starts_with("maintained gaits"), "{out}");
 }
 
 #[test]

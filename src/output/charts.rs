@@ -918,6 +918,18 @@ pub struct RunTrace {
     pub stance: Vec<[bool; 4]>,
     /// Maintained episodes (more than five LF cycles), in time order.
     pub episodes: Vec<Episode>,
+    /// Moments to mark with a vertical line and a label, e.g. where `run --change` moved θ'
+    /// (the run CSV does not record the parameters, so the plot is told).
+    pub marks: Vec<TimeMark>,
+}
+
+/// A labelled moment on a run chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeMark {
+    /// When, seconds of simulated time.
+    pub t_s: f64,
+    /// What happened then.
+    pub label: String,
 }
 
 /// Reads a run CSV (header [`RUN_CSV_HEADER`], as `quadgait run --out` writes it) into a
@@ -1141,6 +1153,26 @@ pub fn run_chart(path: &Path, trace: &RunTrace, title: &str) -> Result<(), Chart
                     .step_by(stride)
                     .map(|i| Circle::new((t[i], trace.dphi[i][j] / quarter), 1, colour.filled())),
             )?;
+        }
+        // Marks on top of the points, so a change of θ' is visible where the phases are dense.
+        let marks: Vec<&TimeMark> = trace
+            .marks
+            .iter()
+            .filter(|m| top.x.contains(&m.t_s))
+            .collect();
+        for m in &marks {
+            chart.draw_series(std::iter::once(plotters::element::DashedPathElement::new(
+                vec![(m.t_s, top.y.start), (m.t_s, top.y.end)],
+                6,
+                4,
+                BLACK.stroke_width(2),
+            )))?;
+            let (x, y) = top.px(m.t_s, top.y.start);
+            root.draw(&Text::new(
+                m.label.clone(),
+                (x + 7, y - 18),
+                font(13).pos(Pos::new(HPos::Left, VPos::Top)),
+            ))?;
         }
         for e in &trace.episodes {
             let text = format!("{} ({} cycles)", label(e.gait), e.cycles);
