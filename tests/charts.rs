@@ -6,12 +6,13 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use quadgait::analysis::Gait;
+use quadgait::model::Leg;
 use quadgait::output::RUN_CSV_HEADER;
 use quadgait::output::charts::{
     BACKGROUND_RGB, ChartError, EPISODE_SHADE_ALPHA, FIG12_SIZE, HEATMAP_SIZE_1D, HEATMAP_SIZE_2D,
-    NO_GAIT_RGB, PAPER_TROT_OMEGA0_DEG_S, PAPER_WALK_OMEGA0_DEG_S, RUN_CHART_SIZE, RunTrace,
-    TimeMark, fig12_chart, fig12_marker_px, gait_rgb, heatmap_cell_px, heatmap_chart, read_run_csv,
-    run_chart,
+    LEG_RGB, NO_GAIT_RGB, PAPER_TROT_OMEGA0_DEG_S, PAPER_WALK_OMEGA0_DEG_S, RUN_CHART_SIZE,
+    RunTrace, TimeMark, fig12_chart, fig12_marker_px, gait_rgb, heatmap_cell_px, heatmap_chart,
+    read_run_csv, run_chart,
 };
 use quadgait::sweep::{GaitStats, SweepRow};
 
@@ -438,6 +439,11 @@ fn run_csv_of_a_trot_yields_a_maintained_trot() {
     // Footfall bars: dark pixels, about half of four rows.
     let dark = img.count(|p| p == [45, 45, 45]);
     assert!(dark > 50_000, "only {dark} stance pixels");
+    // Δφ in the legs' colours, the app's: RF's line at π (drawn over LH's) and RH's at 0.
+    for leg in [Leg::RF, Leg::RH] {
+        let n = img.count(|p| p == LEG_RGB[leg.index()]);
+        assert!(n > 1000, "only {n} pixels in {leg:?}'s colour");
+    }
 }
 
 #[test]

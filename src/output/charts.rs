@@ -137,10 +137,14 @@ const FELL_OUTLINE: RGBColor = RGBColor(120, 0, 0);
 const TICK_GREY: RGBColor = RGBColor(110, 110, 110);
 const SEPARATOR_GREY: RGBColor = RGBColor(225, 225, 225);
 const STANCE_DARK: RGBColor = RGBColor(45, 45, 45);
+/// Each leg's colour (LF, LH, RF, RH) in every plot: these charts and the app's live plots use
+/// the same, so a saved figure reads like the screen.
+pub const LEG_RGB: [[u8; 3]; 4] = [[220, 60, 50], [40, 150, 60], [50, 100, 220], [200, 140, 20]];
+/// Δφ of LH, RF, RH behind LF, each in its leg's colour.
 const DPHI_RGB: [RGBColor; 3] = [
-    RGBColor(200, 30, 30),
-    RGBColor(20, 130, 40),
-    RGBColor(30, 40, 200),
+    RGBColor(LEG_RGB[1][0], LEG_RGB[1][1], LEG_RGB[1][2]),
+    RGBColor(LEG_RGB[2][0], LEG_RGB[2][1], LEG_RGB[2][2]),
+    RGBColor(LEG_RGB[3][0], LEG_RGB[3][1], LEG_RGB[3][2]),
 ];
 
 /// A gait's name for labels ("diagonal walk" rather than the CSV's "diagonal_walk").

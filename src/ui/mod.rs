@@ -13,6 +13,7 @@ use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
 
 use crate::analysis::{MAINTAINED_MIN_CYCLES, footfalls, gait_name, phase_differences};
 use crate::controller::GaitParams;
+use crate::output::charts::LEG_RGB;
 use crate::render::{Camera, CameraPreset};
 use crate::sim::{Snapshot, StepSample};
 use crate::worker::{CurrentGait, SPEEDS, Speed, Status, Telemetry};
@@ -77,13 +78,16 @@ pub const MAX_PLOT_POINTS: usize = 1500;
 /// Most samples the plots keep (≈ 60 MB); see [`History::extend`].
 pub const MAX_HISTORY: usize = 1_000_000;
 
-/// Leg colours in the plots (LF, LH, RF, RH), after the paper's figures.
-pub const LEG_COLOURS: [Color32; 4] = [
-    Color32::from_rgb(220, 60, 50),
-    Color32::from_rgb(40, 150, 60),
-    Color32::from_rgb(50, 100, 220),
-    Color32::from_rgb(200, 140, 20),
-];
+/// Leg colours in the plots (LF, LH, RF, RH): the PNG charts' [`LEG_RGB`].
+pub const LEG_COLOURS: [Color32; 4] = {
+    let c = LEG_RGB;
+    [
+        Color32::from_rgb(c[0][0], c[0][1], c[0][2]),
+        Color32::from_rgb(c[1][0], c[1][1], c[1][2]),
+        Color32::from_rgb(c[2][0], c[2][1], c[2][2]),
+        Color32::from_rgb(c[3][0], c[3][1], c[3][2]),
+    ]
+};
 const LEG_NAMES: [&str; 4] = ["LF", "LH", "RF", "RH"];
 
 /// The run's series as the plots want them, appended from the worker's samples.
