@@ -53,7 +53,7 @@ impl ParamChange {
 
     /// Parses `AT_S:KEY=VALUE[,KEY=VALUE…]`, keys `theta_deg`, `t1_ms`, `sigma` (the flags'
     /// names), e.g. `300:theta_deg=1.5` or `120:t1_ms=25,sigma=10`. Each value is checked against
-    /// the range its flag accepts.
+    /// [`GaitParams::validate`]'s ranges.
     pub fn parse(s: &str) -> Result<Self, String> {
         let form = "expected AT_S:KEY=VALUE[,KEY=VALUE...] with keys theta_deg, t1_ms, sigma, \
                     e.g. 300:theta_deg=1.5";
@@ -80,35 +80,25 @@ impl ParamChange {
                 .ok()
                 .filter(|v: &f64| v.is_finite())
                 .ok_or_else(|| format!("'{value}' is not a number (in '{s}')"))?;
-            let (slot, valid, range) = match key.trim() {
-                "theta_deg" => (
-                    &mut change.theta_deg,
-                    GaitParams::theta_deg_valid as fn(f64) -> bool,
-                    "theta' must be in (0, 30] degrees",
-                ),
-                "t1_ms" => (
-                    &mut change.t1_ms,
-                    GaitParams::t1_ms_valid as fn(f64) -> bool,
-                    "T1 must be in (0, 10000] ms",
-                ),
-                "sigma" => (
-                    &mut change.sigma_ms_per_n,
-                    GaitParams::sigma_ms_per_n_valid as fn(f64) -> bool,
-                    "sigma' must be in [0, 10000] ms/N",
-                ),
+            let slot = match key.trim() {
+                "theta_deg" => &mut change.theta_deg,
+                "t1_ms" => &mut change.t1_ms,
+                "sigma" => &mut change.sigma_ms_per_n,
                 other => {
                     return Err(format!(
                         "unknown key '{other}' in '{s}' (keys: theta_deg, t1_ms, sigma)"
                     ));
                 }
             };
-            if !valid(value) {
-                return Err(format!("{range}, got {value} (in '{s}')"));
-            }
             if slot.replace(value).is_some() {
                 return Err(format!("'{}' given twice in '{s}'", key.trim()));
             }
         }
+        // The ranges (and their messages) are GaitParams' own, as for the flags.
+        change
+            .apply(GaitParams::PAPER_WALK)
+            .validate()
+            .map_err(|e| format!("{e} (in '{s}')"))?;
         Ok(change)
     }
 

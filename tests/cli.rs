@@ -106,7 +106,10 @@ fn bad_parameters_are_usage_errors() {
         (vec!["frobnicate"], "unrecognized subcommand"),
         (vec!["run", "--set", "nonsense"], "KEY=VALUE"),
         (vec!["run", "--change", "10:speed=2"], "unknown key 'speed'"),
-        (vec!["run", "--change", "10:theta_deg=99"], "theta' must be"),
+        (
+            vec!["run", "--change", "10:theta_deg=99"],
+            "theta' = 99 deg must be in (0, 30]",
+        ),
         (
             vec!["plot", "x.csv", "--out", "x.png", "--mark", "soon"],
             "not a time",

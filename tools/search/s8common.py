@@ -5,9 +5,9 @@ import csv, shutil, subprocess
 def fmt(v):
     return f'"{v}"' if isinstance(v, str) else str(v)
 
-def sweep(s, a, b, step, dur, d):
+def sweep(s, a, b, step, dur, d, robot="assets/robot-trot.toml"):
     shutil.rmtree(d, ignore_errors=True)
-    cmd = ["target/release/quadgait", "sweep", "--robot", "assets/robot-trot.toml", "--sigma", "8",
+    cmd = ["target/release/quadgait", "sweep", "--robot", robot, "--sigma", "8",
            "--from-deg", a, "--to-deg", b, "--step-deg", step, "--duration-s", dur,
            "--jobs", "1", "--quiet", "--out", d]
     for k, v in s.items():
