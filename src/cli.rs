@@ -91,6 +91,35 @@ pub enum Command {
     Bench(BenchArgs),
     /// Simulate headless to a time and draw the robot offscreen to PNG (or a numbered sequence).
     Capture(CaptureArgs),
+    /// The same θ' sweep at the shipped numerics, twice the solver iterations and half the
+    /// physics step: which maintained gaits survive refining the solve (resumable).
+    Convergence(ConvergenceArgs),
+}
+
+/// `quadgait convergence`.
+#[derive(Debug, Args)]
+pub struct ConvergenceArgs {
+    /// First θ', degrees.
+    #[arg(long, default_value_t = 0.20, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub from_deg: f64,
+    /// Last θ', degrees.
+    #[arg(long, default_value_t = 1.70, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub to_deg: f64,
+    /// θ' step, degrees.
+    #[arg(long, default_value_t = 0.10, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub step_deg: f64,
+    /// Simulated time per condition, seconds.
+    #[arg(long, default_value_t = 600.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
+    pub duration_s: f64,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub jobs: Option<u32>,
+    /// Output directory: one sweep folder per refinement and `convergence.txt`.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Parameters (θ' is swept) and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
 }
 
 /// The paper's three parameters on the command line.
@@ -482,6 +511,7 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
         Command::Merge(args) => merge(args),
         Command::Plot(args) => plot(args),
         Command::Capture(args) => capture(args),
+        Command::Convergence(args) => convergence(args),
     }
 }
 
@@ -796,6 +826,32 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
         path.display(),
         c.total_mass_kg()
     );
+    let quarter_kg = c.total_mass_kg() / 4.0;
+    sayln!(
+        "toe contact: {} Hz, damping ratio {} = {:.0} N/m, {:.1} N*s/m for a toe carrying a \
+         quarter of the robot ({:.3} kg); friction {}",
+        c.contact.natural_frequency_hz,
+        c.contact.damping_ratio,
+        c.contact.stiffness_n_per_m(quarter_kg),
+        c.contact.damping_ns_per_m(quarter_kg),
+        quarter_kg,
+        c.contact.friction
+    );
+    sayln!(
+        "servo: {} N*m/rad, {} N*m*s/rad, stall torque {} N*m, no-load speed {} rad/s, armature {} kg*m^2",
+        c.servo.stiffness_nm_per_rad,
+        c.servo.damping_nms_per_rad,
+        c.servo.max_torque_nm,
+        c.servo.no_load_speed_rad_s,
+        c.servo.armature_kgm2
+    );
+    sayln!(
+        "physics: control step {} ms, {} physics step(s) of {:.3} ms, {} solver iteration(s)",
+        c.physics.dt_ms,
+        c.physics.substeps,
+        c.physics.physics_dt_s() * 1e3,
+        c.physics.solver_iterations
+    );
     for leg in [Leg::LF, Leg::LH] {
         let t = crate::controller::Trajectory::of(c, leg)?;
         let (swing, stance) = t.joint_travel_rad();
@@ -921,6 +977,76 @@ fn sweep(args: SweepArgs) -> Result<ExitCode> {
         eprintln!("interrupted: rerun the same command to resume");
         return Ok(ExitCode::from(130));
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
+    use crate::convergence::{compare, refinements, report_lines, sweep_dir};
+    use crate::sweep_run::{SweepPlan, append_log, run_sweep};
+    let robot_path = args
+        .params
+        .robot
+        .clone()
+        .unwrap_or_else(RobotConfig::default_path);
+    let user_overrides = args.params.config_overrides();
+    let config = RobotConfig::load_with(&robot_path, &user_overrides)?;
+    let settings = refinements(&config);
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |j| j as usize,
+    );
+    let stop = stop_flag();
+    let mut tables = Vec::new();
+    for r in &settings {
+        let plan = SweepPlan {
+            theta: SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
+                .map_err(anyhow::Error::msg)?,
+            axes: Vec::new(),
+            base: args.params.params(),
+            robot_path: robot_path.clone(),
+            overrides: [user_overrides.clone(), r.overrides.clone()].concat(),
+            duration_s: args.duration_s,
+            jobs,
+            shard: Shard::ALL,
+            out_dir: sweep_dir(&args.out, r),
+        };
+        let wall = Instant::now();
+        let dir = plan.out_dir.clone();
+        let outcome = run_sweep(&plan, &stop, &|done, total, row| {
+            append_log(
+                &dir,
+                &format!("{done}/{total} theta {:.2}: {:?}", row.theta_deg, row.gaits),
+            );
+        })
+        .map_err(anyhow::Error::msg)?;
+        sayln!(
+            "{} ({}): {} conditions ({} already there) in {:.1} s",
+            r.name,
+            r.describe,
+            outcome.planned,
+            outcome.skipped,
+            wall.elapsed().as_secs_f64()
+        );
+        if outcome.interrupted {
+            eprintln!("interrupted: rerun the same command to resume");
+            return Ok(ExitCode::from(130));
+        }
+        tables.push(outcome.rows);
+    }
+    let lines = report_lines(&settings, &compare(&tables));
+    let text = format!(
+        "# quadgait convergence, robot {}{}, {} s per condition\n{}\n",
+        robot_path.display(),
+        user_overrides
+            .iter()
+            .map(|o| format!(" --set {}={}", o.key, o.value))
+            .collect::<String>(),
+        args.duration_s,
+        lines.join("\n")
+    );
+    let report = args.out.join("convergence.txt");
+    std::fs::write(&report, &text).with_context(|| format!("cannot write {}", report.display()))?;
+    say(&text);
     Ok(ExitCode::SUCCESS)
 }
 

@@ -17,6 +17,7 @@ pub mod app;
 pub mod capture;
 pub mod cli;
 pub mod controller;
+pub mod convergence;
 pub mod experiment;
 pub mod model;
 pub mod output;

@@ -104,8 +104,16 @@ pub fn build_world(
     let cfg = &robot.config;
     let mut world = PhysicsWorld::new();
     world.gravity = Vec3::new(0.0, 0.0, -cfg.physics.gravity_m_s2 as f32);
-    world.integration_parameters.dt = (cfg.physics.dt_ms * 1e-3) as f32;
+    world.integration_parameters.dt = cfg.physics.physics_dt_s() as f32;
     world.integration_parameters.num_solver_iterations = cfg.physics.solver_iterations;
+    // The floor is fixed, so toe contacts use the static softness; both are set so that every
+    // contact has the config's stated spring.
+    let softness = SpringCoefficients::new(
+        cfg.contact.natural_frequency_hz as f32,
+        cfg.contact.damping_ratio as f32,
+    );
+    world.integration_parameters.contact_softness = softness;
+    world.integration_parameters.static_contact_softness = softness;
 
     let friction = cfg.contact.friction as f32;
     let restitution = cfg.contact.restitution as f32;

@@ -124,6 +124,27 @@ impl ConfigOverride {
 /// and `--set controller.kind=tegotae` work on config files written before those keys existed.
 /// Keys the file has are left alone; a file without `[controller]` still fails to parse.
 fn insert_optional_defaults(table: &mut toml::Table) {
+    let mut default = |section: &str, key: &str, value: toml::Value| {
+        if let Some(toml::Value::Table(t)) = table.get_mut(section) {
+            t.entry(key).or_insert(value);
+        }
+    };
+    default(
+        "servo",
+        "no_load_speed_rad_s",
+        toml::Value::Float(unlimited()),
+    );
+    default(
+        "contact",
+        "natural_frequency_hz",
+        toml::Value::Float(ContactConfig::RAPIER_NATURAL_FREQUENCY_HZ),
+    );
+    default(
+        "contact",
+        "damping_ratio",
+        toml::Value::Float(ContactConfig::RAPIER_DAMPING_RATIO),
+    );
+    default("physics", "substeps", toml::Value::Integer(1));
     if let Some(toml::Value::Table(controller)) = table.get_mut("controller") {
         controller
             .entry("kind")
@@ -294,6 +315,14 @@ pub struct ServoConfig {
     pub max_torque_nm: f64,
     /// Reflected rotor inertia added to each joint.
     pub armature_kgm2: f64,
+    /// The motor's no-load speed: the torque it can give falls linearly from `max_torque_nm`
+    /// at rest to zero at this joint speed (a DC motor's torque–speed line). `inf`: no limit.
+    #[serde(default = "unlimited")]
+    pub no_load_speed_rad_s: f64,
+}
+
+fn unlimited() -> f64 {
+    f64::INFINITY
 }
 
 fn default_servo_model() -> ServoModel {
@@ -311,6 +340,40 @@ pub struct ContactConfig {
     /// Do thighs and shanks collide with the floor (they touch it only in a fall)?
     #[serde(default = "default_true")]
     pub leg_links_collide: bool,
+    /// Natural frequency of the floor contact's spring. rapier (and MuJoCo's `solref`) soften a
+    /// contact as a mass-normalised spring–damper; [`Self::stiffness_n_per_m`] gives it in N/m.
+    #[serde(default = "ContactConfig::default_natural_frequency_hz")]
+    pub natural_frequency_hz: f64,
+    /// Damping ratio of that spring (1: critically damped).
+    #[serde(default = "ContactConfig::default_damping_ratio")]
+    pub damping_ratio: f64,
+}
+
+impl ContactConfig {
+    /// rapier 0.36's own softness for contacts with a fixed body (`static_contact_softness`).
+    pub const RAPIER_NATURAL_FREQUENCY_HZ: f64 = 60.0;
+    /// rapier 0.36's own damping ratio for contacts (`contact_softness`).
+    pub const RAPIER_DAMPING_RATIO: f64 = 10.0;
+
+    fn default_natural_frequency_hz() -> f64 {
+        Self::RAPIER_NATURAL_FREQUENCY_HZ
+    }
+
+    fn default_damping_ratio() -> f64 {
+        Self::RAPIER_DAMPING_RATIO
+    }
+
+    /// The contact's stiffness in N/m as felt by a toe carrying `mass_kg` (a quarter of the
+    /// robot standing): k = m·(2π f)². The engines scale the spring with the constraint's mass,
+    /// so this is the figure to compare with a rubber tip's measured stiffness.
+    pub fn stiffness_n_per_m(&self, mass_kg: f64) -> f64 {
+        mass_kg * (std::f64::consts::TAU * self.natural_frequency_hz).powi(2)
+    }
+
+    /// The contact's damping in N·s/m for the same mass: c = 2ζ·m·(2π f).
+    pub fn damping_ns_per_m(&self, mass_kg: f64) -> f64 {
+        2.0 * self.damping_ratio * mass_kg * std::f64::consts::TAU * self.natural_frequency_hz
+    }
 }
 
 fn default_true() -> bool {
@@ -449,6 +512,22 @@ pub struct PhysicsConfig {
     pub gravity_m_s2: f64,
     /// rapier's `num_solver_iterations`.
     pub solver_iterations: usize,
+    /// Physics steps inside each control step of `dt_ms` (CoppeliaSim's default is two 5 ms
+    /// dynamics steps per 10 ms frame). The rule still runs once per `dt_ms`; the toe force it
+    /// reads is the mean over the sub-steps.
+    #[serde(default = "one")]
+    pub substeps: usize,
+}
+
+fn one() -> usize {
+    1
+}
+
+impl PhysicsConfig {
+    /// The physics step: `dt_ms / substeps`.
+    pub fn physics_dt_s(&self) -> f64 {
+        self.dt_ms * 1e-3 / self.substeps as f64
+    }
 }
 
 /// The whole robot configuration file.
@@ -577,6 +656,27 @@ impl RobotConfig {
         nonneg("servo.damping_nms_per_rad", s.damping_nms_per_rad)?;
         pos("servo.max_torque_nm", s.max_torque_nm)?;
         nonneg("servo.armature_kgm2", s.armature_kgm2)?;
+        // inf (no speed limit) is the one non-finite value allowed here.
+        if s.no_load_speed_rad_s.is_nan() || s.no_load_speed_rad_s <= 0.0 {
+            return Err(ConfigError::Range {
+                key: "servo.no_load_speed_rad_s".into(),
+                value: s.no_load_speed_rad_s,
+                why: "must be > 0 (inf: no limit)",
+            });
+        }
+        check(
+            "contact.natural_frequency_hz",
+            self.contact.natural_frequency_hz,
+            self.contact.natural_frequency_hz > 0.0
+                && self.contact.natural_frequency_hz <= 10_000.0,
+            "must be in (0, 10000]",
+        )?;
+        check(
+            "contact.damping_ratio",
+            self.contact.damping_ratio,
+            (0.0..=1000.0).contains(&self.contact.damping_ratio),
+            "must be in [0, 1000]",
+        )?;
         nonneg("contact.friction", self.contact.friction)?;
         check(
             "contact.restitution",
@@ -678,6 +778,12 @@ impl RobotConfig {
             "physics.solver_iterations",
             p.solver_iterations as f64,
             (1..=100).contains(&p.solver_iterations),
+            "must be 1..=100",
+        )?;
+        check(
+            "physics.substeps",
+            p.substeps as f64,
+            (1..=100).contains(&p.substeps),
             "must be 1..=100",
         )?;
         Ok(())

@@ -134,6 +134,12 @@ pub struct Simulation {
     servo_gains: (f32, f32),
     servo_model: ServoModel,
     servo_max_torque_nm: f32,
+    /// Joint speed at which the servo's torque falls to zero (`servo.no_load_speed_rad_s`).
+    servo_no_load_speed_rad_s: f32,
+    /// Physics steps per control step (`physics.substeps`).
+    substeps: usize,
+    /// Each toe's contact force averaged over the last control step's physics steps.
+    mean_contact_forces_n: [f64; 4],
     /// The toe forces as the rule's sensor reads them (`controller.force_filter_ms`).
     sensor: ForceSensor,
 }
@@ -205,6 +211,9 @@ impl Simulation {
             ),
             servo_model: config.servo.model,
             servo_max_torque_nm: config.servo.max_torque_nm as f32,
+            servo_no_load_speed_rad_s: config.servo.no_load_speed_rad_s as f32,
+            substeps: config.physics.substeps,
+            mean_contact_forces_n: [0.0; 4],
             sensor: ForceSensor::new(
                 config.controller.force_filter_ms * 1e-3,
                 config.physics.dt_ms * 1e-3,
@@ -243,9 +252,15 @@ impl Simulation {
         &mut self.controller
     }
 
-    /// Normal force each toe receives from the floor, from the last solved contact (section 3.2:
-    /// "the normal force that the toes received from the floor").
+    /// Normal force each toe receives from the floor (section 3.2: "the normal force that the
+    /// toes received from the floor"): the solved contact force averaged over the physics steps
+    /// of the last control step (with one physics step per control step, that step's force).
     pub fn sense_normal_forces_n(&self) -> [f64; 4] {
+        self.mean_contact_forces_n
+    }
+
+    /// Each toe's contact force from the last physics step alone.
+    fn contact_forces_n(&self) -> [f64; 4] {
         let dt = self.world.integration_parameters.dt;
         self.handles.toes.map(|toe| {
             self.world
@@ -279,17 +294,26 @@ impl Simulation {
         let forces = self.sense_normal_forces_n();
         let sensed = self.sensor.read(forces);
         self.controller.actuate(t_s, sensed);
-        self.command_servos(self.controller.joint_targets());
+        let targets = self.controller.joint_targets();
         let sample = self.sample_with(t_s, forces);
         self.check(&sample)?;
-        // rapier panics on some non-finite states instead of returning them; a blow-up must stop
-        // the run with a message, not abort it.
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.world.step())).map_err(
-            |_| SimError::Diverged {
-                t_s,
-                why: "the physics engine failed on a non-finite state".into(),
-            },
-        )?;
+        let mut sum_n = [0.0; 4];
+        for _ in 0..self.substeps {
+            // The servo's torque limit follows the joint within the control step.
+            self.command_servos(targets);
+            // rapier panics on some non-finite states instead of returning them; a blow-up must
+            // stop the run with a message, not abort it.
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.world.step())).map_err(
+                |_| SimError::Diverged {
+                    t_s,
+                    why: "the physics engine failed on a non-finite state".into(),
+                },
+            )?;
+            for (sum, f) in sum_n.iter_mut().zip(self.contact_forces_n()) {
+                *sum += f;
+            }
+        }
+        self.mean_contact_forces_n = sum_n.map(|f| f / self.substeps as f64);
         self.step_index += 1;
         Ok(sample)
     }
@@ -299,19 +323,39 @@ impl Simulation {
         let (kp, kd) = self.servo_gains;
         let spring = self.servo_model == ServoModel::Spring;
         let max_error = self.servo_max_torque_nm / kp.max(f32::EPSILON);
+        let limited = self.servo_no_load_speed_rad_s.is_finite();
+        let qdot_rad_s = if limited {
+            self.joint_speeds_rad_s()
+        } else {
+            [[0.0; 2]; 4]
+        };
         for leg in Leg::ALL {
             let q = targets[leg.index()];
-            for (handle, target) in [
+            for (joint, (handle, target)) in [
                 (self.handles.hips[leg.index()], q.hip_rad),
                 (self.handles.knees[leg.index()], q.knee_rad),
-            ] {
+            ]
+            .into_iter()
+            .enumerate()
+            {
                 if let Some((mb, id)) = self.world.multibody_joints.get_mut(handle)
                     && let Some(link) = mb.link_mut(id)
                 {
                     if spring {
-                        // Torque limit: the spring never pulls harder than τ_max.
+                        // Torque limit: the spring never pulls harder than τ_max, nor, with a
+                        // no-load speed, harder than the motor's torque–speed line allows.
                         let q = link.joint.coords()[SERVO_DOF_AXIS];
-                        let rest = q + (target as f32 - q).clamp(-max_error, max_error);
+                        let (lo, hi) = if limited {
+                            let speed =
+                                qdot_rad_s[leg.index()][joint] / self.servo_no_load_speed_rad_s;
+                            (
+                                -max_error * (1.0 + speed).min(1.0),
+                                max_error * (1.0 - speed).min(1.0),
+                            )
+                        } else {
+                            (-max_error, max_error)
+                        };
+                        let rest = q + (target as f32 - q).clamp(lo, hi.max(lo));
                         link.joint.set_spring(SERVO_DOF_AXIS, kp, rest);
                     } else {
                         link.joint
@@ -323,10 +367,38 @@ impl Simulation {
         }
     }
 
-    /// Advances the physics alone by one step (servos keep their targets); for tests of the body.
+    /// Advances the physics alone by one control step (servos keep their targets); for tests of
+    /// the body.
     pub fn step_physics_only(&mut self) {
-        self.world.step();
+        let mut sum_n = [0.0; 4];
+        for _ in 0..self.substeps {
+            self.world.step();
+            for (sum, f) in sum_n.iter_mut().zip(self.contact_forces_n()) {
+                *sum += f;
+            }
+        }
+        self.mean_contact_forces_n = sum_n.map(|f| f / self.substeps as f64);
         self.step_index += 1;
+    }
+
+    /// Joint speeds (hip, knee) of every leg, from the multibody's generalised velocity.
+    fn joint_speeds_rad_s(&self) -> [[f32; 2]; 4] {
+        Leg::ALL.map(|leg| {
+            [
+                self.handles.hips[leg.index()],
+                self.handles.knees[leg.index()],
+            ]
+            .map(|h| {
+                self.world
+                    .multibody_joints
+                    .get(h)
+                    .and_then(|(mb, id)| {
+                        let dof = mb.link(id)?.assembly_id();
+                        mb.generalized_velocity().get(dof).copied()
+                    })
+                    .unwrap_or(0.0)
+            })
+        })
     }
 
     fn sample_with(&self, t_s: f64, forces: [f64; 4]) -> StepSample {
