@@ -87,7 +87,8 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<()> {
             )
         })?;
     let proxy = event_loop.create_proxy();
-    let ui = UiState::new(options.params, robot.config.controller.contact_threshold_n);
+    let mut ui = UiState::new(options.params, robot.config.controller.contact_threshold_n);
+    ui.numerics_caveat = robot.config.numerics_caveat();
     let ctx = egui::Context::default();
     crate::ui::install_fonts(&ctx);
     let mut app = App {

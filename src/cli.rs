@@ -126,7 +126,8 @@ pub struct ConvergenceArgs {
 #[derive(Debug, Args, Clone)]
 pub struct ParamArgs {
     /// θ': joint rotation per actuation, degrees (paper: 0.99 walk, 1.09 trot) [default: 0.99,
-    /// the paper's walk condition; the app opens at 0.40, in the default robot's walk band].
+    /// the paper's walk condition; the app opens at 0.40, where the default robot trots and the
+    /// one-iteration variant walks].
     #[arg(long, value_parser = parse_theta_deg, allow_negative_numbers = true)]
     pub theta_deg: Option<f64>,
     /// T1: actuation period with no load, milliseconds.
@@ -760,8 +761,8 @@ fn bench_render(
 
 fn app(args: AppArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
-    // The app opens where something emerges on the default robot: its walk forms by ≈ 45 s at
-    // 0.40°, while at the paper's 0.99° it barely holds one (docs/reproduction.md).
+    // The app opens where a gait forms soon: on the default robot a trot by ≈ 67 s at 0.40°, on
+    // the one-iteration variant a walk by ≈ 45 s (docs/reproduction.md).
     let params = args
         .params
         .params_or(crate::ui::DEFAULT_ROBOT_WALK_THETA_DEG);

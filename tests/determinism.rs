@@ -1,5 +1,5 @@
 //! Two identical runs give bit-identical output: the same phases, forces and body path, step
-//! for step (design.md: determinism on the same build).
+//! for step (docs/conventions.md, "Determinism").
 
 use std::sync::atomic::AtomicBool;
 

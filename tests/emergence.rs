@@ -1,5 +1,6 @@
-//! The reproduction itself, as a regression test: on the default robot walk emerges at low θ'
-//! and trot at high θ' with the paper's constants; on the first model (`assets/robot-trot.toml`)
+//! The reproduction itself, as a regression test: on the default robot, at its converged
+//! numerics, trot emerges with the paper's constants and walk does not; on the one-iteration
+//! variant walk emerges at low θ' and trot at high θ'; on the first model (`assets/robot-trot.toml`)
 //! trot emerges at the paper's trot condition; on the walk variant (`assets/robot-walk.toml`, σ' = 12) walk emerges
 //! from the same start (all legs together at mid-stance). Both from nothing programmed: if a change
 //! to the model, the rule or the physics settings breaks emergence, this fails.
@@ -12,7 +13,8 @@ use quadgait::controller::GaitParams;
 use quadgait::experiment::{Ending, run_condition};
 use quadgait::model::Robot;
 
-fn longest(robot: &Robot, params: GaitParams, duration_s: f64, gait: Gait) -> usize {
+/// Every maintained episode of a run, as (gait, LF cycles); asserts it completed upright.
+fn episodes(robot: &Robot, params: GaitParams, duration_s: f64) -> Vec<(Gait, usize)> {
     let stop = AtomicBool::new(false);
     let r = run_condition(robot, params, duration_s, &stop, |_| Ok(())).expect("runs");
     assert!(matches!(r.ending, Ending::Completed), "{:?}", r.ending);
@@ -20,10 +22,22 @@ fn longest(robot: &Robot, params: GaitParams, duration_s: f64, gait: Gait) -> us
     r.analyzer
         .maintained()
         .iter()
-        .filter(|e| e.gait == gait)
-        .map(|e| e.cycles)
+        .map(|e| (e.gait, e.cycles))
+        .collect()
+}
+
+/// The longest maintained episode of `gait` among `episodes`, in LF cycles (0: none).
+fn longest_in(episodes: &[(Gait, usize)], gait: Gait) -> usize {
+    episodes
+        .iter()
+        .filter(|e| e.0 == gait)
+        .map(|e| e.1)
         .max()
         .unwrap_or(0)
+}
+
+fn longest(robot: &Robot, params: GaitParams, duration_s: f64, gait: Gait) -> usize {
+    longest_in(&episodes(robot, params, duration_s), gait)
 }
 
 #[test]
@@ -64,11 +78,14 @@ fn both_gaits_emerge_on_the_both_gaits_variant() {
     assert!(walk >= 30, "walk held only {walk} cycles");
 }
 
-/// The paper's order with the paper's constants (T1 = 20 ms, σ' = 8.0) on the default robot:
-/// walk at low θ', trot at high θ', nothing falling.
+/// The paper's order with the paper's constants (T1 = 20 ms, σ' = 8.0) on the one-iteration
+/// variant: walk at low θ', trot at high θ', nothing falling — at rapier's one-iteration solve,
+/// which is what makes its walk (docs/reproduction.md, "Convergence").
 #[test]
-fn walk_at_low_and_trot_at_high_theta_on_the_default_robot() {
-    let robot = Robot::load_default().expect("robot");
+fn walk_at_low_and_trot_at_high_theta_on_the_one_iteration_variant() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robot-one-iteration.toml");
+    let robot = Robot::load(&path).expect("one-iteration variant loads");
+    assert_eq!(robot.config.physics.solver_iterations, 1);
     let at = |theta_deg| GaitParams {
         theta_deg,
         ..GaitParams::PAPER_WALK
@@ -78,5 +95,28 @@ fn walk_at_low_and_trot_at_high_theta_on_the_default_robot() {
     assert!(walk >= 20, "walk held only {walk} cycles at 0.4 deg");
     // Measured: trot maintained from 401.6 s, 20 cycles, in a 600 s run; no walk there.
     let trot = longest(&robot, at(1.5), 600.0, Gait::Trot);
+    assert!(trot >= 6, "trot held only {trot} cycles at 1.5 deg");
+}
+
+/// The default robot at its shipped, converged numerics (4 solver iterations): trot emerges from
+/// the paper's start at low and high θ', and no walk is maintained.
+#[test]
+fn trot_and_no_walk_on_the_converged_default_robot() {
+    let robot = Robot::load_default().expect("robot");
+    assert!(
+        robot.config.physics.solver_iterations >= 4,
+        "the default robot must ship converged numerics"
+    );
+    let at = |theta_deg| GaitParams {
+        theta_deg,
+        ..GaitParams::PAPER_WALK
+    };
+    // Measured: trot from 67 s to the end of a 300 s run (39 cycles); no walk.
+    let low = episodes(&robot, at(0.4), 200.0);
+    let trot = longest_in(&low, Gait::Trot);
+    assert!(trot >= 15, "trot held only {trot} cycles at 0.4 deg");
+    assert_eq!(longest_in(&low, Gait::Walk), 0, "{low:?}");
+    // Measured: trot episodes of 15, 8 and 16 cycles from 199 s in a 300 s run.
+    let trot = longest(&robot, at(1.5), 300.0, Gait::Trot);
     assert!(trot >= 6, "trot held only {trot} cycles at 1.5 deg");
 }

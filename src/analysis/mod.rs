@@ -1,5 +1,5 @@
 //! Turning phases into gaits (section 4, Figs. 10–12): phase differences from LF, classification
-//! of each LF cycle against the ideal patterns of design.md, "maintained" episodes (more than five
+//! of each LF cycle against the ideal patterns of docs/conventions.md, "maintained" episodes (more than five
 //! consecutive cycles, Fig. 12's white circles), duty factors and footfalls (Hildebrand).
 //!
 //! Pure functions of the samples; it never touches the simulation, and the robot never sees it.
@@ -17,7 +17,7 @@ pub const MAINTAINED_MIN_CYCLES: usize = 6;
 /// patterns differ by 90° in at least one leg, so no phase pattern can match two gaits.
 pub const DEFAULT_TOLERANCE_RAD: f64 = PI / 6.0;
 
-/// The gaits the classifier knows (design.md's table of ideal phase differences).
+/// The gaits the classifier knows (docs/conventions.md, the table of ideal patterns).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Gait {
     /// Lateral-sequence walk, footfalls LF, RH, RF, LH (Fig. 10).

@@ -179,7 +179,7 @@ pub enum KneeDirection {
     Forward,
 }
 
-/// How θ' is shared by a leg's two joints (design.md, "how θ' is shared").
+/// How θ' is shared by a leg's two joints (docs/conventions.md, "How θ' is shared").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum JointStepping {
@@ -787,6 +787,18 @@ impl RobotConfig {
             "must be 1..=100",
         )?;
         Ok(())
+    }
+
+    /// A warning for robots whose gaits are a property of the solver rather than of the body:
+    /// one solver iteration is not converged (docs/reproduction.md, "Convergence").
+    pub fn numerics_caveat(&self) -> Option<String> {
+        (self.physics.solver_iterations < 2).then(|| {
+            format!(
+                "{} solver iteration: NOT converged; its gaits change with more iterations \
+                 (docs/reproduction.md)",
+                self.physics.solver_iterations
+            )
+        })
     }
 
     /// Total mass of the robot: body, weight and four leg units.

@@ -61,10 +61,12 @@ pub const THETA_RANGE_DEG: std::ops::RangeInclusive<f64> = 0.20..=1.70;
 pub const T1_RANGE_MS: std::ops::RangeInclusive<f64> = 5.0..=60.0;
 /// σ' slider range, ms/N.
 pub const SIGMA_RANGE_MS_PER_N: std::ops::RangeInclusive<f64> = 0.0..=30.0;
-/// θ' where the default robot (`assets/robot.toml`) holds walk in the reproduced Fig. 12 with
-/// the paper's T1 and σ' (5000 s sweep, docs/reproduction.md): walk from ≈ 45 s on.
+/// θ' at which the app opens. The default robot (converged) trots there from ≈ 67 s; the
+/// one-iteration variant (`assets/robot-one-iteration.toml`) walks there from ≈ 45 s, the walk
+/// band of its reproduced Fig. 12 (5000 s sweep, docs/reproduction.md).
 pub const DEFAULT_ROBOT_WALK_THETA_DEG: f64 = 0.40;
-/// θ' in the default robot's trot band of the same sweep (its trot episodes are short: ≈ 6–20 cycles).
+/// θ' in the one-iteration variant's trot band (its trot episodes are short: ≈ 6–20 cycles);
+/// the default robot trots there too, in episodes of ≈ 10–60 s.
 pub const DEFAULT_ROBOT_TROT_THETA_DEG: f64 = 1.50;
 
 /// Plot time spans on offer, seconds; `None` is the whole run.
@@ -189,6 +191,9 @@ pub fn stance_intervals(t_s: &[f64], stance: &[bool]) -> Vec<(f64, f64)> {
 
 /// Everything the panels show and edit.
 pub struct UiState {
+    /// Shown on top of the panel when the robot's gaits are not converged
+    /// ([`crate::model::RobotConfig::numerics_caveat`]).
+    pub numerics_caveat: Option<String>,
     /// The sliders' values (sent to the worker when they change).
     pub params: GaitParams,
     /// Paused (as the worker last said, or as just asked).
@@ -249,6 +254,7 @@ impl UiState {
             view_px: (640, 480),
             run_id: 0,
             contact_threshold_n,
+            numerics_caveat: None,
         }
     }
 
@@ -361,6 +367,10 @@ impl UiState {
     }
 
     fn controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        if let Some(caveat) = &self.numerics_caveat {
+            ui.label(RichText::new(caveat).color(Color32::from_rgb(230, 160, 40)));
+            ui.separator();
+        }
         ui.heading("Gait");
         let gait = gait_name(self.gait.gait);
         ui.horizontal(|ui| {
@@ -410,15 +420,19 @@ impl UiState {
             }
         });
         ui.horizontal(|ui| {
-            let hint = "where the default robot holds this gait in the reproduced Fig. 12 \
-                        (docs/reproduction.md)";
-            if ui.button("ours: walk 0.40°").on_hover_text(hint).clicked() {
+            let hint = "the one-iteration variant's walk and trot bands in its reproduced Fig. 12; \
+                        the converged default robot trots at both (docs/reproduction.md)";
+            if ui
+                .button("0.40° (1-it. walk)")
+                .on_hover_text(hint)
+                .clicked()
+            {
                 self.params = GaitParams {
                     theta_deg: DEFAULT_ROBOT_WALK_THETA_DEG,
                     ..GaitParams::PAPER_WALK
                 };
             }
-            if ui.button("trot 1.50°").on_hover_text(hint).clicked() {
+            if ui.button("1.50° (trot)").on_hover_text(hint).clicked() {
                 self.params = GaitParams {
                     theta_deg: DEFAULT_ROBOT_TROT_THETA_DEG,
                     ..GaitParams::PAPER_WALK
