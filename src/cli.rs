@@ -91,6 +91,42 @@ pub enum Command {
     Bench(BenchArgs),
     /// Simulate headless to a time and draw the robot offscreen to PNG (or a numbered sequence).
     Capture(CaptureArgs),
+    /// Write the configured robot as a MuJoCo model (MJCF + hull meshes) with the rule's tables,
+    /// for tools/mujoco_check.py (docs/cross-engine.md).
+    Export(ExportArgs),
+    /// Classify run CSVs (e.g. MuJoCo's, from tools/mujoco_check.py) and print sweep rows.
+    Summarize(SummarizeArgs),
+}
+
+/// `quadgait export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The MJCF file to write; the hulls go to its stem + `_meshes/` beside it.
+    #[arg(long, value_name = "FILE.xml")]
+    pub mjcf: PathBuf,
+    /// Parameters (T1, σ', θ' are embedded as the defaults of the check) and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+}
+
+/// `quadgait summarize`.
+#[derive(Debug, Args)]
+pub struct SummarizeArgs {
+    /// Run CSVs in `quadgait run`'s schema (optionally with the pose columns).
+    #[arg(required = true)]
+    pub runs: Vec<PathBuf>,
+    /// θ' of each run, in the same order (comma-separated), degrees.
+    #[arg(long, value_delimiter = ',', required = true, value_parser = parse_theta_deg)]
+    pub theta_deg: Vec<f64>,
+    /// T1 of the runs (for ω0), milliseconds.
+    #[arg(long, default_value_t = 20.0, value_parser = parse_t1_ms)]
+    pub t1_ms: f64,
+    /// Toe force above which a leg counts as in stance.
+    #[arg(long, default_value_t = 0.05)]
+    pub contact_threshold_n: f64,
+    /// Also write the rows as a sweep table.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
 }
 
 /// The paper's three parameters on the command line.
@@ -482,6 +518,8 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
         Command::Merge(args) => merge(args),
         Command::Plot(args) => plot(args),
         Command::Capture(args) => capture(args),
+        Command::Export(args) => export(args),
+        Command::Summarize(args) => summarize(args),
     }
 }
 
@@ -1012,6 +1050,119 @@ fn plot(args: PlotArgs) -> Result<ExitCode> {
     );
     run_chart(&args.out, &trace, &title)?;
     sayln!("wrote {}", args.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn export(args: ExportArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    let params = args.params.params();
+    params.validate().map_err(anyhow::Error::msg)?;
+    let config_path = args
+        .params
+        .robot
+        .clone()
+        .unwrap_or_else(RobotConfig::default_path);
+    let dir = config_path.parent().unwrap_or(std::path::Path::new("."));
+    let mut inputs = vec![config_path.clone()];
+    inputs.extend(crate::model::PartKind::ALL.map(|k| dir.join(robot.config.mesh_path(k))));
+    let e = crate::output::mjcf::write_mjcf(&robot, params, &args.mjcf, &inputs)?;
+    let dt_s = robot.config.physics.dt_ms * 1e-3;
+    let s = e.solref;
+    sayln!(
+        "wrote {} and {} hull meshes in {}: total mass {:.4} kg (rapier's)",
+        e.mjcf_path.display(),
+        e.mesh_paths.len(),
+        crate::output::mjcf::mesh_dir_of(&args.mjcf).display(),
+        e.total_mass_kg
+    );
+    sayln!(
+        "contact: rapier {} Hz, zeta {} -> solref ({:.6} s, {}); MuJoCo clamps timeconst to >= 2 \
+         timesteps: {:.4} s at {} ms, {:.4} s at {} ms (substeps 5)",
+        s.natural_frequency_hz,
+        s.damping_ratio,
+        s.timeconst_s,
+        s.dampratio,
+        s.effective_timeconst_s(dt_s),
+        dt_s * 1e3,
+        s.effective_timeconst_s(dt_s / 5.0),
+        dt_s * 1e3 / 5.0
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Each run CSV through the analysis `quadgait run` and `sweep` use, as a sweep row.
+fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
+    use crate::sweep::{SweepRow, header, summary_lines};
+    if args.theta_deg.len() != args.runs.len() {
+        anyhow::bail!(
+            "{} runs but {} --theta-deg values: give one per run, in order",
+            args.runs.len(),
+            args.theta_deg.len()
+        );
+    }
+    let mut rows = Vec::new();
+    for (path, &theta_deg) in args.runs.iter().zip(&args.theta_deg) {
+        let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, args.contact_threshold_n);
+        let mut last_t_s = 0.0;
+        let has_pose = crate::output::charts::for_each_run_sample(path, |s, _| {
+            analyzer.push(s);
+            last_t_s = s.t_s;
+        })?;
+        let params = GaitParams {
+            theta_deg,
+            t1_ms: args.t1_ms,
+            sigma_ms_per_n: f64::NAN,
+        };
+        let steps = analyzer.samples();
+        let result = ConditionResult {
+            params,
+            changes: Vec::new(),
+            analyzer,
+            steps,
+            dt_s: last_t_s / steps.saturating_sub(1).max(1) as f64,
+            ending: Ending::Completed,
+        };
+        let row = SweepRow::from_result(theta_deg, Vec::new(), params.omega0_deg_s(), &result);
+        sayln!(
+            "{}: theta' {:.2}, {:.0} s, {} LF cycles, gaits {}, speed {}, fell {}",
+            path.display(),
+            theta_deg,
+            result.simulated_s(),
+            row.lf_cycles,
+            if row.gaits.is_empty() {
+                "none".to_owned()
+            } else {
+                row.gaits
+                    .iter()
+                    .map(|g| g.name())
+                    .collect::<Vec<_>>()
+                    .join("+")
+            },
+            if has_pose {
+                format!("{:.4} m/s", row.mean_speed_m_s)
+            } else {
+                "n/a (no pose columns)".into()
+            },
+            if has_pose {
+                if row.fell { "yes" } else { "no" }
+            } else {
+                "n/a"
+            }
+        );
+        rows.push(row);
+    }
+    let head = header(&[]);
+    sayln!("{}", head.join(","));
+    for r in &rows {
+        sayln!("{}", r.to_record().join(","));
+    }
+    for line in summary_lines(&rows) {
+        sayln!("  {line}");
+    }
+    if let Some(out) = &args.out {
+        crate::sweep::write_table(out, &head, &rows).map_err(anyhow::Error::msg)?;
+        sayln!("wrote {}", out.display());
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -111,6 +111,16 @@ impl LegRule {
         Phase::wrap(phi0 + (phi1 - phi0) * progress)
     }
 
+    /// The commanded joint angles (the servo set-points).
+    pub fn command(&self) -> JointAngles {
+        self.command
+    }
+
+    /// Index of the target point the leg is heading to.
+    pub fn target_index(&self) -> usize {
+        self.target
+    }
+
     /// The last computed actuation period T'_i.
     pub fn period_s(&self) -> f64 {
         self.period_s

@@ -19,7 +19,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::analysis::{DEFAULT_TOLERANCE_RAD, Episode, Gait, GaitAnalyzer};
 use crate::controller::Phase;
-use crate::output::RUN_CSV_HEADER;
+use crate::output::{RUN_CSV_HEADER, RUN_CSV_POSE_COLUMNS};
 use crate::sim::StepSample;
 use crate::sweep::SweepRow;
 
@@ -941,6 +941,29 @@ pub struct TimeMark {
 /// [`GaitAnalyzer`] with the default 30° tolerance finds maintained in the rebuilt samples. A
 /// malformed last line (a run killed mid-write) is skipped; one anywhere else is an error.
 pub fn read_run_csv(path: &Path, contact_threshold_n: f64) -> Result<RunTrace, ChartError> {
+    let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, contact_threshold_n);
+    let mut trace = RunTrace::default();
+    for_each_run_sample(path, |sample, dphi| {
+        analyzer.push(sample);
+        trace.t_s.push(sample.t_s);
+        trace.dphi.push(dphi);
+        trace
+            .stance
+            .push(sample.normal_forces_n.map(|n| n > contact_threshold_n));
+    })?;
+    trace.episodes = analyzer.maintained();
+    Ok(trace)
+}
+
+/// Streams a run CSV's rows as [`StepSample`]s (with the row's Δφ) to `each`; the one reader
+/// behind `plot` and `summarize`. The header is [`RUN_CSV_HEADER`], optionally followed by
+/// [`RUN_CSV_POSE_COLUMNS`] (written by `tools/mujoco_check.py`); without them the samples'
+/// body stays at the origin, level, heading +x. Returns whether the pose columns were there.
+/// A malformed last line (a run killed mid-write) is skipped; one anywhere else is an error.
+pub fn for_each_run_sample(
+    path: &Path,
+    mut each: impl FnMut(&StepSample, [f64; 3]),
+) -> Result<bool, ChartError> {
     let err = |why: String| ChartError::Read {
         path: path.to_owned(),
         why,
@@ -950,14 +973,17 @@ pub fn read_run_csv(path: &Path, contact_threshold_n: f64) -> Result<RunTrace, C
         .from_path(path)
         .map_err(|e| err(e.to_string()))?;
     let header = rdr.headers().map_err(|e| err(e.to_string()))?;
-    if !header.iter().eq(RUN_CSV_HEADER) {
+    let base = RUN_CSV_HEADER.len();
+    let has_pose = header.len() == base + RUN_CSV_POSE_COLUMNS.len()
+        && header.iter().skip(base).eq(RUN_CSV_POSE_COLUMNS);
+    if !header.iter().take(base).eq(RUN_CSV_HEADER) || !(header.len() == base || has_pose) {
         return Err(err(format!(
-            "header is not the run CSV's ({})",
-            RUN_CSV_HEADER.join(",")
+            "header is not the run CSV's ({}, optionally then {})",
+            RUN_CSV_HEADER.join(","),
+            RUN_CSV_POSE_COLUMNS.join(",")
         )));
     }
-    let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, contact_threshold_n);
-    let mut trace = RunTrace::default();
+    let columns = header.len();
     let mut pending: Option<String> = None;
     let mut rec = csv::StringRecord::new();
     loop {
@@ -969,20 +995,8 @@ pub fn read_run_csv(path: &Path, contact_threshold_n: f64) -> Result<RunTrace, C
                     return Err(err(why));
                 }
                 let line = rec.position().map_or(line, |p| p.line());
-                match parse_run_record(&rec) {
-                    Ok((t_s, phases, dphi, forces)) => {
-                        analyzer.push(&StepSample {
-                            t_s,
-                            phases: phases.map(Phase::wrap),
-                            normal_forces_n: forces,
-                            body_position_m: glam::DVec3::ZERO,
-                            body_up_z: 1.0,
-                            body_heading_xy: glam::DVec2::X,
-                        });
-                        trace.t_s.push(t_s);
-                        trace.dphi.push(dphi);
-                        trace.stance.push(forces.map(|n| n > contact_threshold_n));
-                    }
+                match parse_run_record(&rec, columns) {
+                    Ok((sample, dphi)) => each(&sample, dphi),
                     Err(why) => pending = Some(format!("line {line}: {why}")),
                 }
             }
@@ -995,36 +1009,54 @@ pub fn read_run_csv(path: &Path, contact_threshold_n: f64) -> Result<RunTrace, C
             }
         }
     }
-    trace.episodes = analyzer.maintained();
-    Ok(trace)
+    Ok(has_pose)
 }
 
-type RunRecord = (f64, [f64; 4], [f64; 3], [f64; 4]);
-
-fn parse_run_record(rec: &csv::StringRecord) -> Result<RunRecord, String> {
-    if rec.len() != RUN_CSV_HEADER.len() {
-        return Err(format!(
-            "{} columns, expected {}",
-            rec.len(),
-            RUN_CSV_HEADER.len()
-        ));
+fn parse_run_record(
+    rec: &csv::StringRecord,
+    columns: usize,
+) -> Result<(StepSample, [f64; 3]), String> {
+    if rec.len() != columns {
+        return Err(format!("{} columns, expected {columns}", rec.len()));
     }
-    let mut v = [0.0; 12];
-    for (i, slot) in v.iter_mut().enumerate() {
+    let name = |i: usize| {
+        RUN_CSV_HEADER
+            .iter()
+            .chain(RUN_CSV_POSE_COLUMNS.iter())
+            .nth(i)
+            .copied()
+            .unwrap_or("?")
+    };
+    let mut v = [0.0; 12 + RUN_CSV_POSE_COLUMNS.len()];
+    // Every column but `gait` (the 13th) is a number.
+    for (slot, i) in v.iter_mut().zip((0..columns).filter(|&i| i != 12)) {
         let cell = rec.get(i).unwrap_or("");
         *slot = cell
             .trim()
             .parse::<f64>()
             .ok()
             .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("{} '{cell}' is not a finite number", RUN_CSV_HEADER[i]))?;
+            .ok_or_else(|| format!("{} '{cell}' is not a finite number", name(i)))?;
     }
-    Ok((
-        v[0],
-        [v[1], v[2], v[3], v[4]],
-        [v[5], v[6], v[7]],
-        [v[8], v[9], v[10], v[11]],
-    ))
+    let (position, up_z, heading) = if columns > RUN_CSV_HEADER.len() {
+        let [x, y, z, up, heading] = [v[12], v[13], v[14], v[15], v[16]];
+        (
+            glam::DVec3::new(x, y, z),
+            up,
+            glam::DVec2::new(heading.cos(), heading.sin()),
+        )
+    } else {
+        (glam::DVec3::ZERO, 1.0, glam::DVec2::X)
+    };
+    let sample = StepSample {
+        t_s: v[0],
+        phases: [v[1], v[2], v[3], v[4]].map(Phase::wrap),
+        normal_forces_n: [v[8], v[9], v[10], v[11]],
+        body_position_m: position,
+        body_up_z: up_z,
+        body_heading_xy: heading,
+    };
+    Ok((sample, [v[5], v[6], v[7]]))
 }
 
 const RUN_LAYOUT: Layout = Layout {

@@ -2,6 +2,7 @@
 //! it wrote.
 
 pub mod charts;
+pub mod mjcf;
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -14,6 +15,18 @@ use crate::sim::StepSample;
 pub const RUN_CSV_HEADER: [&str; 13] = [
     "t_s", "phase_lf", "phase_lh", "phase_rf", "phase_rh", "dphi_lh", "dphi_rf", "dphi_rh", "n_lf",
     "n_lh", "n_rf", "n_rh", "gait",
+];
+
+/// Optional columns after [`RUN_CSV_HEADER`]: the body's pose, so a run CSV alone gives the
+/// speed and the fall of `quadgait summarize`. `quadgait run` does not write them (its summary
+/// has them already); `tools/mujoco_check.py` does. Body origin in metres, the cosine of its tilt
+/// (1 = level), and its heading (the forward axis projected on the floor), radians from +x.
+pub const RUN_CSV_POSE_COLUMNS: [&str; 5] = [
+    "body_x_m",
+    "body_y_m",
+    "body_z_m",
+    "body_up_z",
+    "heading_rad",
 ];
 
 /// Flush at least this often (rows), so a killed run loses at most this many steps (1 s).

@@ -1,0 +1,120 @@
+//! The cross-engine check (docs/cross-engine.md): the robot `quadgait export --mjcf` writes
+//! loads in MuJoCo, weighs what rapier's does, and stands on the same toe forces. Runs
+//! `tools/mujoco_check.py --selftest`, so it needs python3 and `pip install mujoco` (.ci/run
+//! installs it); without them it fails, saying so, rather than passing unchecked.
+
+use std::path::Path;
+use std::process::Command;
+
+use quadgait::controller::GaitParams;
+use quadgait::model::{Leg, Robot};
+use quadgait::sim::Simulation;
+
+/// Settle this long at the start pose with the servos holding, then average this long.
+const SETTLE_S: f64 = 2.0;
+const AVERAGE_S: f64 = 1.0;
+
+fn python() -> String {
+    std::env::var("QUADGAIT_PYTHON").unwrap_or_else(|_| "python3".into())
+}
+
+/// rapier's standing toe forces: the same protocol as the script's selftest.
+fn rapier_standing_forces_n(robot: &Robot) -> ([f64; 4], f64) {
+    let mut sim = Simulation::new(robot, GaitParams::PAPER_WALK).expect("sim");
+    let dt_s = sim.dt_s();
+    let steps = |s: f64| (s / dt_s).round() as usize;
+    for _ in 0..steps(SETTLE_S) {
+        sim.step_physics_only();
+    }
+    let n = steps(AVERAGE_S);
+    let mut mean = [0.0; 4];
+    for _ in 0..n {
+        sim.step_physics_only();
+        for (m, f) in mean.iter_mut().zip(sim.sense_normal_forces_n()) {
+            *m += f / n as f64;
+        }
+    }
+    (mean, sim.robot_mass_kg())
+}
+
+/// `key=value` lines of the selftest.
+fn value<'a>(out: &'a str, key: &str) -> &'a str {
+    out.lines()
+        .find_map(|l| l.strip_prefix(key)?.strip_prefix('='))
+        .unwrap_or_else(|| panic!("no {key}= in the selftest output:\n{out}"))
+}
+
+fn selftest(mjcf: &Path, substeps: u32) -> String {
+    let py = python();
+    let out = Command::new(&py)
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/mujoco_check.py"))
+        .arg(mjcf)
+        .args(["--selftest", "--substeps", &substeps.to_string()])
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("cannot run {py} ({e}): the cross-engine test needs python3 with `pip install mujoco` (.ci/run installs both)")
+        });
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "tools/mujoco_check.py --selftest failed (is `pip install mujoco` done? .ci/run does it): {stderr}"
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn mujoco_loads_the_export_with_rapiers_mass_and_standing_toe_forces() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mjcf = dir.path().join("robot.xml");
+    let export = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(["export", "--mjcf"])
+        .arg(&mjcf)
+        .output()
+        .expect("quadgait runs");
+    assert!(
+        export.status.success(),
+        "{}",
+        String::from_utf8_lossy(&export.stderr)
+    );
+    assert!(dir.path().join("robot_meshes/body.stl").exists());
+
+    let robot = Robot::load_default().expect("robot");
+    let (rapier_n, rapier_kg) = rapier_standing_forces_n(&robot);
+    let rapier_sum: f64 = rapier_n.iter().sum();
+    for substeps in [1, 5] {
+        let out = selftest(&mjcf, substeps);
+        let mass_kg: f64 = value(&out, "mass_kg").parse().expect("mass");
+        assert!(
+            (mass_kg - rapier_kg).abs() <= 0.02 * rapier_kg,
+            "MuJoCo {mass_kg} kg, rapier {rapier_kg} kg"
+        );
+        let toe_err_mm: f64 = value(&out, "start_toe_error_mm").parse().expect("err");
+        assert!(toe_err_mm < 0.01, "start toes {toe_err_mm} mm off rapier's");
+        let mujoco_n: Vec<f64> = value(&out, "toe_force_n")
+            .split(',')
+            .map(|v| v.parse().expect("force"))
+            .collect();
+        let sum: f64 = mujoco_n.iter().sum();
+        let report: Vec<String> = Leg::ALL
+            .iter()
+            .map(|l| {
+                let (m, r) = (mujoco_n[l.index()], rapier_n[l.index()]);
+                format!(
+                    "{} {m:.4}/{r:.4} N ({:+.2} %)",
+                    l.name(),
+                    100.0 * (m / r - 1.0)
+                )
+            })
+            .collect();
+        let report = format!(
+            "substeps {substeps}: MuJoCo/rapier sum {sum:.4}/{rapier_sum:.4} N; {}",
+            report.join(", ")
+        );
+        eprintln!("{report}");
+        assert!((sum - rapier_sum).abs() <= 0.02 * rapier_sum, "{report}");
+        for l in Leg::ALL {
+            let (m, r) = (mujoco_n[l.index()], rapier_n[l.index()]);
+            assert!((m - r).abs() <= 0.02 * r, "{report}");
+        }
+    }
+}

@@ -1,0 +1,329 @@
+#!/usr/bin/env python3
+"""Cross-engine check: the paper's gait rule on quadgait's robot, in MuJoCo.
+
+Loads the model `quadgait export --mjcf FILE` wrote and runs the rule of src/controller/paper.rs
+on it, line for line: each leg's joints step by theta' toward the next target point once per
+T' = T1 + N*sigma', N that toe's normal force sensed at the start of the step, the next actuation
+due T' after the previous due time (carry-over), all legs starting at mid-stance with every
+period 0. The target points, start state and every constant come from the export's <custom>
+block (qg_*), so nothing here re-derives the geometry.
+
+  python3 tools/mujoco_check.py robot.xml --selftest [--substeps K]
+      loads the model, checks the mass and the start toe positions against rapier's, settles 2 s
+      at the start pose with the servos holding and prints the mean toe forces over the next 1 s
+      as key=value lines (tests/mujoco.rs compares them with quadgait's).
+  python3 tools/mujoco_check.py robot.xml --from-deg 0.4 --to-deg 1.6 --step-deg 0.4 \\
+      --duration-s 300 --substeps 5 --out-dir runs/ [--quadgait target/release/quadgait]
+      one run CSV per theta' in `quadgait run`'s schema plus the body pose columns, then the
+      gaits through `quadgait summarize` (the classifier exists once, in Rust).
+
+Control every dt (10 ms); physics timestep dt/K with --substeps K; integrator implicitfast. The
+toe force of a control step is the mean over its K substeps of the normal contact forces of
+that toe's sphere with the floor (mj_contactForce): the impulse over dt, as rapier reports it.
+Needs Python 3.11 and `pip install mujoco` (numpy comes with it).
+"""
+
+import argparse
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+LEGS = ["lf", "lh", "rf", "rh"]
+TAU = 2.0 * math.pi
+MAX_ACTUATIONS_PER_STEP = 64
+TIME_EPS_S = 1e-9
+TOLERANCE_RAD = math.pi / 6.0
+# Ideal lags of LH, RF, RH behind LF, in cycles (src/analysis/mod.rs, same order).
+GAITS = [
+    ("walk", (0.75, 0.5, 0.25)),
+    ("trot", (0.5, 0.5, 0.0)),
+    ("pace", (0.0, 0.5, 0.5)),
+    ("bound", (0.5, 0.0, 0.5)),
+    ("pronk", (0.0, 0.0, 0.0)),
+    ("diagonal_walk", (0.25, 0.5, 0.75)),
+]
+RUN_CSV_HEADER = (
+    "t_s,phase_lf,phase_lh,phase_rf,phase_rh,dphi_lh,dphi_rf,dphi_rh,"
+    "n_lf,n_lh,n_rf,n_rh,gait,body_x_m,body_y_m,body_z_m,body_up_z,heading_rad"
+)
+
+
+def wrap(rad):
+    """Phase::wrap: into [0, 2 pi)."""
+    r = rad % TAU
+    return 0.0 if r >= TAU else r
+
+
+def circular_distance(a, b):
+    d = (a - b) % TAU
+    return min(d, TAU - d)
+
+
+def classify(dphi):
+    """Only for the CSV's per-row `gait` column; `quadgait summarize` classifies the cycles."""
+    for name, ideal in GAITS:
+        if all(circular_distance(i * TAU, d) <= TOLERANCE_RAD for i, d in zip(ideal, dphi)):
+            return name
+    return "none"
+
+
+class LegRule:
+    """src/controller/paper.rs LegRule: command, target index, next due time, period."""
+
+    def __init__(self, points, target, command):
+        self.points = points  # [(phase_rad, hip_rad, knee_rad)]
+        self.target = target
+        self.hip, self.knee = command
+        self.next_due_s = 0.0
+        self.period_s = 0.0
+
+    def next_index(self, i):
+        return (i + 1) % len(self.points)
+
+    def step_joints(self, theta_rad, stepping):
+        if stepping == "proportional":
+            budget = theta_rad
+            for _ in range(len(self.points) + 1):
+                _, gh, gk = self.points[self.target]
+                dh, dk = gh - self.hip, gk - self.knee
+                way = max(abs(dh), abs(dk))
+                if way <= budget:
+                    self.hip, self.knee = gh, gk
+                    budget -= way
+                    self.target = self.next_index(self.target)
+                    if budget <= 0.0:
+                        break
+                else:
+                    f = budget / way
+                    self.hip += dh * f
+                    self.knee += dk * f
+                    break
+        else:  # literal
+            _, gh, gk = self.points[self.target]
+
+            def toward(a, b):
+                return a + max(-theta_rad, min(theta_rad, b - a))
+
+            self.hip, self.knee = toward(self.hip, gh), toward(self.knee, gk)
+            if (self.hip, self.knee) == (gh, gk):
+                self.target = self.next_index(self.target)
+
+    def phase(self):
+        to = self.target
+        n = len(self.points)
+        frm = (to + n - 1) % n
+        a, b = self.points[frm], self.points[to]
+        seg = max(abs(b[1] - a[1]), abs(b[2] - a[2]))
+        rem = max(abs(b[1] - self.hip), abs(b[2] - self.knee))
+        progress = min(1.0, max(0.0, 1.0 - rem / seg)) if seg > 0.0 else 1.0
+        phi0 = a[0]
+        phi1 = TAU if to == 0 else b[0]
+        return wrap(phi0 + (phi1 - phi0) * progress)
+
+
+class Check:
+    """The exported model, its rule constants, and the names the export gives things."""
+
+    def __init__(self, path, substeps):
+        import mujoco
+        import numpy as np
+
+        self.mj, self.np = mujoco, np
+        self.model = mujoco.MjModel.from_xml_path(path)
+        self.data = mujoco.MjData(self.model)
+        num = lambda name: [float(v) for v in self.model.numeric("qg_" + name).data]
+        text = lambda name: self._text("qg_" + name)
+        self.dt_s = num("dt_s")[0]
+        self.substeps = substeps
+        self.model.opt.timestep = self.dt_s / substeps
+        self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        self.t1_ms = num("t1_ms")[0]
+        self.sigma_ms_per_n = num("sigma_ms_per_n")[0]
+        self.threshold_n = num("contact_threshold_n")[0]
+        self.filter_ms = num("force_filter_ms")[0]
+        self.rapier_mass_kg = num("total_mass_kg")[0]
+        self.stepping = text("joint_stepping")
+        self.timing = text("timing")
+        self.traj, self.start, self.start_toe = {}, {}, {}
+        for leg in LEGS:
+            flat = num("traj_" + leg)
+            self.traj[leg] = [tuple(flat[i : i + 3]) for i in range(0, len(flat), 3)]
+            self.start[leg] = num("start_" + leg)
+            self.start_toe[leg] = num("start_toe_m_" + leg)
+        gid = lambda n: mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, n)
+        self.floor = gid("floor")
+        self.toe = [gid("toe_" + leg) for leg in LEGS]
+        aid = lambda n: mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
+        self.act = [(aid("hip_" + leg), aid("knee_" + leg)) for leg in LEGS]
+        self.key = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_KEY, "start")
+        self._force = np.zeros(6)
+
+    def _text(self, name):
+        """A <custom><text>'s string (the bindings have no named accessor for texts)."""
+        mj, m = self.mj, self.model
+        i = mj.mj_name2id(m, mj.mjtObj.mjOBJ_TEXT, name)
+        if i < 0:
+            raise ValueError(f"no <text name='{name}'> in the model: not a quadgait export")
+        adr, size = m.text_adr[i], m.text_size[i]
+        return bytes(m.text_data[adr : adr + size]).split(b"\0")[0].decode()
+
+    def reset(self):
+        self.mj.mj_resetDataKeyframe(self.model, self.data, self.key)
+
+    def toe_forces_n(self):
+        """Normal force of each toe sphere against the floor, summed over its contacts."""
+        out = [0.0] * 4
+        d = self.data
+        for i in range(d.ncon):
+            c = d.contact[i]
+            pair = (c.geom1, c.geom2)
+            if self.floor not in pair:
+                continue
+            other = c.geom2 if c.geom1 == self.floor else c.geom1
+            if other in self.toe:
+                self.mj.mj_contactForce(self.model, d, i, self._force)
+                out[self.toe.index(other)] += float(self._force[0])
+        return out
+
+    def physics_step(self):
+        """K substeps; returns each toe's mean normal force over them (impulse / dt)."""
+        total = [0.0] * 4
+        for _ in range(self.substeps):
+            self.mj.mj_step(self.model, self.data)
+            total = [a + b for a, b in zip(total, self.toe_forces_n())]
+        return [f / self.substeps for f in total]
+
+    def pose(self):
+        q = self.data.qpos
+        x, y, z = float(q[0]), float(q[1]), float(q[2])
+        w, qx, qy, qz = (float(v) for v in q[3:7])
+        up_z = 1.0 - 2.0 * (qx * qx + qy * qy)
+        fx, fy = 1.0 - 2.0 * (qy * qy + qz * qz), 2.0 * (qx * qy + w * qz)
+        return x, y, z, up_z, math.atan2(fy, fx)
+
+    def run(self, theta_deg, duration_s, csv_path):
+        """One condition, written as a run CSV; the loop of Simulation::step."""
+        self.reset()
+        rules = [
+            LegRule(self.traj[leg], int(self.start[leg][0]), self.start[leg][1:3]) for leg in LEGS
+        ]
+        theta_rad = math.radians(theta_deg)
+        gain = self.dt_s / (self.filter_ms * 1e-3 + self.dt_s)
+        reading = None
+        forces = [0.0] * 4  # nothing solved yet at t = 0, as in rapier
+        steps = round(duration_s / self.dt_s)
+        with open(csv_path, "w", newline="") as out:
+            out.write(RUN_CSV_HEADER + "\n")
+            for step in range(steps):
+                t_s = step * self.dt_s
+                if reading is None or gain >= 1.0:
+                    reading = list(forces)
+                else:
+                    reading = [y + gain * (n - y) for y, n in zip(reading, forces)]
+                for rule, force_n in zip(rules, reading):
+                    for _ in range(MAX_ACTUATIONS_PER_STEP):
+                        if t_s + TIME_EPS_S < rule.next_due_s:
+                            break
+                        rule.step_joints(theta_rad, self.stepping)
+                        rule.period_s = (self.t1_ms + max(force_n, 0.0) * self.sigma_ms_per_n) * 1e-3
+                        base = rule.next_due_s if self.timing == "carry_over" else t_s
+                        rule.next_due_s = base + rule.period_s
+                for rule, (hip, knee) in zip(rules, self.act):
+                    self.data.ctrl[hip] = rule.hip
+                    self.data.ctrl[knee] = rule.knee
+                phases = [r.phase() for r in rules]
+                dphi = [wrap(phases[0] - p) for p in phases[1:]]
+                x, y, z, up_z, heading = self.pose()
+                if not all(math.isfinite(v) for v in (x, y, z, up_z)) or z < -0.05:
+                    print(f"diverged at t = {t_s:.2f} s", file=sys.stderr)
+                    break
+                row = [f"{t_s:.2f}"] + [f"{p:.6f}" for p in phases] + [f"{d:.6f}" for d in dphi]
+                row += [f"{n:.4f}" for n in forces] + [classify(dphi)]
+                row += [f"{v:.6f}" for v in (x, y, z, up_z, heading)]
+                out.write(",".join(row) + "\n")
+                forces = self.physics_step()
+
+    def selftest(self, settle_s=2.0, average_s=1.0):
+        mj = self.mj
+        self.reset()
+        mj.mj_kinematics(self.model, self.data)
+        toe_err_m = max(
+            math.dist(self.data.geom_xpos[g], self.start_toe[leg]) for g, leg in zip(self.toe, LEGS)
+        )
+        mass_kg = float(sum(self.model.body_mass[1:]))
+        for _ in range(round(settle_s / self.dt_s)):
+            self.physics_step()
+        n = round(average_s / self.dt_s)
+        mean = [0.0] * 4
+        for _ in range(n):
+            mean = [a + b / n for a, b in zip(mean, self.physics_step())]
+        weight_n = mass_kg * -float(self.model.opt.gravity[2])
+        print(f"mujoco_version={mj.__version__}")
+        print(f"timestep_s={self.model.opt.timestep}")
+        print(f"mass_kg={mass_kg:.6f}")
+        print(f"rapier_mass_kg={self.rapier_mass_kg:.6f}")
+        print(f"start_toe_error_mm={toe_err_m * 1e3:.6f}")
+        print("toe_force_n=" + ",".join(f"{f:.5f}" for f in mean))
+        print(f"toe_force_sum_n={sum(mean):.5f}")
+        print(f"weight_n={weight_n:.5f}")
+        print(f"body_z_m={self.pose()[2]:.6f}")
+
+
+def find_quadgait(given):
+    if given:
+        return given
+    here = os.path.dirname(os.path.abspath(__file__))
+    built = os.path.join(here, "..", "target", "release", "quadgait")
+    return built if os.path.exists(built) else shutil.which("quadgait")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("mjcf", help="the model `quadgait export --mjcf` wrote")
+    p.add_argument("--selftest", action="store_true", help="mass, start pose, standing toe forces")
+    p.add_argument("--substeps", type=int, default=1, help="physics steps per 10 ms control step")
+    p.add_argument("--from-deg", type=float, default=0.4)
+    p.add_argument("--to-deg", type=float, default=1.6)
+    p.add_argument("--step-deg", type=float, default=0.4)
+    p.add_argument("--duration-s", type=float, default=300.0)
+    p.add_argument("--out-dir", default="mujoco_runs")
+    p.add_argument("--quadgait", help="the quadgait binary for `summarize` (default: target/release)")
+    a = p.parse_args()
+    if a.substeps < 1:
+        p.error("--substeps must be >= 1")
+    if a.step_deg <= 0 or a.to_deg < a.from_deg or a.from_deg <= 0 or a.duration_s <= 0:
+        p.error("need 0 < --from-deg <= --to-deg, --step-deg > 0, --duration-s > 0")
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        sys.exit("error: the mujoco Python package is missing: pip install mujoco")
+    try:
+        check = Check(a.mjcf, a.substeps)
+    except Exception as e:  # a missing file, a bad model, an export without the qg_ tables
+        sys.exit(f"error: cannot load {a.mjcf}: {str(e).strip().splitlines()[0]}")
+    if a.selftest:
+        check.selftest()
+        return
+    os.makedirs(a.out_dir, exist_ok=True)
+    count = int(math.floor((a.to_deg - a.from_deg) / a.step_deg + 0.5)) + 1
+    thetas = [round(a.from_deg + i * a.step_deg, 9) for i in range(count)]
+    paths = []
+    for theta in thetas:
+        path = os.path.join(a.out_dir, f"mujoco_theta{theta:.2f}_sub{a.substeps}.csv")
+        check.run(theta, a.duration_s, path)
+        paths.append(path)
+        print(f"wrote {path}", flush=True)
+    qg = find_quadgait(a.quadgait)
+    cmd = [qg or "quadgait", "summarize", "--t1-ms", str(check.t1_ms),
+           "--contact-threshold-n", str(check.threshold_n),
+           "--theta-deg", ",".join(f"{t}" for t in thetas), *paths]
+    if qg is None:
+        print("quadgait not found; classify with:\n  " + " ".join(cmd))
+        return
+    sys.exit(subprocess.call(cmd))
+
+
+if __name__ == "__main__":
+    main()
