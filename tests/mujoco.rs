@@ -45,11 +45,16 @@ fn value<'a>(out: &'a str, key: &str) -> &'a str {
 }
 
 fn selftest(mjcf: &Path, substeps: u32) -> String {
+    script(mjcf, &["--selftest", "--substeps", &substeps.to_string()])
+}
+
+/// Runs tools/mujoco_check.py on `mjcf` with `args`; its stdout.
+fn script(mjcf: &Path, args: &[&str]) -> String {
     let py = python();
     let out = Command::new(&py)
         .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/mujoco_check.py"))
         .arg(mjcf)
-        .args(["--selftest", "--substeps", &substeps.to_string()])
+        .args(args)
         .output()
         .unwrap_or_else(|e| {
             panic!("cannot run {py} ({e}): the cross-engine test needs python3 with `pip install mujoco` (.ci/run installs both)")
@@ -57,25 +62,50 @@ fn selftest(mjcf: &Path, substeps: u32) -> String {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         out.status.success(),
-        "tools/mujoco_check.py --selftest failed (is `pip install mujoco` done? .ci/run does it): {stderr}"
+        "tools/mujoco_check.py {args:?} failed (is `pip install mujoco` done? .ci/run does it): {stderr}"
     );
     String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Exports the default robot into `dir`; the MJCF's path.
+fn export(dir: &Path) -> std::path::PathBuf {
+    let mjcf = dir.join("robot.xml");
+    let o = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(["export", "--mjcf"])
+        .arg(&mjcf)
+        .output()
+        .expect("quadgait runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    mjcf
+}
+
+/// The script's port of the rule, fed the toe forces of a rapier run, steps every leg to the
+/// phases that run recorded: the MuJoCo runs use quadgait's rule, not a look-alike.
+#[test]
+fn the_scripts_rule_replays_a_quadgait_run_exactly() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mjcf = export(dir.path());
+    let run = dir.path().join("run.csv");
+    let o = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(["run", "--theta-deg", "0.8", "--duration-s", "10", "--out"])
+        .arg(&run)
+        .output()
+        .expect("quadgait runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let run = run.to_string_lossy().into_owned();
+    let out = script(&mjcf, &["--replay", &run, "--theta-deg", "0.8"]);
+    assert_eq!(value(&out, "replay_steps"), "1000", "{out}");
+    let err: f64 = value(&out, "replay_max_phase_error_rad")
+        .parse()
+        .expect("error");
+    // The CSV's phases have 6 decimals.
+    assert!(err < 1e-5, "phases differ by up to {err} rad");
 }
 
 #[test]
 fn mujoco_loads_the_export_with_rapiers_mass_and_standing_toe_forces() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let mjcf = dir.path().join("robot.xml");
-    let export = Command::new(env!("CARGO_BIN_EXE_quadgait"))
-        .args(["export", "--mjcf"])
-        .arg(&mjcf)
-        .output()
-        .expect("quadgait runs");
-    assert!(
-        export.status.success(),
-        "{}",
-        String::from_utf8_lossy(&export.stderr)
-    );
+    let mjcf = export(dir.path());
     assert!(dir.path().join("robot_meshes/body.stl").exists());
 
     let robot = Robot::load_default().expect("robot");

@@ -12,6 +12,9 @@ block (qg_*), so nothing here re-derives the geometry.
       loads the model, checks the mass and the start toe positions against rapier's, settles 2 s
       at the start pose with the servos holding and prints the mean toe forces over the next 1 s
       as key=value lines (tests/mujoco.rs compares them with quadgait's).
+  python3 tools/mujoco_check.py robot.xml --replay run.csv --theta-deg 0.8
+      feeds the toe forces of a `quadgait run --out run.csv` to this port of the rule and prints
+      the largest difference from that run's phases: the port is checked against the Rust rule.
   python3 tools/mujoco_check.py robot.xml --from-deg 0.4 --to-deg 1.6 --step-deg 0.4 \\
       --duration-s 300 --substeps 5 --out-dir runs/ [--quadgait target/release/quadgait]
       one run CSV per theta' in `quadgait run`'s schema plus the body pose columns, then the
@@ -203,12 +206,46 @@ class Check:
         fx, fy = 1.0 - 2.0 * (qy * qy + qz * qz), 2.0 * (qx * qy + w * qz)
         return x, y, z, up_z, math.atan2(fy, fx)
 
+    def rules(self):
+        """Every leg at its exported start: command, target point, next due 0, period 0."""
+        return [LegRule(self.traj[l], int(self.start[l][0]), self.start[l][1:3]) for l in LEGS]
+
+    def actuate(self, rules, t_s, forces_n, theta_rad):
+        """PaperController::actuate: each leg with its own force only."""
+        for rule, force_n in zip(rules, forces_n):
+            for _ in range(MAX_ACTUATIONS_PER_STEP):
+                if t_s + TIME_EPS_S < rule.next_due_s:
+                    break
+                rule.step_joints(theta_rad, self.stepping)
+                # Eq. 5, T' = T1 + N sigma', from the force sensed at the start of this step.
+                rule.period_s = (self.t1_ms + max(force_n, 0.0) * self.sigma_ms_per_n) * 1e-3
+                base = rule.next_due_s if self.timing == "carry_over" else t_s
+                rule.next_due_s = base + rule.period_s
+
+    def replay(self, run_csv, theta_deg):
+        """Feeds a `quadgait run` CSV's toe forces to this port of the rule and compares the
+        phases it gets with the CSV's: the port is the rule if they agree (to the CSV's 6
+        decimals; its 4-decimal forces shift due times by < 1 us, so after many actuations one
+        can fall on the other side of a step)."""
+        import csv
+
+        rules, theta_rad = self.rules(), math.radians(theta_deg)
+        worst, steps = 0.0, 0
+        with open(run_csv, newline="") as f:
+            for k, row in enumerate(csv.DictReader(f)):
+                forces = [float(row["n_" + l]) for l in LEGS]
+                self.actuate(rules, k * self.dt_s, forces, theta_rad)
+                got = [r.phase() for r in rules]
+                want = [float(row["phase_" + l]) for l in LEGS]
+                worst = max(worst, *(circular_distance(a, b) for a, b in zip(got, want)))
+                steps = k + 1
+        print(f"replay_steps={steps}")
+        print(f"replay_max_phase_error_rad={worst:.3g}")
+
     def run(self, theta_deg, duration_s, csv_path):
         """One condition, written as a run CSV; the loop of Simulation::step."""
         self.reset()
-        rules = [
-            LegRule(self.traj[leg], int(self.start[leg][0]), self.start[leg][1:3]) for leg in LEGS
-        ]
+        rules = self.rules()
         theta_rad = math.radians(theta_deg)
         gain = self.dt_s / (self.filter_ms * 1e-3 + self.dt_s)
         reading = None
@@ -222,14 +259,7 @@ class Check:
                     reading = list(forces)
                 else:
                     reading = [y + gain * (n - y) for y, n in zip(reading, forces)]
-                for rule, force_n in zip(rules, reading):
-                    for _ in range(MAX_ACTUATIONS_PER_STEP):
-                        if t_s + TIME_EPS_S < rule.next_due_s:
-                            break
-                        rule.step_joints(theta_rad, self.stepping)
-                        rule.period_s = (self.t1_ms + max(force_n, 0.0) * self.sigma_ms_per_n) * 1e-3
-                        base = rule.next_due_s if self.timing == "carry_over" else t_s
-                        rule.next_due_s = base + rule.period_s
+                self.actuate(rules, t_s, reading, theta_rad)
                 for rule, (hip, knee) in zip(rules, self.act):
                     self.data.ctrl[hip] = rule.hip
                     self.data.ctrl[knee] = rule.knee
@@ -283,6 +313,9 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("mjcf", help="the model `quadgait export --mjcf` wrote")
     p.add_argument("--selftest", action="store_true", help="mass, start pose, standing toe forces")
+    p.add_argument("--replay", metavar="RUN.csv",
+                   help="check this port of the rule on a `quadgait run` CSV's forces (with --theta-deg)")
+    p.add_argument("--theta-deg", type=float, help="theta' of the --replay run")
     p.add_argument("--substeps", type=int, default=1, help="physics steps per 10 ms control step")
     p.add_argument("--from-deg", type=float, default=0.4)
     p.add_argument("--to-deg", type=float, default=1.6)
@@ -305,6 +338,14 @@ def main():
         sys.exit(f"error: cannot load {a.mjcf}: {str(e).strip().splitlines()[0]}")
     if a.selftest:
         check.selftest()
+        return
+    if a.replay:
+        if a.theta_deg is None:
+            p.error("--replay needs --theta-deg")
+        try:
+            check.replay(a.replay, a.theta_deg)
+        except (OSError, KeyError, ValueError) as e:
+            sys.exit(f"error: cannot replay {a.replay}: {e}")
         return
     os.makedirs(a.out_dir, exist_ok=True)
     count = int(math.floor((a.to_deg - a.from_deg) / a.step_deg + 0.5)) + 1

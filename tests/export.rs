@@ -1,0 +1,127 @@
+//! `quadgait export --mjcf` and `quadgait summarize` without MuJoCo: what the MJCF carries, that
+//! bad input is one `error:` line, and that summarize classifies a run CSV like `quadgait run`.
+
+mod common;
+
+use std::process::{Command, Output};
+
+use common::assert_clean_failure;
+
+fn quadgait(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(args)
+        .output()
+        .expect("quadgait runs")
+}
+
+#[test]
+fn export_writes_rapiers_robot_and_the_rules_tables() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mjcf = dir.path().join("r.xml");
+    let mjcf_s = mjcf.to_string_lossy().into_owned();
+    let o = quadgait(&[
+        "export",
+        "--mjcf",
+        &mjcf_s,
+        "--set",
+        "servo.max_torque_nm=0.8",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("total mass 0.9970 kg"), "{stdout}");
+    assert!(
+        stdout.contains("0.0200 s at 10 ms"),
+        "the clamp is reported: {stdout}"
+    );
+    let x = std::fs::read_to_string(&mjcf).expect("mjcf");
+    for part in ["body", "weight", "thigh", "shank", "sensor"] {
+        assert!(
+            dir.path().join(format!("r_meshes/{part}.stl")).exists(),
+            "{part}"
+        );
+    }
+    for want in [
+        "integrator=\"implicitfast\"",
+        "forcerange=\"-0.8 0.8\"",
+        "kp=\"5.519\"",
+        "armature=\"0.001\"",
+        "damping=\"0.13\"",
+        "<geom name=\"toe_rh\" type=\"sphere\"",
+        "<numeric name=\"qg_traj_lf\" size=\"36\"",
+        "<numeric name=\"qg_start_phase_lag_cycles\" size=\"4\" data=\"0 0 0 0\"/>",
+        "<text name=\"qg_timing\" data=\"carry_over\"/>",
+        "<key name=\"start\"",
+    ] {
+        assert!(x.contains(want), "{want} not in the MJCF");
+    }
+    assert_eq!(x.matches("<position ").count(), 8);
+    assert_eq!(
+        x.matches("type=\"hinge\" axis=\"0 -0.99999994 0\"").count(),
+        8
+    );
+}
+
+#[test]
+fn export_refuses_bad_input_in_one_line() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let config = quadgait::model::RobotConfig::default_path();
+    let o = quadgait(&["export", "--mjcf", &config.to_string_lossy()]);
+    assert_clean_failure(&o, 1, "refusing to overwrite");
+    let out = dir.path().join("r.xml").to_string_lossy().into_owned();
+    let o = quadgait(&["export", "--mjcf", &out, "--set", "body.wings=2"]);
+    assert_clean_failure(&o, 1, "unknown config key");
+    let o = quadgait(&["export", "--mjcf", &out, "--controller", "tegotae"]);
+    assert_clean_failure(&o, 1, "cannot export");
+    let o = quadgait(&["export", "--mjcf", &dir.path().to_string_lossy()]);
+    assert_clean_failure(&o, 1, "cannot write");
+    let o = quadgait(&["export"]);
+    assert_clean_failure(&o, 2, "--mjcf");
+}
+
+#[test]
+fn summarize_classifies_a_run_like_run_does() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = dir.path().join("run.csv").to_string_lossy().into_owned();
+    let o = quadgait(&[
+        "run",
+        "--theta-deg",
+        "0.4",
+        "--duration-s",
+        "120",
+        "--out",
+        &run,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let cycles = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("LF cycles: "))
+        .and_then(|l| l.split_whitespace().next())
+        .expect("LF cycles line")
+        .to_owned();
+    let table = dir.path().join("t.csv").to_string_lossy().into_owned();
+    let o = quadgait(&["summarize", "--theta-deg", "0.4", &run, "--out", &table]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        summary.contains(&format!("{cycles} LF cycles")),
+        "run: {stdout}\nsummarize: {summary}"
+    );
+    assert!(summary.contains("speed n/a (no pose columns)"), "{summary}");
+    // The walk that `run` reports maintained at 0.40 deg is in the row.
+    let maintained = stdout.contains("  walk ");
+    let (_, rows) = quadgait::sweep::read_table(std::path::Path::new(&table)).expect("table");
+    assert_eq!(rows.len(), 1);
+    assert_eq!(
+        rows[0].gaits.contains(&quadgait::analysis::Gait::Walk),
+        maintained
+    );
+
+    let o = quadgait(&["summarize", "--theta-deg", "0.4,0.8", &run]);
+    assert_clean_failure(&o, 1, "one per run");
+    let missing = dir.path().join("none.csv").to_string_lossy().into_owned();
+    let o = quadgait(&["summarize", "--theta-deg", "0.4", &missing]);
+    assert_clean_failure(&o, 1, "none.csv");
+    let o = quadgait(&["summarize", "--theta-deg", "0.4", &table]);
+    assert_clean_failure(&o, 1, "header");
+}
