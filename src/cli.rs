@@ -102,8 +102,11 @@ pub enum Command {
 #[derive(Debug, Args)]
 pub struct ExportArgs {
     /// The MJCF file to write; the hulls go to its stem + `_meshes/` beside it.
-    #[arg(long, value_name = "FILE.xml")]
-    pub mjcf: PathBuf,
+    #[arg(long, value_name = "FILE.xml", required_unless_present = "urdf")]
+    pub mjcf: Option<PathBuf>,
+    /// Also (or instead) a URDF: links, inertias, joints, hulls; no servo or contact model.
+    #[arg(long, value_name = "FILE.urdf")]
+    pub urdf: Option<PathBuf>,
     /// Parameters (T1, σ', θ' are embedded as the defaults of the check) and robot.
     #[command(flatten)]
     pub params: ParamArgs,
@@ -1065,14 +1068,21 @@ fn export(args: ExportArgs) -> Result<ExitCode> {
     let dir = config_path.parent().unwrap_or(std::path::Path::new("."));
     let mut inputs = vec![config_path.clone()];
     inputs.extend(crate::model::PartKind::ALL.map(|k| dir.join(robot.config.mesh_path(k))));
-    let e = crate::output::mjcf::write_mjcf(&robot, params, &args.mjcf, &inputs)?;
+    if let Some(urdf) = &args.urdf {
+        let meshes = crate::output::urdf::write_urdf(&robot, params, urdf, &inputs)?;
+        sayln!("wrote {} and {} hull meshes", urdf.display(), meshes.len());
+    }
+    let Some(mjcf) = &args.mjcf else {
+        return Ok(ExitCode::SUCCESS);
+    };
+    let e = crate::output::mjcf::write_mjcf(&robot, params, mjcf, &inputs)?;
     let dt_s = robot.config.physics.dt_ms * 1e-3;
     let s = e.solref;
     sayln!(
         "wrote {} and {} hull meshes in {}: total mass {:.4} kg (rapier's)",
         e.mjcf_path.display(),
         e.mesh_paths.len(),
-        crate::output::mjcf::mesh_dir_of(&args.mjcf).display(),
+        crate::output::mjcf::mesh_dir_of(mjcf).display(),
         e.total_mass_kg
     );
     sayln!(

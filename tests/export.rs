@@ -62,6 +62,38 @@ fn export_writes_rapiers_robot_and_the_rules_tables() {
 }
 
 #[test]
+fn urdf_has_rapiers_links_masses_and_joints() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let urdf = dir.path().join("r.urdf");
+    let o = quadgait(&["export", "--urdf", &urdf.to_string_lossy()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let x = std::fs::read_to_string(&urdf).expect("urdf");
+    assert!(dir.path().join("r_meshes/body.stl").exists());
+    assert!(
+        !dir.path().join("r.xml").exists(),
+        "--urdf alone writes no MJCF"
+    );
+    assert_eq!(x.matches("<link ").count(), 9);
+    assert_eq!(x.matches("type=\"continuous\"").count(), 8);
+    let mass_kg: f64 = x
+        .split("<mass value=\"")
+        .skip(1)
+        .map(|t| {
+            t.split('"')
+                .next()
+                .and_then(|v| v.parse::<f64>().ok())
+                .expect("mass")
+        })
+        .sum();
+    assert!((mass_kg - 0.997).abs() < 1e-4, "{mass_kg} kg");
+    assert_eq!(
+        x.matches("<collision>").count(),
+        2 + 4,
+        "body, weight and the four toes"
+    );
+}
+
+#[test]
 fn export_refuses_bad_input_in_one_line() {
     let dir = tempfile::tempdir().expect("tempdir");
     let config = quadgait::model::RobotConfig::default_path();

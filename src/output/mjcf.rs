@@ -109,7 +109,7 @@ pub fn mesh_dir_of(mjcf_path: &Path) -> PathBuf {
     mjcf_path.with_file_name(format!("{stem}_meshes"))
 }
 
-fn part_name(kind: PartKind) -> &'static str {
+pub(crate) fn part_name(kind: PartKind) -> &'static str {
     match kind {
         PartKind::Body => "body",
         PartKind::Weight => "weight",
@@ -121,11 +121,11 @@ fn part_name(kind: PartKind) -> &'static str {
 }
 
 /// `w x y z`, MuJoCo's quaternion order.
-fn quat(q: Quat) -> String {
+pub(crate) fn quat(q: Quat) -> String {
     format!("{} {} {} {}", q.w, q.x, q.y, q.z)
 }
 
-fn vec3(v: Vec3) -> String {
+pub(crate) fn vec3(v: Vec3) -> String {
     format!("{} {} {}", v.x, v.y, v.z)
 }
 
@@ -139,7 +139,7 @@ fn list(values: impl IntoIterator<Item = f64>) -> String {
 
 /// True when `out` names the same file as one of `inputs` (compared canonically, so `./a` and
 /// `a` match); an output that does not exist yet cannot be an input.
-fn is_input(out: &Path, inputs: &[PathBuf]) -> bool {
+pub(crate) fn is_input(out: &Path, inputs: &[PathBuf]) -> bool {
     let Ok(out) = out.canonicalize() else {
         return false;
     };
@@ -175,25 +175,7 @@ pub fn write_mjcf(
         return Err(ExportError::WouldOverwrite(mjcf_path.to_owned()));
     }
 
-    // One STL per part kind: the four legs' hulls are the same shape in the same local frame.
-    let mut mesh_paths = Vec::new();
-    let mut written: Vec<PartKind> = Vec::new();
-    for (kind, _, c) in &h.parts {
-        let Some(hull) = world.colliders[*c].shape().as_convex_polyhedron() else {
-            continue;
-        };
-        if written.contains(kind) {
-            continue;
-        }
-        let path = mesh_dir.join(format!("{}.stl", part_name(*kind)));
-        if is_input(&path, inputs) {
-            return Err(ExportError::WouldOverwrite(path));
-        }
-        std::fs::create_dir_all(&mesh_dir).map_err(io(&mesh_dir))?;
-        write_hull_stl(&path, hull).map_err(io(&path))?;
-        mesh_paths.push(path);
-        written.push(*kind);
-    }
+    let (written, mesh_paths) = write_hulls(&sim, &mesh_dir, inputs)?;
 
     let solref = contact_solref(cfg);
     let sr = format!("{} {}", solref.timeconst_s, solref.dampratio);
@@ -461,6 +443,39 @@ fn custom(
          <text name=\"qg_timing\" data=\"{timing}\"/>\n  </custom>"
     );
     Ok(c)
+}
+
+/// Writes one STL per part kind that collides as a hull into `mesh_dir` (the four legs' hulls
+/// are the same shape in the same local frame), never over one of `inputs`.
+pub(crate) fn write_hulls(
+    sim: &Simulation,
+    mesh_dir: &Path,
+    inputs: &[PathBuf],
+) -> Result<(Vec<PartKind>, Vec<PathBuf>), ExportError> {
+    let world = sim.world();
+    let mut mesh_paths = Vec::new();
+    let mut written: Vec<PartKind> = Vec::new();
+    for (kind, _, c) in &sim.handles().parts {
+        let Some(hull) = world.colliders[*c].shape().as_convex_polyhedron() else {
+            continue;
+        };
+        if written.contains(kind) {
+            continue;
+        }
+        let path = mesh_dir.join(format!("{}.stl", part_name(*kind)));
+        if is_input(&path, inputs) {
+            return Err(ExportError::WouldOverwrite(path));
+        }
+        let io = |source| ExportError::Io {
+            path: path.clone(),
+            source,
+        };
+        std::fs::create_dir_all(mesh_dir).map_err(io)?;
+        write_hull_stl(&path, hull).map_err(io)?;
+        mesh_paths.push(path);
+        written.push(*kind);
+    }
+    Ok((written, mesh_paths))
 }
 
 /// A convex hull as a binary STL in metres, outward normals from the winding.

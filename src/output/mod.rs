@@ -3,6 +3,7 @@
 
 pub mod charts;
 pub mod mjcf;
+pub mod urdf;
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
