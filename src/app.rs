@@ -237,6 +237,15 @@ impl App {
                 ))));
             }
             Action::Screenshot => self.screenshot_requested = true,
+            Action::LoadRobot(path) => match crate::model::Robot::load(&path) {
+                Ok(robot) => {
+                    self.ui.numerics_caveat = robot.config.numerics_caveat();
+                    self.ui.notices.push(format!("robot {}", path.display()));
+                    worker.send(Command::LoadRobot(Box::new(robot.clone())));
+                    self.robot = robot;
+                }
+                Err(e) => self.ui.notices.push(format!("cannot load robot: {e}")),
+            },
         }
     }
 

@@ -21,6 +21,7 @@ use crate::model::config::ControllerKind;
 use crate::model::{ConfigOverride, Leg, Robot, RobotConfig};
 use crate::output::RunCsvWriter;
 use crate::output::charts::TimeMark;
+#[cfg(feature = "gui")]
 use crate::render::CameraPreset;
 use crate::sweep::{Shard, SweepAxis};
 
@@ -33,11 +34,13 @@ pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
     /// The app's options.
+    #[cfg(feature = "gui")]
     #[command(flatten)]
     pub app: AppArgs,
 }
 
 /// The app (`quadgait` with no subcommand).
+#[cfg(feature = "gui")]
 #[derive(Debug, Args)]
 pub struct AppArgs {
     /// Parameters (preset the sliders) and robot.
@@ -61,6 +64,7 @@ pub struct AppArgs {
     pub screenshot: Option<PathBuf>,
 }
 
+#[cfg(feature = "gui")]
 fn parse_speed(s: &str) -> Result<crate::worker::Speed, String> {
     if s.eq_ignore_ascii_case("max") {
         return Ok(crate::worker::Speed::Max);
@@ -90,6 +94,7 @@ pub enum Command {
     /// with `--render` the offscreen renderer's milliseconds per frame.
     Bench(BenchArgs),
     /// Simulate headless to a time and draw the robot offscreen to PNG (or a numbered sequence).
+    #[cfg(feature = "gui")]
     Capture(CaptureArgs),
     /// The same θ' sweep at the shipped numerics, twice the solver iterations and half the
     /// physics step: which maintained gaits survive refining the solve (resumable).
@@ -165,8 +170,7 @@ pub struct SummarizeArgs {
 #[derive(Debug, Args, Clone)]
 pub struct ParamArgs {
     /// θ': joint rotation per actuation, degrees (paper: 0.99 walk, 1.09 trot) [default: 0.99,
-    /// the paper's walk condition; the app opens at 0.40, where the default robot trots and the
-    /// one-iteration variant walks].
+    /// the paper's walk condition, for the app, `run` and `capture` alike].
     #[arg(long, value_parser = parse_theta_deg, allow_negative_numbers = true)]
     pub theta_deg: Option<f64>,
     /// T1: actuation period with no load, milliseconds.
@@ -368,6 +372,7 @@ pub struct BenchArgs {
 }
 
 /// `quadgait capture`: frames drawn offscreen.
+#[cfg(feature = "gui")]
 #[derive(Debug, Args)]
 pub struct CaptureArgs {
     /// Parameters and robot.
@@ -410,6 +415,7 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
+#[cfg(feature = "gui")]
 fn parse_time_s(s: &str) -> Result<f64, String> {
     parse_checked(
         s,
@@ -541,7 +547,13 @@ fn one_line(e: &anyhow::Error) -> String {
 
 fn dispatch(cli: Cli) -> Result<ExitCode> {
     let Some(command) = cli.command else {
+        #[cfg(feature = "gui")]
         return app(cli.app);
+        #[cfg(not(feature = "gui"))]
+        anyhow::bail!(
+            "this quadgait was built without the `gui` feature (no window): use a subcommand, \
+             e.g. `quadgait run` or `quadgait sweep` (`quadgait --help` lists them)"
+        );
     };
     match command {
         Command::Run(args) => run(args),
@@ -550,6 +562,7 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
         Command::Sweep(args) => sweep(args),
         Command::Merge(args) => merge(args),
         Command::Plot(args) => plot(args),
+        #[cfg(feature = "gui")]
         Command::Capture(args) => capture(args),
         Command::Convergence(args) => convergence(args),
         Command::Export(args) => export(args),
@@ -741,7 +754,12 @@ fn bench(args: BenchArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     let params = args.params.params();
     if args.render {
+        #[cfg(feature = "gui")]
         return bench_render(&robot, params, args.size, args.frames);
+        #[cfg(not(feature = "gui"))]
+        anyhow::bail!(
+            "bench --render needs the renderer: this quadgait was built without the `gui` feature"
+        );
     }
     let stop = AtomicBool::new(false);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -765,6 +783,7 @@ fn bench(args: BenchArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+#[cfg(feature = "gui")]
 fn bench_render(
     robot: &Robot,
     params: GaitParams,
@@ -800,13 +819,12 @@ fn bench_render(
     Ok(ExitCode::SUCCESS)
 }
 
+#[cfg(feature = "gui")]
 fn app(args: AppArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
-    // The app opens where a gait forms soon: on the default robot a trot by ≈ 67 s at 0.40°, on
-    // the one-iteration variant a walk by ≈ 45 s (docs/reproduction.md).
-    let params = args
-        .params
-        .params_or(crate::ui::DEFAULT_ROBOT_WALK_THETA_DEG);
+    // The app opens at the condition `run` and `capture` use, the paper's walk condition 0.99°:
+    // on the default robot a trot forms there within ≈ 10 s (docs/reproduction.md).
+    let params = args.params.params();
     params.validate().map_err(anyhow::Error::msg)?;
     crate::app::run(
         robot,
@@ -822,6 +840,7 @@ fn app(args: AppArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+#[cfg(feature = "gui")]
 fn capture(args: CaptureArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     let params = args.params.params();
@@ -1303,22 +1322,19 @@ fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "gui"))]
 mod tests {
     use super::{Cli, Command};
     use clap::Parser;
 
     #[test]
-    fn the_app_opens_in_the_walk_band_and_run_at_the_papers_walk_condition() {
+    fn the_app_and_run_open_at_the_papers_walk_condition() {
         let app = Cli::try_parse_from(["quadgait"]).expect("parses");
         assert!(app.command.is_none());
-        let p = app
-            .app
-            .params
-            .params_or(crate::ui::DEFAULT_ROBOT_WALK_THETA_DEG);
-        assert_eq!(p.theta_deg, 0.40);
+        let p = app.app.params.params();
+        assert_eq!(p, crate::controller::GaitParams::PAPER_WALK);
         let given = Cli::try_parse_from(["quadgait", "--theta-deg", "1.2"]).expect("parses");
-        assert_eq!(given.app.params.params_or(0.40).theta_deg, 1.2);
+        assert_eq!(given.app.params.params().theta_deg, 1.2);
         let run = Cli::try_parse_from(["quadgait", "run"]).expect("parses");
         let Some(Command::Run(r)) = run.command else {
             panic!("not run: {:?}", run.command);

@@ -13,7 +13,9 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+#[cfg(feature = "gui")]
 pub mod app;
+#[cfg(feature = "gui")]
 pub mod capture;
 pub mod cli;
 pub mod controller;
@@ -21,9 +23,12 @@ pub mod convergence;
 pub mod experiment;
 pub mod model;
 pub mod output;
+#[cfg(feature = "gui")]
 pub mod render;
 pub mod sim;
 pub mod sweep;
 pub mod sweep_run;
+#[cfg(feature = "gui")]
 pub mod ui;
+#[cfg(feature = "gui")]
 pub mod worker;

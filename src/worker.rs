@@ -66,6 +66,8 @@ pub enum Command {
     Step,
     /// Back to the start state with the current parameters.
     Reset,
+    /// Back to the start state on another robot, with the current parameters.
+    LoadRobot(Box<Robot>),
     /// Change the speed.
     SetSpeed(Speed),
     /// Write the run so far as CSV (the `quadgait run` schema); the result comes back as a notice.
@@ -401,6 +403,10 @@ impl WorkerState {
                 }
             }
             Command::Reset => self.reset(),
+            Command::LoadRobot(robot) => {
+                self.robot = *robot;
+                self.reset();
+            }
             Command::SetSpeed(s) => {
                 self.speed = s;
                 self.restart_schedule();

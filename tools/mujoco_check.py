@@ -11,7 +11,7 @@ block (qg_*), so nothing here re-derives the geometry.
   python3 tools/mujoco_check.py robot.xml --selftest [--substeps K]
       loads the model, checks the mass and the start toe positions against rapier's, settles 2 s
       at the start pose with the servos holding and prints the mean toe forces over the next 1 s
-      as key=value lines (tests/mujoco.rs compares them with quadgait's).
+      as key=value lines (tests/it/mujoco.rs compares them with quadgait's).
   python3 tools/mujoco_check.py robot.xml --replay run.csv --theta-deg 0.8
       feeds the toe forces of a `quadgait run --out run.csv` to this port of the rule and prints
       the largest difference from that run's phases: the port is checked against the Rust rule.

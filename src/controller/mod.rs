@@ -42,6 +42,14 @@ impl GaitParams {
         sigma_ms_per_n: 8.0,
     };
 
+    /// θ' in the walk band of the one-iteration variant's reproduced Fig. 12
+    /// (`assets/robot-one-iteration.toml`: walk from ≈ 45 s; docs/reproduction.md); the default
+    /// robot (converged) trots there, after a few hundred seconds.
+    pub const LOW_BAND_THETA_DEG: f64 = 0.40;
+
+    /// θ' in the one-iteration variant's trot band; the default robot trots there too.
+    pub const HIGH_BAND_THETA_DEG: f64 = 1.50;
+
     /// Actuation period T' = T1 + N·σ' (Eq. 5), seconds, for toe force `normal_force_n`.
     pub fn period_s(&self, normal_force_n: f64) -> f64 {
         (self.t1_ms + normal_force_n.max(0.0) * self.sigma_ms_per_n) * 1e-3

@@ -563,6 +563,12 @@ impl RobotConfig {
             .join("robot.toml")
     }
 
+    /// The one-iteration variant, `assets/robot-one-iteration.toml`: the body whose walk exists
+    /// only at rapier's one-iteration solve (docs/reproduction.md, "Convergence").
+    pub fn one_iteration_path() -> PathBuf {
+        Self::default_path().with_file_name("robot-one-iteration.toml")
+    }
+
     /// Parses TOML text; `path` only names the source in errors.
     pub fn from_toml(text: &str, path: &Path) -> Result<Self, ConfigError> {
         Self::from_toml_with(text, path, &[])

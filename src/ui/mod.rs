@@ -53,6 +53,8 @@ pub enum Action {
     Screenshot,
     /// Save the run so far as CSV.
     ExportCsv,
+    /// Restart on another robot config (the condition buttons' robots).
+    LoadRobot(std::path::PathBuf),
 }
 
 /// Slider ranges: θ' is the paper's sweep; T1 and σ' span a few times the paper's values.
@@ -61,13 +63,6 @@ pub const THETA_RANGE_DEG: std::ops::RangeInclusive<f64> = 0.20..=1.70;
 pub const T1_RANGE_MS: std::ops::RangeInclusive<f64> = 5.0..=60.0;
 /// σ' slider range, ms/N.
 pub const SIGMA_RANGE_MS_PER_N: std::ops::RangeInclusive<f64> = 0.0..=30.0;
-/// θ' at which the app opens. The default robot (converged) trots there from ≈ 67 s; the
-/// one-iteration variant (`assets/robot-one-iteration.toml`) walks there from ≈ 45 s, the walk
-/// band of its reproduced Fig. 12 (5000 s sweep, docs/reproduction.md).
-pub const DEFAULT_ROBOT_WALK_THETA_DEG: f64 = 0.40;
-/// θ' in the one-iteration variant's trot band (its trot episodes are short: ≈ 6–20 cycles);
-/// the default robot trots there too, in episodes of ≈ 10–60 s.
-pub const DEFAULT_ROBOT_TROT_THETA_DEG: f64 = 1.50;
 
 /// Plot time spans on offer, seconds; `None` is the whole run.
 pub const SPANS_S: [Option<f64>; 5] = [Some(5.0), Some(20.0), Some(60.0), Some(300.0), None];
@@ -420,6 +415,29 @@ impl UiState {
             }
         });
         ui.horizontal(|ui| {
+            ui.label("robot:");
+            let default = crate::model::RobotConfig::default_path();
+            if ui
+                .button("default (converged)")
+                .on_hover_text("assets/robot.toml: 4 solver iterations; trots, never walks")
+                .clicked()
+            {
+                actions.push(Action::LoadRobot(default));
+            }
+            if ui
+                .button("one-iteration (walks)")
+                .on_hover_text(
+                    "assets/robot-one-iteration.toml: its walk exists only at rapier's \
+                     one-iteration solve; not converged",
+                )
+                .clicked()
+            {
+                actions.push(Action::LoadRobot(
+                    crate::model::RobotConfig::one_iteration_path(),
+                ));
+            }
+        });
+        ui.horizontal(|ui| {
             let hint = "the one-iteration variant's walk and trot bands in its reproduced Fig. 12; \
                         the converged default robot trots at both (docs/reproduction.md)";
             if ui
@@ -428,13 +446,13 @@ impl UiState {
                 .clicked()
             {
                 self.params = GaitParams {
-                    theta_deg: DEFAULT_ROBOT_WALK_THETA_DEG,
+                    theta_deg: GaitParams::LOW_BAND_THETA_DEG,
                     ..GaitParams::PAPER_WALK
                 };
             }
             if ui.button("1.50° (trot)").on_hover_text(hint).clicked() {
                 self.params = GaitParams {
-                    theta_deg: DEFAULT_ROBOT_TROT_THETA_DEG,
+                    theta_deg: GaitParams::HIGH_BAND_THETA_DEG,
                     ..GaitParams::PAPER_WALK
                 };
             }

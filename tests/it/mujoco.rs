@@ -80,26 +80,39 @@ fn export(dir: &Path) -> std::path::PathBuf {
 }
 
 /// The script's port of the rule, fed the toe forces of a rapier run, steps every leg to the
-/// phases that run recorded: the MuJoCo runs use quadgait's rule, not a look-alike.
+/// phases that run recorded: the MuJoCo runs use quadgait's rule, not a look-alike. The forces and
+/// phases are written at full precision (Rust's shortest round-trip form), so that no rounding
+/// moves an actuation across a step boundary: the port must agree to floating-point error.
 #[test]
 fn the_scripts_rule_replays_a_quadgait_run_exactly() {
     let dir = tempfile::tempdir().expect("tempdir");
     let mjcf = export(dir.path());
+    let robot = Robot::load_default().expect("robot");
+    let params = GaitParams {
+        theta_deg: 0.8,
+        ..GaitParams::PAPER_WALK
+    };
+    let mut sim = Simulation::new(&robot, params).expect("sim");
+    let mut csv = String::from("t_s,phase_lf,phase_lh,phase_rf,phase_rh,n_lf,n_lh,n_rf,n_rh\n");
+    for _ in 0..1000 {
+        let s = sim.step().expect("step");
+        let cells: Vec<String> = std::iter::once(s.t_s)
+            .chain(s.phases.iter().map(|p| p.rad()))
+            .chain(s.normal_forces_n)
+            .map(|v| format!("{v}"))
+            .collect();
+        csv.push_str(&cells.join(","));
+        csv.push('\n');
+    }
     let run = dir.path().join("run.csv");
-    let o = Command::new(env!("CARGO_BIN_EXE_quadgait"))
-        .args(["run", "--theta-deg", "0.8", "--duration-s", "10", "--out"])
-        .arg(&run)
-        .output()
-        .expect("quadgait runs");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::write(&run, csv).expect("write run");
     let run = run.to_string_lossy().into_owned();
     let out = script(&mjcf, &["--replay", &run, "--theta-deg", "0.8"]);
     assert_eq!(value(&out, "replay_steps"), "1000", "{out}");
     let err: f64 = value(&out, "replay_max_phase_error_rad")
         .parse()
         .expect("error");
-    // The CSV's phases have 6 decimals.
-    assert!(err < 1e-5, "phases differ by up to {err} rad");
+    assert!(err < 1e-9, "phases differ by up to {err} rad");
 }
 
 #[test]

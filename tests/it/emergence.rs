@@ -98,8 +98,8 @@ fn walk_at_low_and_trot_at_high_theta_on_the_one_iteration_variant() {
     assert!(trot >= 6, "trot held only {trot} cycles at 1.5 deg");
 }
 
-/// The default robot at its shipped, converged numerics (4 solver iterations): trot emerges from
-/// the paper's start at low and high θ', and no walk is maintained.
+/// The default robot at its shipped, converged numerics (4 solver iterations, the stated rubber
+/// toe): trot emerges from the paper's start at low and high θ', and no walk is maintained.
 #[test]
 fn trot_and_no_walk_on_the_converged_default_robot() {
     let robot = Robot::load_default().expect("robot");
@@ -111,12 +111,14 @@ fn trot_and_no_walk_on_the_converged_default_robot() {
         theta_deg,
         ..GaitParams::PAPER_WALK
     };
-    // Measured: trot from 67 s to the end of a 300 s run (39 cycles); no walk.
-    let low = episodes(&robot, at(0.4), 200.0);
+    // Measured: trot from 12.1 s to the end of a 100 s run (33 cycles); no walk.
+    let low = episodes(&robot, at(0.9), 100.0);
     let trot = longest_in(&low, Gait::Trot);
-    assert!(trot >= 15, "trot held only {trot} cycles at 0.4 deg");
+    assert!(trot >= 25, "trot held only {trot} cycles at 0.9 deg");
     assert_eq!(longest_in(&low, Gait::Walk), 0, "{low:?}");
-    // Measured: trot episodes of 15, 8 and 16 cycles from 199 s in a 300 s run.
-    let trot = longest(&robot, at(1.5), 300.0, Gait::Trot);
-    assert!(trot >= 6, "trot held only {trot} cycles at 1.5 deg");
+    // Measured: trot from 6.4 s to the end of a 100 s run (59 cycles).
+    let high = episodes(&robot, at(1.5), 100.0);
+    let trot = longest_in(&high, Gait::Trot);
+    assert!(trot >= 45, "trot held only {trot} cycles at 1.5 deg");
+    assert_eq!(longest_in(&high, Gait::Walk), 0, "{high:?}");
 }

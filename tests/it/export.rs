@@ -1,11 +1,9 @@
 //! `quadgait export --mjcf` and `quadgait summarize` without MuJoCo: what the MJCF carries, that
 //! bad input is one `error:` line, and that summarize classifies a run CSV like `quadgait run`.
 
-mod common;
-
 use std::process::{Command, Output};
 
-use common::assert_clean_failure;
+use crate::common::assert_clean_failure;
 
 fn quadgait(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_quadgait"))
@@ -25,6 +23,10 @@ fn export_writes_rapiers_robot_and_the_rules_tables() {
         &mjcf_s,
         "--set",
         "servo.max_torque_nm=0.8",
+        "--set",
+        "servo.stiffness_nm_per_rad=5.519",
+        "--set",
+        "servo.damping_nms_per_rad=0.13",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);

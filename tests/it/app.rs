@@ -1,9 +1,7 @@
 //! The app's pieces: the worker thread (commands in, telemetry out, faults reported), the panels'
 //! logic through egui_kittest, and the real window under Xvfb on the software adapter.
 
-mod common;
-
-use common::assert_clean_failure;
+use crate::common::assert_clean_failure;
 use std::path::Path;
 use std::process::Command as Process;
 use std::sync::atomic::Ordering;
@@ -11,7 +9,7 @@ use std::sync::mpsc::{Receiver, channel};
 use std::time::Duration;
 
 use quadgait::controller::GaitParams;
-use quadgait::model::Robot;
+use quadgait::model::{Robot, RobotConfig};
 use quadgait::render::offscreen::Image;
 use quadgait::sim::Simulation;
 use quadgait::ui::{Action, UiState};
@@ -254,6 +252,41 @@ fn the_trot_button_and_keyboard_shortcuts_become_actions() {
     h.key_press(egui::Key::Backspace);
     h.run();
     assert_eq!(h.state().actions, vec![Action::Step, Action::Reset]);
+}
+
+#[test]
+fn the_robot_buttons_load_the_one_iteration_variant_which_says_it_is_not_converged() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("one-iteration (walks)").click();
+    h.run();
+    let path = RobotConfig::one_iteration_path();
+    assert!(
+        h.state().actions.contains(&Action::LoadRobot(path.clone())),
+        "{:?}",
+        h.state().actions
+    );
+    let variant = Robot::load(&path).expect("variant loads");
+    let caveat = variant
+        .config
+        .numerics_caveat()
+        .expect("one iteration is flagged");
+    let default = Robot::load_default().expect("robot");
+    assert_eq!(default.config.numerics_caveat(), None);
+    // The panel shows the caveat of the robot the app loaded.
+    h.state_mut().ui.numerics_caveat = Some(caveat.clone());
+    h.run();
+    let _shown = h.get_by_label(&caveat);
+    // The worker restarts on the robot it is given: a new run from t = 0 on one iteration.
+    let (w, rx) = worker(false, Speed::Max);
+    let before = wait_for(&w, &rx, |t| t.snapshot.t_s > 0.5);
+    w.send(Command::LoadRobot(Box::new(variant)));
+    let after = wait_for(&w, &rx, |t| t.run_id > before.run_id);
+    w.send(Command::Probe(Box::new(|sim: &mut Simulation| {
+        assert_eq!(sim.world().integration_parameters.num_solver_iterations, 1);
+    })));
+    let probed = wait_for(&w, &rx, |t| t.run_id == after.run_id);
+    assert_eq!(probed.status, Status::Running, "{:?}", probed.status);
 }
 
 // --- The real window ---------------------------------------------------------------------------

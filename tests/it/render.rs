@@ -1,9 +1,7 @@
 //! The offscreen renderer, for real on whatever adapter wgpu finds — in CI Mesa's lavapipe
 //! (software Vulkan, installed by `.ci/run`). No test here skips when there is no adapter: it fails.
 
-mod common;
-
-use common::assert_clean_failure;
+use crate::common::assert_clean_failure;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

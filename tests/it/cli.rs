@@ -2,9 +2,7 @@
 //! input gets one clear line and a non-zero exit (2 for usage), never a panic; a diverging
 //! simulation stops with a message and keeps the rows already written.
 
-mod common;
-
-use common::assert_clean_failure;
+use crate::common::assert_clean_failure;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::AtomicBool;

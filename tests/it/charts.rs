@@ -631,18 +631,17 @@ fn run_csv_round_trip_finds_the_simulations_own_episodes() {
     use quadgait::output::RunCsvWriter;
     use std::sync::atomic::AtomicBool;
 
-    // θ' = 0.40° (the default robot's walk band) for 120 s, about 2 s of wall time in release:
-    // the default robot maintains a walk from about 45 s. What the CSV gives back must be what
-    // the run itself found.
+    // θ' = 1.50° for 120 s, a few seconds of wall time: the default robot maintains a trot from
+    // about 6 s. What the CSV gives back must be what the run itself found.
     let robot = Robot::load_default().expect("default robot");
     let dir = tempfile::tempdir().expect("tempdir");
-    let csv = dir.path().join("walk.csv");
+    let csv = dir.path().join("trot.csv");
     let mut writer =
         RunCsvWriter::create(&csv, quadgait::analysis::DEFAULT_TOLERANCE_RAD).expect("csv");
     let result = run_condition(
         &robot,
         GaitParams {
-            theta_deg: 0.40,
+            theta_deg: 1.50,
             ..GaitParams::PAPER_WALK
         },
         120.0,

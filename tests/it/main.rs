@@ -1,0 +1,23 @@
+//! The integration tests, one binary: each module is one area (linking rapier, wgpu, egui and
+//! plotters once instead of once per file). `common` holds the helpers they share.
+
+#[cfg(feature = "gui")]
+mod app;
+mod charts;
+mod classifier;
+mod cli;
+mod common;
+mod controller;
+mod determinism;
+mod emergence;
+mod export;
+mod features;
+mod kinematics;
+mod mass;
+mod mujoco;
+#[cfg(feature = "gui")]
+mod render;
+mod schedule;
+mod standing;
+mod sweep;
+mod tegotae;
