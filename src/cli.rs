@@ -819,11 +819,19 @@ fn bench_render(
     Ok(ExitCode::SUCCESS)
 }
 
+/// Maintained gaits as `walk+trot`, or `none`.
+fn gait_list(gaits: &[Gait]) -> String {
+    if gaits.is_empty() {
+        return "none".to_owned();
+    }
+    gaits.iter().map(|g| g.name()).collect::<Vec<_>>().join("+")
+}
+
 #[cfg(feature = "gui")]
 fn app(args: AppArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     // The app opens at the condition `run` and `capture` use, the paper's walk condition 0.99°:
-    // on the default robot a trot forms there within ≈ 10 s (docs/reproduction.md).
+    // on the default robot a trot forms there at ≈ 117 s (docs/reproduction.md).
     let params = args.params.params();
     params.validate().map_err(anyhow::Error::msg)?;
     crate::app::run(
@@ -994,15 +1002,7 @@ fn sweep(args: SweepArgs) -> Result<ExitCode> {
             "theta {:.2} {:?}: {} speed {:.4} m/s{}",
             row.theta_deg,
             row.params,
-            if row.gaits.is_empty() {
-                "none".to_owned()
-            } else {
-                row.gaits
-                    .iter()
-                    .map(|g| g.name())
-                    .collect::<Vec<_>>()
-                    .join("+")
-            },
+            gait_list(&row.gaits),
             row.mean_speed_m_s,
             if row.fell { " FELL" } else { "" }
         );
@@ -1285,15 +1285,7 @@ fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
             theta_deg,
             result.simulated_s(),
             row.lf_cycles,
-            if row.gaits.is_empty() {
-                "none".to_owned()
-            } else {
-                row.gaits
-                    .iter()
-                    .map(|g| g.name())
-                    .collect::<Vec<_>>()
-                    .join("+")
-            },
+            gait_list(&row.gaits),
             if has_pose {
                 format!("{:.4} m/s", row.mean_speed_m_s)
             } else {

@@ -8,7 +8,11 @@
 //! [`sim::StepSample`] that `analysis` turns into phase differences, gaits, episodes and duty
 //! factors, and `output` streams to CSV. A [`sim::Snapshot`] (plain glam poses) is all that `render`
 //! (wgpu) sees of a simulation; `capture` draws it offscreen. The `cli` runs all of it headless.
-//! The simulation core (model, controller, sim, analysis) knows nothing of rendering or windows.
+//! The simulation core (model, controller, sim, analysis) knows nothing of rendering or windows;
+//! `convergence` reruns a sweep at refined numerics, `output` also writes the robot for MuJoCo
+//! (`mjcf`, `urdf`). The window, renderer, capture and panels (`app`, `render`, `capture`, `ui`,
+//! `worker`) are the `gui` feature (default on): without it the crate builds the headless
+//! commands only.
 
 #![warn(missing_docs)]
 

@@ -415,17 +415,16 @@ impl UiState {
             }
         });
         ui.horizontal(|ui| {
-            ui.label("robot:");
             let default = crate::model::RobotConfig::default_path();
             if ui
-                .button("default (converged)")
+                .button("default robot")
                 .on_hover_text("assets/robot.toml: 4 solver iterations; trots, never walks")
                 .clicked()
             {
                 actions.push(Action::LoadRobot(default));
             }
             if ui
-                .button("one-iteration (walks)")
+                .button("1-iteration robot")
                 .on_hover_text(
                     "assets/robot-one-iteration.toml: its walk exists only at rapier's \
                      one-iteration solve; not converged",

@@ -258,7 +258,7 @@ fn the_trot_button_and_keyboard_shortcuts_become_actions() {
 fn the_robot_buttons_load_the_one_iteration_variant_which_says_it_is_not_converged() {
     let mut h = harness();
     h.run();
-    h.get_by_label("one-iteration (walks)").click();
+    h.get_by_label("1-iteration robot").click();
     h.run();
     let path = RobotConfig::one_iteration_path();
     assert!(

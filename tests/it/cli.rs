@@ -2,9 +2,9 @@
 //! input gets one clear line and a non-zero exit (2 for usage), never a panic; a diverging
 //! simulation stops with a message and keeps the rows already written.
 
-use crate::common::assert_clean_failure;
+use crate::common::{assert_clean_failure, quadgait};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::sync::atomic::AtomicBool;
 
 use quadgait::controller::GaitParams;
@@ -12,13 +12,6 @@ use quadgait::experiment::{Ending, run_simulation};
 use quadgait::model::{Robot, RobotConfig};
 use quadgait::output::{RUN_CSV_HEADER, RunCsvWriter};
 use quadgait::sim::Simulation;
-
-fn quadgait(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quadgait"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -1,6 +1,34 @@
 //! Helpers the integration tests share.
 
-use std::process::Output;
+use std::process::{Command, Output};
+
+use quadgait::model::{ConfigOverride, Robot, RobotConfig};
+
+/// Runs the `quadgait` binary with `args` and collects what it did.
+pub fn quadgait(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(args)
+        .output()
+        .expect("the quadgait binary runs")
+}
+
+/// The default robot config with `--set`-style changes (`key=value`).
+pub fn config_with(sets: &[&str]) -> RobotConfig {
+    let overrides: Vec<ConfigOverride> = sets
+        .iter()
+        .map(|s| ConfigOverride::parse(s).expect("override"))
+        .collect();
+    RobotConfig::load_with(&RobotConfig::default_path(), &overrides).expect("config")
+}
+
+/// The default robot (config and meshes) with `--set`-style changes.
+pub fn robot_with(sets: &[&str]) -> Robot {
+    let overrides: Vec<ConfigOverride> = sets
+        .iter()
+        .map(|s| ConfigOverride::parse(s).expect("override"))
+        .collect();
+    Robot::load_with(&RobotConfig::default_path(), &overrides).expect("robot")
+}
 
 /// A failure the way users should see it: the exit code, one line naming the problem, no panic.
 pub fn assert_clean_failure(o: &Output, code: i32, mentions: &str) {

@@ -1,17 +1,10 @@
 //! The paper's rule in isolation (Eq. 5–6): T' = T1 + N·σ', θ' per actuation, periods 0 at start,
 //! and the two readings of "the period has elapsed" on a 10 ms clock.
 
+use crate::common::robot_with;
 use quadgait::controller::{GaitController, GaitParams, PaperController};
 use quadgait::model::config::TimingMode;
-use quadgait::model::{ConfigOverride, Leg, Robot, RobotConfig};
-
-fn robot_with(sets: &[&str]) -> Robot {
-    let overrides: Vec<ConfigOverride> = sets
-        .iter()
-        .map(|s| ConfigOverride::parse(s).expect("override"))
-        .collect();
-    Robot::load_with(&RobotConfig::default_path(), &overrides).expect("robot")
-}
+use quadgait::model::{Leg, Robot};
 
 fn max_joint_delta(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).abs().max((a[1] - b[1]).abs())

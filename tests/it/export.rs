@@ -1,16 +1,7 @@
 //! `quadgait export --mjcf` and `quadgait summarize` without MuJoCo: what the MJCF carries, that
 //! bad input is one `error:` line, and that summarize classifies a run CSV like `quadgait run`.
 
-use std::process::{Command, Output};
-
-use crate::common::assert_clean_failure;
-
-fn quadgait(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quadgait"))
-        .args(args)
-        .output()
-        .expect("quadgait runs")
-}
+use crate::common::{assert_clean_failure, quadgait};
 
 #[test]
 fn export_writes_rapiers_robot_and_the_rules_tables() {

@@ -3,9 +3,9 @@
 //! force only; the toe path x = x_c − B·cos φ, z = z_ground + A·sin φ (swing) / A′·sin φ (stance)
 //! in the paper rule's phase convention; inverse kinematics that reproduces it; the CLI.
 
+use crate::common::{config_with, quadgait};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use glam::DVec2;
 use quadgait::controller::tegotae::{ToePath, reachable_toe};
@@ -18,14 +18,6 @@ use quadgait::output::RUN_CSV_HEADER;
 use quadgait::sim::{Controller, Simulation};
 use quadgait::sweep::{Condition, SweepAxis};
 use quadgait::sweep_run::SweepPlan;
-
-fn config_with(sets: &[&str]) -> RobotConfig {
-    let overrides: Vec<ConfigOverride> = sets
-        .iter()
-        .map(|s| ConfigOverride::parse(s).expect("override"))
-        .collect();
-    RobotConfig::load_with(&RobotConfig::default_path(), &overrides).expect("config")
-}
 
 fn controller(config: &RobotConfig) -> TegotaeController {
     TegotaeController::new(config, GaitParams::PAPER_WALK).expect("controller")
@@ -551,13 +543,6 @@ fn sweep_routes_omega_and_sigma_into_the_tegotae_config() {
     assert_eq!(robot.config.controller.kind, ControllerKind::Tegotae);
     assert_eq!(robot.config.tegotae.omega_rad_s, 3.0);
     assert_eq!(robot.config.tegotae.sigma_rad_per_s_per_n, 0.5);
-}
-
-fn quadgait(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quadgait"))
-        .args(args)
-        .output()
-        .expect("binary runs")
 }
 
 #[test]
