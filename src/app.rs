@@ -88,7 +88,7 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<()> {
         })?;
     let proxy = event_loop.create_proxy();
     let mut ui = UiState::new(options.params, robot.config.controller.contact_threshold_n);
-    ui.numerics_caveat = robot.config.numerics_caveat();
+    ui.set_robot(&robot.config);
     let ctx = egui::Context::default();
     crate::ui::install_fonts(&ctx);
     let mut app = App {
@@ -229,6 +229,7 @@ impl App {
             Action::Step => worker.send(Command::Step),
             Action::Reset => worker.send(Command::Reset),
             Action::SetSpeed(s) => worker.send(Command::SetSpeed(s)),
+            Action::SetTegotae(p) => worker.send(Command::SetTegotae(p)),
             Action::ExportCsv => {
                 let t = self.ui.snapshot.as_ref().map_or(0.0, |s| s.t_s);
                 worker.send(Command::ExportCsv(PathBuf::from(format!(
@@ -239,7 +240,7 @@ impl App {
             Action::Screenshot => self.screenshot_requested = true,
             Action::LoadRobot(path) => match crate::model::Robot::load(&path) {
                 Ok(robot) => {
-                    self.ui.numerics_caveat = robot.config.numerics_caveat();
+                    self.ui.set_robot(&robot.config);
                     self.ui.notices.push(format!("robot {}", path.display()));
                     worker.send(Command::LoadRobot(Box::new(robot.clone())));
                     self.robot = robot;

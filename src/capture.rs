@@ -158,7 +158,7 @@ pub fn capture(
     let threshold_n = robot.config.controller.contact_threshold_n;
     let mut state = UiState::new(params, threshold_n);
     state.offscreen = true;
-    state.numerics_caveat = robot.config.numerics_caveat();
+    state.set_robot(&robot.config);
     state.camera = Camera::preset(preset, glam::Vec3::ZERO);
     // The samples since the last frame, and the gait analysis of all of them.
     let seen = std::cell::RefCell::new((

@@ -17,9 +17,10 @@ use std::time::{Duration, Instant};
 
 use crate::analysis::{DEFAULT_TOLERANCE_RAD, Gait, GaitAnalyzer};
 use crate::controller::GaitParams;
+use crate::controller::tegotae::TegotaeParams;
 use crate::model::Robot;
 use crate::output::RunCsvWriter;
-use crate::sim::{Simulation, Snapshot, StepSample};
+use crate::sim::{Controller, Simulation, Snapshot, StepSample};
 
 /// How fast simulated time runs against the wall clock.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,6 +69,8 @@ pub enum Command {
     Reset,
     /// Back to the start state on another robot, with the current parameters.
     LoadRobot(Box<Robot>),
+    /// New ω, σ for a running Tegotae rule (ignored by the paper's rule); kept across resets.
+    SetTegotae(TegotaeParams),
     /// Change the speed.
     SetSpeed(Speed),
     /// Write the run so far as CSV (the `quadgait run` schema); the result comes back as a notice.
@@ -245,6 +248,8 @@ struct WorkerState {
     schedule: (Instant, f64),
     rate_window: (Instant, u64),
     rates: (f64, f64),
+    /// The Tegotae sliders' ω, σ once moved (re-applied after a reset).
+    tegotae: Option<TegotaeParams>,
 }
 
 /// How long the worker steps flat out before it looks at its channel and publishes.
@@ -280,6 +285,7 @@ impl WorkerState {
             schedule: (now, 0.0),
             rate_window: (now, 0),
             rates: (0.0, 0.0),
+            tegotae: None,
         }
     }
 
@@ -366,12 +372,20 @@ impl WorkerState {
         }
     }
 
+    /// The Tegotae sliders' values, on the running rule if it is Tegotae.
+    fn apply_tegotae(&mut self) {
+        if let (Some(p), Controller::Tegotae(c)) = (self.tegotae, self.sim.controller_mut()) {
+            c.set_tegotae_params(p);
+        }
+    }
+
     fn reset(&mut self) {
         let params = self.sim.params();
         match Simulation::new(&self.robot, params) {
             Ok(sim) => {
                 self.sim = sim;
                 self.fault = None;
+                self.apply_tegotae();
             }
             Err(e) => self.fault = Some(e.to_string()),
         }
@@ -405,7 +419,14 @@ impl WorkerState {
             Command::Reset => self.reset(),
             Command::LoadRobot(robot) => {
                 self.robot = *robot;
+                self.tegotae = None;
                 self.reset();
+            }
+            Command::SetTegotae(p) => {
+                if p.validate().is_ok() {
+                    self.tegotae = Some(p);
+                    self.apply_tegotae();
+                }
             }
             Command::SetSpeed(s) => {
                 self.speed = s;

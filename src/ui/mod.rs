@@ -5,6 +5,7 @@
 //! the app renders the scene into.
 
 pub mod compose;
+mod rule;
 
 use std::f64::consts::TAU;
 
@@ -55,6 +56,8 @@ pub enum Action {
     ExportCsv,
     /// Restart on another robot config (the condition buttons' robots).
     LoadRobot(std::path::PathBuf),
+    /// The Tegotae sliders changed (`controller.kind = "tegotae"`).
+    SetTegotae(crate::controller::tegotae::TegotaeParams),
 }
 
 /// Slider ranges: θ' is the paper's sweep; T1 and σ' span a few times the paper's values.
@@ -186,6 +189,10 @@ pub fn stance_intervals(t_s: &[f64], stance: &[bool]) -> Vec<(f64, f64)> {
 
 /// Everything the panels show and edit.
 pub struct UiState {
+    /// Which gait rule runs: the rule's sliders are shown, the other's are not.
+    pub rule: crate::model::config::ControllerKind,
+    /// The Tegotae sliders' values (sent to the worker when they change).
+    pub tegotae: crate::controller::tegotae::TegotaeParams,
     /// Shown on top of the panel when the robot's gaits are not converged
     /// ([`crate::model::RobotConfig::numerics_caveat`]).
     pub numerics_caveat: Option<String>,
@@ -250,7 +257,18 @@ impl UiState {
             run_id: 0,
             contact_threshold_n,
             numerics_caveat: None,
+            rule: crate::model::config::ControllerKind::Paper,
+            tegotae: crate::controller::tegotae::TegotaeParams::of(
+                &crate::model::config::TegotaeConfig::DEFAULT,
+            ),
         }
+    }
+
+    /// Takes the rule, its parameters and the caveat of the robot the simulation runs.
+    pub fn set_robot(&mut self, config: &crate::model::RobotConfig) {
+        self.rule = config.controller.kind;
+        self.tegotae = crate::controller::tegotae::TegotaeParams::of(&config.tegotae);
+        self.numerics_caveat = config.numerics_caveat();
     }
 
     /// Takes in what the worker published.
@@ -384,81 +402,7 @@ impl UiState {
             }
         });
         ui.separator();
-        ui.heading("Rule T′ = T1 + N·σ′");
-        let before = self.params;
-        ui.add(
-            egui::Slider::new(&mut self.params.theta_deg, THETA_RANGE_DEG)
-                .step_by(0.01)
-                .fixed_decimals(2)
-                .text("θ′ (deg)"),
-        );
-        ui.add(
-            egui::Slider::new(&mut self.params.t1_ms, T1_RANGE_MS)
-                .step_by(0.5)
-                .text("T1 (ms)"),
-        );
-        ui.add(
-            egui::Slider::new(&mut self.params.sigma_ms_per_n, SIGMA_RANGE_MS_PER_N)
-                .step_by(0.1)
-                .text("σ′ (ms/N)"),
-        );
-        ui.label(format!(
-            "unloaded ω0 = θ′/T1 = {:.1} deg/s",
-            self.params.omega0_deg_s()
-        ));
-        ui.horizontal(|ui| {
-            if ui.button("paper: walk 0.99°").clicked() {
-                self.params = GaitParams::PAPER_WALK;
-            }
-            if ui.button("trot 1.09°").clicked() {
-                self.params = GaitParams::PAPER_TROT;
-            }
-        });
-        ui.horizontal(|ui| {
-            let default = crate::model::RobotConfig::default_path();
-            if ui
-                .button("default robot")
-                .on_hover_text("assets/robot.toml: 4 solver iterations; trots, never walks")
-                .clicked()
-            {
-                actions.push(Action::LoadRobot(default));
-            }
-            if ui
-                .button("1-iteration robot")
-                .on_hover_text(
-                    "assets/robot-one-iteration.toml: its walk exists only at rapier's \
-                     one-iteration solve; not converged",
-                )
-                .clicked()
-            {
-                actions.push(Action::LoadRobot(
-                    crate::model::RobotConfig::one_iteration_path(),
-                ));
-            }
-        });
-        ui.horizontal(|ui| {
-            let hint = "the one-iteration variant's walk and trot bands in its reproduced Fig. 12; \
-                        the converged default robot trots at both (docs/reproduction.md)";
-            if ui
-                .button("0.40° (1-it. walk)")
-                .on_hover_text(hint)
-                .clicked()
-            {
-                self.params = GaitParams {
-                    theta_deg: GaitParams::LOW_BAND_THETA_DEG,
-                    ..GaitParams::PAPER_WALK
-                };
-            }
-            if ui.button("1.50° (trot)").on_hover_text(hint).clicked() {
-                self.params = GaitParams {
-                    theta_deg: GaitParams::HIGH_BAND_THETA_DEG,
-                    ..GaitParams::PAPER_WALK
-                };
-            }
-        });
-        if self.params != before && self.params.validate().is_ok() {
-            actions.push(Action::SetParams(self.params));
-        }
+        self.rule_controls(ui, actions);
         ui.separator();
         ui.heading("Simulation");
         ui.horizontal(|ui| {

@@ -9,9 +9,10 @@ use std::sync::mpsc::{Receiver, channel};
 use std::time::Duration;
 
 use quadgait::controller::GaitParams;
+use quadgait::controller::tegotae::TegotaeParams;
 use quadgait::model::{Robot, RobotConfig};
 use quadgait::render::offscreen::Image;
-use quadgait::sim::Simulation;
+use quadgait::sim::{Controller, Simulation};
 use quadgait::ui::{Action, UiState};
 use quadgait::worker::{Command, Speed, Status, Telemetry, Worker};
 
@@ -287,6 +288,65 @@ fn the_robot_buttons_load_the_one_iteration_variant_which_says_it_is_not_converg
     })));
     let probed = wait_for(&w, &rx, |t| t.run_id == after.run_id);
     assert_eq!(probed.status, Status::Running, "{:?}", probed.status);
+}
+
+#[test]
+fn with_the_tegotae_rule_the_panel_shows_omega_and_sigma_and_the_worker_applies_them() {
+    let robot = crate::common::robot_with(&["controller.kind=\"tegotae\""]);
+    let mut h = harness();
+    h.state_mut().ui.set_robot(&robot.config);
+    h.run();
+    // The paper rule's sliders are not shown for a rule that does not read them.
+    assert!(
+        h.query_by_label_contains("θ′").is_none(),
+        "θ′ slider shown for Tegotae"
+    );
+    let omega = h.get(
+        by().role(egui::accesskit::Role::Slider)
+            .label_contains("ω (rad/s)"),
+    );
+    omega.set_value_accesskit(4.2);
+    h.run();
+    let sent: Vec<TegotaeParams> = h
+        .state()
+        .actions
+        .iter()
+        .filter_map(|a| match a {
+            Action::SetTegotae(p) => Some(*p),
+            _ => None,
+        })
+        .collect();
+    let last = *sent.last().expect("the ω slider sent parameters");
+    assert!((last.omega_rad_s - 4.2).abs() < 1e-9, "{last:?}");
+    assert_eq!(
+        last.sigma_rad_per_s_per_n,
+        robot.config.tegotae.sigma_rad_per_s_per_n
+    );
+    // The worker running the Tegotae rule applies it, and keeps it across a reset.
+    let (tx, rx) = channel();
+    let w = Worker::spawn(
+        robot,
+        GaitParams::PAPER_WALK,
+        true,
+        Speed::RealTime(1.0),
+        move || {
+            let _ = tx.send(());
+        },
+    )
+    .expect("spawns");
+    w.send(Command::SetTegotae(last));
+    w.send(Command::Reset);
+    let (seen_tx, seen_rx) = channel();
+    w.send(Command::Probe(Box::new(move |sim: &mut Simulation| {
+        if let Controller::Tegotae(c) = sim.controller() {
+            let _ = seen_tx.send(c.tegotae_params());
+        }
+    })));
+    let _ = wait_for(&w, &rx, |_| true);
+    let applied = seen_rx
+        .recv_timeout(Duration::from_secs(60))
+        .expect("the worker runs the Tegotae rule");
+    assert_eq!(applied, last);
 }
 
 // --- The real window ---------------------------------------------------------------------------
