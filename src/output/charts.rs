@@ -20,8 +20,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::analysis::{DEFAULT_TOLERANCE_RAD, Episode, Gait, GaitAnalyzer};
 use crate::controller::Phase;
 use crate::output::{RUN_CSV_HEADER, RUN_CSV_POSE_COLUMNS};
+use crate::run::sweep::SweepRow;
 use crate::sim::StepSample;
-use crate::sweep::SweepRow;
 
 /// ω0 of the paper's walk (Fig. 10: θ' = 0.99°, T1 = 20 ms), deg/s.
 pub const PAPER_WALK_OMEGA0_DEG_S: f64 = 0.99 / 0.020;

@@ -8,13 +8,13 @@ use std::sync::atomic::Ordering;
 use std::sync::mpsc::{Receiver, channel};
 use std::time::Duration;
 
+use quadgait::app::ui::{Action, UiState};
+use quadgait::app::worker::{Command, Speed, Status, Telemetry, Worker};
 use quadgait::controller::GaitParams;
 use quadgait::controller::tegotae::TegotaeParams;
 use quadgait::model::{Robot, RobotConfig};
 use quadgait::render::offscreen::Image;
 use quadgait::sim::{Controller, Simulation};
-use quadgait::ui::{Action, UiState};
-use quadgait::worker::{Command, Speed, Status, Telemetry, Worker};
 
 /// A worker whose waker signals a channel: tests wait on that, never on a sleep.
 fn worker(paused: bool, speed: Speed) -> (Worker, Receiver<()>) {
@@ -192,7 +192,7 @@ fn harness() -> Harness<'static, Panels> {
     };
     Harness::builder()
         .with_size(egui::vec2(1280.0, 720.0))
-        .with_context_setup(quadgait::ui::install_fonts)
+        .with_context_setup(quadgait::app::ui::install_fonts)
         .build_ui_state(
             |ui, s: &mut Panels| {
                 let a = s.ui.show(ui, None);
@@ -441,7 +441,7 @@ fn a_failed_simulation_shows_in_the_status_bar() {
         speed: Speed::RealTime(1.0),
         real_time_factor: 0.0,
         steps_per_s: 0.0,
-        gait: quadgait::worker::CurrentGait {
+        gait: quadgait::app::worker::CurrentGait {
             gait: None,
             cycles: 0,
         },

@@ -14,7 +14,7 @@ use quadgait::output::charts::{
     RunTrace, TimeMark, fig12_chart, fig12_marker_px, gait_rgb, heatmap_cell_px, heatmap_chart,
     read_run_csv, run_chart,
 };
-use quadgait::sweep::{GaitStats, SweepRow};
+use quadgait::run::sweep::{GaitStats, SweepRow};
 
 /// A decoded RGB image.
 struct Image {
@@ -626,9 +626,9 @@ fn dense_theta_sweep_keeps_markers_apart() {
 #[test]
 fn run_csv_round_trip_finds_the_simulations_own_episodes() {
     use quadgait::controller::GaitParams;
-    use quadgait::experiment::run_condition;
     use quadgait::model::Robot;
     use quadgait::output::RunCsvWriter;
+    use quadgait::run::experiment::run_condition;
     use std::sync::atomic::AtomicBool;
 
     // θ' = 1.50° for 120 s, a few seconds of wall time: the default robot maintains a trot from

@@ -8,9 +8,9 @@ use std::process::Output;
 use std::sync::atomic::AtomicBool;
 
 use quadgait::controller::GaitParams;
-use quadgait::experiment::{Ending, run_simulation};
 use quadgait::model::{Robot, RobotConfig};
 use quadgait::output::{RUN_CSV_HEADER, RunCsvWriter};
+use quadgait::run::experiment::{Ending, run_simulation};
 use quadgait::sim::Simulation;
 
 fn stderr(o: &Output) -> String {

@@ -4,8 +4,8 @@
 use std::sync::atomic::AtomicBool;
 
 use quadgait::controller::GaitParams;
-use quadgait::experiment::run_condition;
 use quadgait::model::Robot;
+use quadgait::run::experiment::run_condition;
 
 fn trace(robot: &Robot) -> Vec<u64> {
     let stop = AtomicBool::new(false);

@@ -10,8 +10,8 @@ use std::sync::atomic::AtomicBool;
 
 use quadgait::analysis::Gait;
 use quadgait::controller::GaitParams;
-use quadgait::experiment::{Ending, run_condition};
 use quadgait::model::Robot;
+use quadgait::run::experiment::{Ending, run_condition};
 
 /// Every maintained episode of a run, as (gait, LF cycles); asserts it completed upright.
 fn episodes(robot: &Robot, params: GaitParams, duration_s: f64) -> Vec<(Gait, usize)> {

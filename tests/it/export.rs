@@ -135,7 +135,7 @@ fn summarize_classifies_a_run_like_run_does() {
     assert!(summary.contains("speed n/a (no pose columns)"), "{summary}");
     // The walk that `run` reports maintained at 0.40 deg is in the row.
     let maintained = stdout.contains("  walk ");
-    let (_, rows) = quadgait::sweep::read_table(std::path::Path::new(&table)).expect("table");
+    let (_, rows) = quadgait::run::sweep::read_table(std::path::Path::new(&table)).expect("table");
     assert_eq!(rows.len(), 1);
     assert_eq!(
         rows[0].gaits.contains(&quadgait::analysis::Gait::Walk),

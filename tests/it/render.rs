@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use glam::Vec3;
-use quadgait::capture::{OffscreenScene, camera_for, capture, capture_times, simulate_to_times};
+use quadgait::app::capture::{
+    OffscreenScene, camera_for, capture, capture_times, simulate_to_times,
+};
 use quadgait::controller::GaitParams;
 use quadgait::model::Robot;
 use quadgait::render::offscreen::Image;

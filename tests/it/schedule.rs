@@ -4,8 +4,8 @@ use std::f64::consts::TAU;
 use std::sync::atomic::AtomicBool;
 
 use quadgait::controller::GaitParams;
-use quadgait::experiment::{ParamChange, run_condition, run_condition_scheduled};
 use quadgait::model::Robot;
+use quadgait::run::experiment::{ParamChange, run_condition, run_condition_scheduled};
 use quadgait::sim::StepSample;
 
 fn samples(robot: &Robot, params: GaitParams, changes: &[ParamChange], s: f64) -> Vec<StepSample> {

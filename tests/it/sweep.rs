@@ -6,8 +6,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use quadgait::controller::GaitParams;
 use quadgait::model::RobotConfig;
-use quadgait::sweep::{Shard, SweepAxis, header, merge_tables, read_table, write_table};
-use quadgait::sweep_run::{SweepPlan, run_sweep};
+use quadgait::run::sweep::{Shard, SweepAxis, header, merge_tables, read_table, write_table};
+use quadgait::run::sweep_run::{SweepPlan, run_sweep};
 
 fn plan(dir: &Path, shard: Shard) -> SweepPlan {
     SweepPlan {

@@ -15,9 +15,9 @@ use quadgait::controller::{
 use quadgait::model::config::{ControllerKind, TegotaeConfig};
 use quadgait::model::{ConfigError, ConfigOverride, Leg, Robot, RobotConfig};
 use quadgait::output::RUN_CSV_HEADER;
+use quadgait::run::sweep::{Condition, SweepAxis};
+use quadgait::run::sweep_run::SweepPlan;
 use quadgait::sim::{Controller, Simulation};
-use quadgait::sweep::{Condition, SweepAxis};
-use quadgait::sweep_run::SweepPlan;
 
 fn controller(config: &RobotConfig) -> TegotaeController {
     TegotaeController::new(config, GaitParams::PAPER_WALK).expect("controller")
@@ -529,7 +529,7 @@ fn sweep_routes_omega_and_sigma_into_the_tegotae_config() {
         overrides: vec![ConfigOverride::parse("controller.kind=tegotae").expect("o")],
         duration_s: 1.0,
         jobs: 1,
-        shard: quadgait::sweep::Shard::ALL,
+        shard: quadgait::run::sweep::Shard::ALL,
         out_dir: PathBuf::from("unused"),
     };
     let base = Robot::load_with(&plan.robot_path, &plan.overrides).expect("robot");

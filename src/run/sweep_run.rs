@@ -10,10 +10,10 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use crate::controller::GaitParams;
-use crate::experiment::run_condition;
 use crate::model::config::ControllerKind;
 use crate::model::{ConfigOverride, Robot, RobotConfig, RobotError};
-use crate::sweep::{
+use crate::run::experiment::run_condition;
+use crate::run::sweep::{
     Condition, Shard, SweepAxis, SweepRow, conditions, header, read_table, sort_rows, write_table,
 };
 
@@ -189,7 +189,7 @@ pub fn run_sweep(
                             break;
                         }
                     };
-                    if matches!(result.ending, crate::experiment::Ending::Interrupted) {
+                    if matches!(result.ending, crate::run::experiment::Ending::Interrupted) {
                         break;
                     }
                     let row =

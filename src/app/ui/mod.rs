@@ -13,11 +13,11 @@ use egui::{Color32, RichText};
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
 
 use crate::analysis::{MAINTAINED_MIN_CYCLES, footfalls, gait_name, phase_differences};
+use crate::app::worker::{CurrentGait, SPEEDS, Speed, Status, Telemetry};
 use crate::controller::GaitParams;
 use crate::output::charts::LEG_RGB;
 use crate::render::{Camera, CameraPreset};
 use crate::sim::{Snapshot, StepSample};
-use crate::worker::{CurrentGait, SPEEDS, Speed, Status, Telemetry};
 
 /// Adds the shipped DejaVu Sans as the fallback of egui's fonts: the panels write θ′, σ′, ω0,
 /// ¾ and →, which egui's own fonts lack. Call once per context.

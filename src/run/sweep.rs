@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::analysis::Gait;
-use crate::experiment::{ConditionResult, Ending};
+use crate::run::experiment::{ConditionResult, Ending};
 
 /// One swept axis: a config key (or `theta_deg`, `t1_ms`, `sigma`) from `from` to `to` by `step`.
 #[derive(Clone, Debug, PartialEq)]

@@ -9,14 +9,14 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 
 use crate::analysis::{DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
+use crate::app::ui::UiState;
+use crate::app::ui::compose::{Compositor, draw_ui_offscreen};
+use crate::app::worker::CurrentGait;
 use crate::controller::GaitParams;
 use crate::model::Robot;
 use crate::render::offscreen::{Gpu, Image, OFFSCREEN_FORMAT, OffscreenTarget};
 use crate::render::{Camera, CameraPreset, Frame, Renderer};
 use crate::sim::{Simulation, Snapshot, StepSample};
-use crate::ui::UiState;
-use crate::ui::compose::{Compositor, draw_ui_offscreen};
-use crate::worker::CurrentGait;
 
 /// The scene renderer on a headless device, with its offscreen target.
 pub struct OffscreenScene {
@@ -154,7 +154,7 @@ pub fn capture(
     let gpu = Gpu::headless()?;
     let mut compositor = Compositor::new(&gpu.device, OFFSCREEN_FORMAT, robot);
     let ctx = egui::Context::default();
-    crate::ui::install_fonts(&ctx);
+    crate::app::ui::install_fonts(&ctx);
     let threshold_n = robot.config.controller.contact_threshold_n;
     let mut state = UiState::new(params, threshold_n);
     state.offscreen = true;

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::analysis::Gait;
 use crate::model::{ConfigOverride, RobotConfig};
-use crate::sweep::SweepRow;
+use crate::run::sweep::SweepRow;
 
 /// One way of solving the same robot: a name (also its sub-folder) and the config changes.
 #[derive(Clone, Debug, PartialEq)]

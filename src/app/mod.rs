@@ -1,7 +1,11 @@
-//! The interactive app: a winit window whose wgpu surface shows the egui panels of [`crate::ui`]
+//! The interactive app: a winit window whose wgpu surface shows the egui panels of [`crate::app::ui`]
 //! around the 3D scene, with the simulation on a [`Worker`] thread. This module owns only the
 //! window glue — events, the surface and its recovery (resize, minimise to 0×0, lost/outdated
 //! surface), turning UI actions into worker commands — and never steps the physics itself.
+
+pub mod capture;
+pub mod ui;
+pub mod worker;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -13,13 +17,13 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
+use crate::app::ui::compose::{Compositor, EguiFrame, run_ui};
+use crate::app::ui::{Action, UiState};
+use crate::app::worker::{Command, Speed, Worker};
 use crate::controller::GaitParams;
 use crate::model::Robot;
 use crate::render::Frame;
 use crate::render::offscreen::{Gpu, OffscreenTarget};
-use crate::ui::compose::{Compositor, EguiFrame, run_ui};
-use crate::ui::{Action, UiState};
-use crate::worker::{Command, Speed, Worker};
 
 /// How the app starts.
 #[derive(Clone, Debug)]
@@ -90,7 +94,7 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<()> {
     let mut ui = UiState::new(options.params, robot.config.controller.contact_threshold_n);
     ui.set_robot(&robot.config);
     let ctx = egui::Context::default();
-    crate::ui::install_fonts(&ctx);
+    crate::app::ui::install_fonts(&ctx);
     let mut app = App {
         robot,
         options,

@@ -1,0 +1,490 @@
+//! The command line's arguments: the clap structs of every subcommand and the value parsers that
+//! check each flag, so a bad flag is a usage error (exit 2) with one line naming the problem.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::{Args, Parser, Subcommand};
+
+use crate::controller::GaitParams;
+use crate::model::config::ControllerKind;
+use crate::model::{ConfigOverride, Robot, RobotConfig};
+use crate::output::charts::TimeMark;
+#[cfg(feature = "gui")]
+use crate::render::CameraPreset;
+use crate::run::experiment::ParamChange;
+use crate::run::sweep::{Shard, SweepAxis};
+
+/// quadgait: gaits that emerge from T' = T1 + N·σ' (Takei et al.), simulated and analysed.
+/// With no subcommand, opens the interactive app.
+#[derive(Debug, Parser)]
+#[command(name = "quadgait", version, about, long_about = None, args_conflicts_with_subcommands = true)]
+pub struct Cli {
+    /// What to do (none: the app).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// The app's options.
+    #[cfg(feature = "gui")]
+    #[command(flatten)]
+    pub app: AppArgs,
+}
+
+/// The app (`quadgait` with no subcommand).
+#[cfg(feature = "gui")]
+#[derive(Debug, Args)]
+pub struct AppArgs {
+    /// Parameters (preset the sliders) and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Start paused.
+    #[arg(long)]
+    pub paused: bool,
+    /// Start speed: a real-time factor (0.25, 1, 4, …) or `max`.
+    #[arg(long, default_value = "1", value_parser = parse_speed)]
+    pub speed: crate::app::worker::Speed,
+    /// Window size, WIDTHxHEIGHT (logical pixels).
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Quit after this many frames (for tests and scripted demos).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub exit_after_frames: Option<u64>,
+    /// Write the last frame (panels and 3D view, as the window shows them) to this PNG on exit;
+    /// needs `--exit-after-frames`.
+    #[arg(long, requires = "exit_after_frames")]
+    pub screenshot: Option<PathBuf>,
+}
+
+#[cfg(feature = "gui")]
+fn parse_speed(s: &str) -> Result<crate::app::worker::Speed, String> {
+    if s.eq_ignore_ascii_case("max") {
+        return Ok(crate::app::worker::Speed::Max);
+    }
+    parse_checked(
+        s,
+        |v| v > 0.0 && v <= 1000.0,
+        "speed must be in (0, 1000] or `max`",
+    )
+    .map(crate::app::worker::Speed::RealTime)
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate one condition headless, stream every step to CSV, print the gaits it maintained.
+    Run(RunArgs),
+    /// Sweep θ' (the paper's Fig. 12) and optionally any config key, in parallel; resumable.
+    Sweep(SweepArgs),
+    /// Plot a run's CSV like the paper's Figs. 10-11: phase differences, gait episodes, footfalls.
+    Plot(PlotArgs),
+    /// Join sweep tables (e.g. the shards of a job array) into one, sorted.
+    Merge(MergeArgs),
+    /// Describe the robot: masses, toe trajectory target points, joint travel of swing and stance.
+    Robot(RobotArgs),
+    /// Measure steps per second of the headless simulation (controller + sensing + physics), or
+    /// with `--render` the offscreen renderer's milliseconds per frame.
+    Bench(BenchArgs),
+    /// Simulate headless to a time and draw the robot offscreen to PNG (or a numbered sequence).
+    #[cfg(feature = "gui")]
+    Capture(CaptureArgs),
+    /// The same θ' sweep at the shipped numerics, twice the solver iterations and half the
+    /// physics step: which maintained gaits survive refining the solve (resumable).
+    Convergence(ConvergenceArgs),
+    /// Write the configured robot as a MuJoCo model (MJCF + hull meshes) with the rule's tables,
+    /// for tools/mujoco_check.py (docs/cross-engine.md).
+    Export(ExportArgs),
+    /// Classify run CSVs (e.g. MuJoCo's, from tools/mujoco_check.py) and print sweep rows.
+    Summarize(SummarizeArgs),
+}
+
+/// `quadgait convergence`.
+#[derive(Debug, Args)]
+pub struct ConvergenceArgs {
+    /// First θ', degrees.
+    #[arg(long, default_value_t = 0.20, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub from_deg: f64,
+    /// Last θ', degrees.
+    #[arg(long, default_value_t = 1.70, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub to_deg: f64,
+    /// θ' step, degrees.
+    #[arg(long, default_value_t = 0.10, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub step_deg: f64,
+    /// Simulated time per condition, seconds.
+    #[arg(long, default_value_t = 600.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
+    pub duration_s: f64,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub jobs: Option<u32>,
+    /// Output directory: one sweep folder per refinement and `convergence.txt`.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Parameters (θ' is swept) and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+}
+
+/// `quadgait export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The MJCF file to write; the hulls go to its stem + `_meshes/` beside it.
+    #[arg(long, value_name = "FILE.xml", required_unless_present = "urdf")]
+    pub mjcf: Option<PathBuf>,
+    /// Also (or instead) a URDF: links, inertias, joints, hulls; no servo or contact model.
+    #[arg(long, value_name = "FILE.urdf")]
+    pub urdf: Option<PathBuf>,
+    /// Parameters (T1, σ', θ' are embedded as the defaults of the check) and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+}
+
+/// `quadgait summarize`.
+#[derive(Debug, Args)]
+pub struct SummarizeArgs {
+    /// Run CSVs in `quadgait run`'s schema (optionally with the pose columns).
+    #[arg(required = true)]
+    pub runs: Vec<PathBuf>,
+    /// θ' of each run, in the same order (comma-separated), degrees.
+    #[arg(long, value_delimiter = ',', required = true, value_parser = parse_theta_deg)]
+    pub theta_deg: Vec<f64>,
+    /// T1 of the runs (for ω0), milliseconds.
+    #[arg(long, default_value_t = 20.0, value_parser = parse_t1_ms)]
+    pub t1_ms: f64,
+    /// Toe force above which a leg counts as in stance.
+    #[arg(long, default_value_t = 0.05)]
+    pub contact_threshold_n: f64,
+    /// Also write the rows as a sweep table.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+}
+
+/// The paper's three parameters on the command line.
+#[derive(Debug, Args, Clone)]
+pub struct ParamArgs {
+    /// θ': joint rotation per actuation, degrees (paper: 0.99 walk, 1.09 trot) [default: 0.99,
+    /// the paper's walk condition, for the app, `run` and `capture` alike].
+    #[arg(long, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub theta_deg: Option<f64>,
+    /// T1: actuation period with no load, milliseconds.
+    #[arg(long, default_value_t = 20.0, value_parser = parse_t1_ms, allow_negative_numbers = true)]
+    pub t1_ms: f64,
+    /// σ': extra actuation period per newton of toe force, ms/N.
+    #[arg(long, default_value_t = 8.0, value_parser = parse_sigma, allow_negative_numbers = true)]
+    pub sigma: f64,
+    /// Robot configuration (TOML); default: the shipped assets/robot.toml.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// Change one robot-config value, e.g. `--set trajectory.stance_length_hind_mm=80` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = ConfigOverride::parse)]
+    pub overrides: Vec<ConfigOverride>,
+    /// Gait rule: `paper` (T' = T1 + N·σ') or `tegotae` (dφ/dt = ω − σ·N·cos φ, Owaki &
+    /// Ishiguro); sets `controller.kind` (default: the config's, `paper` in the shipped one).
+    #[arg(long, value_name = "paper|tegotae", value_parser = parse_controller)]
+    pub controller: Option<ControllerKind>,
+    /// Tegotae ω: intrinsic phase rate, rad/s; sets `tegotae.omega_rad_s`.
+    #[arg(long, value_parser = parse_omega_rad_s, allow_negative_numbers = true)]
+    pub omega_rad_s: Option<f64>,
+    /// Tegotae σ: own-load feedback gain, rad/s per newton; sets `tegotae.sigma_rad_per_s_per_n`.
+    #[arg(long, value_parser = parse_sigma_tegotae, allow_negative_numbers = true)]
+    pub sigma_tegotae: Option<f64>,
+}
+
+impl ParamArgs {
+    /// As the rule's parameters; θ' is the paper's walk condition unless given.
+    pub fn params(&self) -> GaitParams {
+        self.params_or(GaitParams::PAPER_WALK.theta_deg)
+    }
+
+    /// As the rule's parameters, with `default_theta_deg` where `--theta-deg` is not given.
+    pub fn params_or(&self, default_theta_deg: f64) -> GaitParams {
+        GaitParams {
+            theta_deg: self.theta_deg.unwrap_or(default_theta_deg),
+            t1_ms: self.t1_ms,
+            sigma_ms_per_n: self.sigma,
+        }
+    }
+
+    /// Every config change these flags ask for: the `--set`s in order, then `--controller`,
+    /// `--omega-rad-s` and `--sigma-tegotae` (which so win over a `--set` of the same key).
+    pub fn config_overrides(&self) -> Vec<ConfigOverride> {
+        let mut all = self.overrides.clone();
+        if let Some(kind) = self.controller {
+            all.push(ConfigOverride {
+                key: "controller.kind".into(),
+                value: toml::Value::String(kind.name().into()),
+            });
+        }
+        if let Some(v) = self.omega_rad_s {
+            all.push(ConfigOverride::number("tegotae.omega_rad_s", v));
+        }
+        if let Some(v) = self.sigma_tegotae {
+            all.push(ConfigOverride::number("tegotae.sigma_rad_per_s_per_n", v));
+        }
+        all
+    }
+
+    /// Loads the robot named by `--robot` (or the default), with every config change applied.
+    pub fn load_robot(&self) -> Result<Robot> {
+        let path = self.robot.clone().unwrap_or_else(RobotConfig::default_path);
+        Ok(Robot::load_with(&path, &self.config_overrides())?)
+    }
+}
+
+/// `quadgait run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Parameters and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Simulated time, seconds.
+    #[arg(long, default_value_t = 600.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
+    pub duration_s: f64,
+    /// Per-step CSV output (t_s, phases, phase differences, toe forces, gait).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+    /// Change parameters during the run, as the app's sliders do: AT_S:KEY=VALUE[,KEY=VALUE...],
+    /// keys theta_deg, t1_ms, sigma (e.g. `--change 300:theta_deg=1.5`); repeatable.
+    #[arg(long = "change", value_name = "AT_S:KEY=VALUE", value_parser = ParamChange::parse)]
+    pub changes: Vec<ParamChange>,
+}
+
+/// `quadgait sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// First θ', degrees.
+    #[arg(long, default_value_t = 0.20, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub from_deg: f64,
+    /// Last θ', degrees.
+    #[arg(long, default_value_t = 1.70, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub to_deg: f64,
+    /// θ' step, degrees.
+    #[arg(long, default_value_t = 0.01, value_parser = parse_theta_deg, allow_negative_numbers = true)]
+    pub step_deg: f64,
+    /// Simulated time per condition, seconds (paper: 5000).
+    #[arg(long, default_value_t = 5000.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
+    pub duration_s: f64,
+    /// Also sweep KEY=FROM:TO:STEP: `t1_ms`, `sigma`, or any numeric robot-config key such as
+    /// `trajectory.stance_centre_hind_mm`. Once for a line, twice for a 2-D map.
+    #[arg(long = "param", value_name = "KEY=FROM:TO:STEP", value_parser = SweepAxis::parse)]
+    pub axes: Vec<SweepAxis>,
+    /// Worker threads (default: all cores); the conditions are independent.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub jobs: Option<u32>,
+    /// Run every N-th condition starting at K (default: from SLURM_ARRAY_TASK_ID/COUNT, or all).
+    #[arg(long, value_name = "K/N", value_parser = Shard::parse)]
+    pub shard: Option<Shard>,
+    /// Output directory: sweep.csv (or sweep.shard-K-of-N.csv) and the charts.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// No progress bar (logs, CI).
+    #[arg(long)]
+    pub quiet: bool,
+    /// Parameters (θ' is swept; T1, σ' fixed unless swept) and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+}
+
+/// `quadgait plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A CSV written by `quadgait run --out`.
+    pub run_csv: PathBuf,
+    /// The PNG to write.
+    #[arg(long, value_name = "FILE.png")]
+    pub out: PathBuf,
+    /// Only this window of the run, seconds (e.g. `100:160`); a 5000 s footfall diagram is solid.
+    #[arg(long, value_name = "FROM:TO")]
+    pub window_s: Option<String>,
+    /// Toe force above which a leg counts as in stance.
+    #[arg(long, default_value_t = 0.05)]
+    pub contact_threshold_n: f64,
+    /// Mark a moment with a dashed line and a label, `AT_S[:LABEL]` (e.g. where `run --change`
+    /// moved θ': `--mark "400:theta' 0.40 -> 1.50"`); repeatable.
+    #[arg(long = "mark", value_name = "AT_S[:LABEL]", value_parser = parse_mark)]
+    pub marks: Vec<TimeMark>,
+}
+
+fn parse_mark(s: &str) -> Result<TimeMark, String> {
+    let (at, label) = s.split_once(':').unwrap_or((s, ""));
+    let t_s = at
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("'{at}' is not a time in seconds (expected AT_S[:LABEL])"))?;
+    Ok(TimeMark {
+        t_s,
+        label: label.to_owned(),
+    })
+}
+
+/// `quadgait merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Sweep tables to join.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// The merged table.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: PathBuf,
+    /// Also draw the Fig. 12-style chart of the merged table.
+    #[arg(long, value_name = "FILE.png")]
+    pub chart: Option<PathBuf>,
+}
+
+/// `quadgait robot`.
+#[derive(Debug, Args)]
+pub struct RobotArgs {
+    /// Robot configuration (TOML); default: the shipped assets/robot.toml.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+}
+
+/// `quadgait bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Parameters and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Repeats; the median is reported.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub repeats: u32,
+    /// Simulated seconds per repeat.
+    #[arg(long, default_value_t = 30.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
+    pub seconds: f64,
+    /// Measure the offscreen renderer instead: draw and read back frames, print `ms_per_frame`.
+    #[arg(long)]
+    pub render: bool,
+    /// Frame size for `--render`, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Frames measured with `--render` (after 3 warm-up frames); the median is reported.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100000))]
+    pub frames: u32,
+}
+
+/// `quadgait capture`: frames drawn offscreen.
+#[cfg(feature = "gui")]
+#[derive(Debug, Args)]
+pub struct CaptureArgs {
+    /// Parameters and robot.
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Simulate to this time, then draw (the first frame of a sequence).
+    #[arg(long, default_value_t = 5.0, value_parser = parse_time_s, allow_negative_numbers = true)]
+    pub at_s: f64,
+    /// With `--until-s`: a frame every this many seconds, written as OUT_0000.png, OUT_0001.png, …
+    #[arg(long, requires = "until_s", value_parser = parse_duration_s, allow_negative_numbers = true)]
+    pub every_s: Option<f64>,
+    /// Last frame time of a sequence.
+    #[arg(long, requires = "every_s", value_parser = parse_time_s, allow_negative_numbers = true)]
+    pub until_s: Option<f64>,
+    /// Frame size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Camera placement (it follows the robot).
+    #[arg(long, value_enum, default_value_t = CameraPreset::ThreeQuarter)]
+    pub camera: CameraPreset,
+    /// Draw the 3D view alone, without the app's panels and plots.
+    #[arg(long)]
+    pub no_ui: bool,
+    /// The PNG to write.
+    #[arg(long, default_value = "frame.png")]
+    pub out: PathBuf,
+}
+
+/// Largest frame side accepted: wgpu's guaranteed 2D texture limit.
+pub const MAX_FRAME_SIDE: u32 = 8192;
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("size must be WIDTHxHEIGHT, each 1..={MAX_FRAME_SIDE}, got {s:?}");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if !(1..=MAX_FRAME_SIDE).contains(&w) || !(1..=MAX_FRAME_SIDE).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+#[cfg(feature = "gui")]
+fn parse_time_s(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        |v| (0.0..=1.0e7).contains(&v),
+        "time must be in [0, 1e7] seconds",
+    )
+}
+
+fn parse_f64(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("'{s}' is not a finite number"))
+    }
+}
+
+/// A number that `valid` accepts, or the usage error `why, got <value>`.
+fn parse_checked(s: &str, valid: fn(f64) -> bool, why: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if valid(v) {
+        Ok(v)
+    } else {
+        Err(format!("{why}, got {v}"))
+    }
+}
+
+fn parse_theta_deg(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        GaitParams::theta_deg_valid,
+        "theta' must be in (0, 30] degrees (the paper sweeps 0.20-1.70)",
+    )
+}
+
+fn parse_t1_ms(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        GaitParams::t1_ms_valid,
+        "T1 must be in (0, 10000] ms (paper: 20)",
+    )
+}
+
+fn parse_sigma(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        GaitParams::sigma_ms_per_n_valid,
+        "sigma' must be in [0, 10000] ms/N (paper: 8.0)",
+    )
+}
+
+fn parse_controller(s: &str) -> Result<ControllerKind, String> {
+    ControllerKind::from_name(s)
+        .ok_or_else(|| format!("controller must be 'paper' or 'tegotae', got '{s}'"))
+}
+
+fn parse_omega_rad_s(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        |v| v > 0.0 && v <= 1000.0,
+        "omega must be in (0, 1000] rad/s",
+    )
+}
+
+fn parse_sigma_tegotae(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        |v| (0.0..=1000.0).contains(&v),
+        "Tegotae sigma must be in [0, 1000] rad/s/N",
+    )
+}
+
+fn parse_duration_s(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        |v| v > 0.0 && v <= 1.0e7,
+        "duration must be in (0, 1e7] seconds",
+    )
+}

@@ -1,0 +1,744 @@
+//! The command line: what each subcommand does (`run`, `sweep`, `convergence`, `merge`, `plot`,
+//! `robot`, `bench`, `export`, `summarize`, and with the `gui` feature the app and `capture`).
+//! The arguments and their value parsers are in `args`, so bad flags are usage errors (exit 2)
+//! with one line naming the problem; the end-of-run text is in `report`. Runtime failures are
+//! one `error:` line and exit 1.
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+
+use crate::analysis::{DEFAULT_TOLERANCE_RAD, Gait, GaitAnalyzer};
+use crate::controller::GaitParams;
+use crate::model::config::ControllerKind;
+use crate::model::{Leg, Robot, RobotConfig};
+use crate::output::RunCsvWriter;
+use crate::run::experiment::{ConditionResult, Ending, run_condition, run_condition_scheduled};
+use crate::run::sweep::{Shard, SweepAxis};
+
+mod args;
+mod report;
+
+pub use args::*;
+pub use report::{run_summary, summary, summary_body};
+
+/// Prints a line to stdout; a closed pipe (`quadgait run | head`) is not an error worth a panic.
+macro_rules! sayln {
+    ($($arg:tt)*) => {
+        say(&format!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+fn say(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
+/// Entry point: parses arguments, runs, reports one line on failure.
+pub fn main() -> ExitCode {
+    // Any panic (a bug, or the physics engine failing) is reported as one line, not a backtrace.
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        eprintln!("error: internal failure: {msg}");
+    }));
+    let cli = Cli::parse();
+    match dispatch(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {}", one_line(&e));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The error and its causes on one line.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !parts.iter().any(|p| p.contains(&text)) {
+            parts.push(text);
+        }
+    }
+    parts.join(": ")
+}
+
+fn dispatch(cli: Cli) -> Result<ExitCode> {
+    let Some(command) = cli.command else {
+        #[cfg(feature = "gui")]
+        return app(cli.app);
+        #[cfg(not(feature = "gui"))]
+        anyhow::bail!(
+            "this quadgait was built without the `gui` feature (no window): use a subcommand, \
+             e.g. `quadgait run` or `quadgait sweep` (`quadgait --help` lists them)"
+        );
+    };
+    match command {
+        Command::Run(args) => run(args),
+        Command::Bench(args) => bench(args),
+        Command::Robot(args) => describe_robot(args),
+        Command::Sweep(args) => sweep(args),
+        Command::Merge(args) => merge(args),
+        Command::Plot(args) => plot(args),
+        #[cfg(feature = "gui")]
+        Command::Capture(args) => capture(args),
+        Command::Convergence(args) => convergence(args),
+        Command::Export(args) => export(args),
+        Command::Summarize(args) => summarize(args),
+    }
+}
+
+/// A flag set by Ctrl-C, so long runs stop cleanly and keep their data.
+fn stop_flag() -> Arc<AtomicBool> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let s = stop.clone();
+    // A second handler cannot be installed (tests call this more than once per process).
+    let _ = ctrlc::set_handler(move || s.store(true, Ordering::Relaxed));
+    stop
+}
+
+fn run(args: RunArgs) -> Result<ExitCode> {
+    if let Some(late) = args.changes.iter().find(|c| c.at_s >= args.duration_s) {
+        anyhow::bail!(
+            "--change at {} s is not before the end of the run ({} s)",
+            late.at_s,
+            args.duration_s
+        );
+    }
+    let robot = args.params.load_robot()?;
+    if !args.changes.is_empty() && robot.config.controller.kind != ControllerKind::Paper {
+        anyhow::bail!("--change sets the paper rule's theta', T1, sigma'; this robot runs tegotae");
+    }
+    let params = args.params.params();
+    let mut writer = match &args.out {
+        Some(path) => Some(RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD)?),
+        None => None,
+    };
+    let stop = stop_flag();
+    let wall = Instant::now();
+    let result =
+        run_condition_scheduled(&robot, params, &args.changes, args.duration_s, &stop, |s| {
+            match &mut writer {
+                Some(w) => w.write(s).map_err(|e| e.to_string()),
+                None => Ok(()),
+            }
+        })
+        .context("cannot build the robot")?;
+    if let Some(w) = &mut writer {
+        w.flush()?;
+    }
+    let wall_s = wall.elapsed().as_secs_f64();
+    say(&run_summary(&result, &robot.config, wall_s));
+    if let (Some(path), Some(w)) = (&args.out, &writer) {
+        sayln!("wrote {} rows to {}", w.rows(), path.display());
+    }
+    Ok(match result.ending {
+        Ending::Completed => ExitCode::SUCCESS,
+        Ending::Interrupted => {
+            eprintln!("interrupted: the rows and summary above cover the steps that ran");
+            ExitCode::from(130)
+        }
+        Ending::Diverged(e) => {
+            eprintln!("error: {e}; the rows written so far are kept");
+            ExitCode::FAILURE
+        }
+        Ending::SinkFailed(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    })
+}
+
+fn bench(args: BenchArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    let params = args.params.params();
+    if args.render {
+        #[cfg(feature = "gui")]
+        return bench_render(&robot, params, args.size, args.frames);
+        #[cfg(not(feature = "gui"))]
+        anyhow::bail!(
+            "bench --render needs the renderer: this quadgait was built without the `gui` feature"
+        );
+    }
+    let stop = AtomicBool::new(false);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    sayln!(
+        "bench: {} repeats x {} s simulated (dt 10 ms), one thread, {} cores on this machine",
+        args.repeats,
+        args.seconds,
+        cores
+    );
+    let mut rates = Vec::new();
+    for i in 0..args.repeats {
+        let wall = Instant::now();
+        let result = run_condition(&robot, params, args.seconds, &stop, |_| Ok(()))?;
+        let rate = result.steps as f64 / wall.elapsed().as_secs_f64();
+        sayln!("  repeat {}: {:.0} steps/s", i + 1, rate);
+        rates.push(rate);
+    }
+    rates.sort_by(f64::total_cmp);
+    let median = rates[rates.len() / 2];
+    sayln!("steps_per_s: {median:.0}");
+    Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(feature = "gui")]
+fn bench_render(
+    robot: &Robot,
+    params: GaitParams,
+    size: (u32, u32),
+    frames: u32,
+) -> Result<ExitCode> {
+    let b = crate::app::capture::bench_render(robot, params, size, frames)?;
+    let ms = &b.ms_per_frame;
+    sayln!(
+        "bench --render: {} frames of {}x{} (shadow map {}², {}x MSAA), draw + readback, on {}",
+        ms.len(),
+        size.0,
+        size.1,
+        crate::render::SHADOW_MAP_SIZE,
+        crate::render::SAMPLE_COUNT,
+        b.adapter
+    );
+    sayln!(
+        "  min {:.1} ms, max {:.1} ms; {} triangles per frame (robot in the shadow and MSAA passes, floor x3, blit)",
+        ms[0],
+        ms[ms.len() - 1],
+        b.triangles
+    );
+    if let Some(r) = b.msaa_rect {
+        sayln!(
+            "  4x MSAA rectangle around the robot: {}x{} px ({:.0} % of the frame)",
+            r.w,
+            r.h,
+            100.0 * f64::from(r.w * r.h) / f64::from(size.0 * size.1)
+        );
+    }
+    sayln!("ms_per_frame: {:.1}", b.median_ms());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Maintained gaits as `walk+trot`, or `none`.
+fn gait_list(gaits: &[Gait]) -> String {
+    if gaits.is_empty() {
+        return "none".to_owned();
+    }
+    gaits.iter().map(|g| g.name()).collect::<Vec<_>>().join("+")
+}
+
+#[cfg(feature = "gui")]
+fn app(args: AppArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    // The app opens at the condition `run` and `capture` use, the paper's walk condition 0.99°:
+    // on the default robot a trot forms there at ≈ 117 s (docs/reproduction.md).
+    let params = args.params.params();
+    params.validate().map_err(anyhow::Error::msg)?;
+    crate::app::run(
+        robot,
+        crate::app::AppOptions {
+            params,
+            paused: args.paused,
+            speed: args.speed,
+            size: args.size,
+            exit_after_frames: args.exit_after_frames,
+            screenshot: args.screenshot,
+        },
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(feature = "gui")]
+fn capture(args: CaptureArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    let params = args.params.params();
+    params.validate().map_err(anyhow::Error::msg)?;
+    if let Some(until) = args.until_s
+        && until < args.at_s
+    {
+        anyhow::bail!("--until-s {until} is before --at-s {}", args.at_s);
+    }
+    let times = crate::app::capture::capture_times(args.at_s, args.every_s.zip(args.until_s));
+    let written = crate::app::capture::capture(
+        &robot,
+        params,
+        &times,
+        args.size,
+        args.camera,
+        !args.no_ui,
+        &args.out,
+    )?;
+    match written.as_slice() {
+        [one] => sayln!(
+            "wrote {} ({}x{}, t = {} s)",
+            one.display(),
+            args.size.0,
+            args.size.1,
+            args.at_s
+        ),
+        many => sayln!(
+            "wrote {} frames {} … {}",
+            many.len(),
+            many[0].display(),
+            many[many.len() - 1].display()
+        ),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
+    let path = args.robot.unwrap_or_else(RobotConfig::default_path);
+    let robot = Robot::load(&path)?;
+    let c = &robot.config;
+    sayln!(
+        "robot {}: total mass {:.3} kg",
+        path.display(),
+        c.total_mass_kg()
+    );
+    let quarter_kg = c.total_mass_kg() / 4.0;
+    sayln!(
+        "toe contact: {} Hz, damping ratio {} = {:.0} N/m, {:.1} N*s/m for a toe carrying a \
+         quarter of the robot ({:.3} kg); friction {}",
+        c.contact.natural_frequency_hz,
+        c.contact.damping_ratio,
+        c.contact.stiffness_n_per_m(quarter_kg),
+        c.contact.damping_ns_per_m(quarter_kg),
+        quarter_kg,
+        c.contact.friction
+    );
+    sayln!(
+        "servo: {} N*m/rad, {} N*m*s/rad, stall torque {} N*m, no-load speed {} rad/s, armature {} kg*m^2",
+        c.servo.stiffness_nm_per_rad,
+        c.servo.damping_nms_per_rad,
+        c.servo.max_torque_nm,
+        c.servo.no_load_speed_rad_s,
+        c.servo.armature_kgm2
+    );
+    sayln!(
+        "physics: control step {} ms, {} physics step(s) of {:.3} ms, {} solver iteration(s)",
+        c.physics.dt_ms,
+        c.physics.substeps,
+        c.physics.physics_dt_s() * 1e3,
+        c.physics.solver_iterations
+    );
+    for leg in [Leg::LF, Leg::LH] {
+        let t = crate::controller::Trajectory::of(c, leg)?;
+        let (swing, stance) = t.joint_travel_rad();
+        sayln!(
+            "{} legs ({}): joint travel swing {:.1} deg, stance {:.1} deg",
+            if leg.is_front() { "front" } else { "hind" },
+            t.len(),
+            swing.to_degrees(),
+            stance.to_degrees()
+        );
+        for p in &t.points {
+            sayln!(
+                "  phase {:5.3} pi  toe ({:6.1}, {:6.1}) mm  hip {:6.1} deg  knee {:6.1} deg",
+                p.phase_rad / std::f64::consts::PI,
+                p.toe_m.x * 1e3,
+                p.toe_m.y * 1e3,
+                p.joints.hip_rad.to_degrees(),
+                p.joints.knee_rad.to_degrees()
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn sweep(args: SweepArgs) -> Result<ExitCode> {
+    use crate::run::sweep_run::{SweepPlan, append_log, run_sweep};
+    if args.axes.len() > 2 {
+        anyhow::bail!(
+            "at most two --param axes (a 2-D map), got {}",
+            args.axes.len()
+        );
+    }
+    let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
+        .map_err(anyhow::Error::msg)?;
+    let shard = match args.shard {
+        Some(s) => s,
+        None => match Shard::from_slurm_env() {
+            Some(s) => s.map_err(anyhow::Error::msg)?,
+            None => Shard::ALL,
+        },
+    };
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |j| j as usize,
+    );
+    let plan = SweepPlan {
+        theta,
+        axes: args.axes.clone(),
+        base: args.params.params(),
+        robot_path: args
+            .params
+            .robot
+            .clone()
+            .unwrap_or_else(RobotConfig::default_path),
+        overrides: args.params.config_overrides(),
+        duration_s: args.duration_s,
+        jobs,
+        shard,
+        out_dir: args.out.clone(),
+    };
+    let stop = stop_flag();
+    let bar = if args.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(0)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} conditions, ETA {eta} {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let wall = Instant::now();
+    let dir = args.out.clone();
+    let outcome = run_sweep(&plan, &stop, &|done, total, row| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        let line = format!(
+            "theta {:.2} {:?}: {} speed {:.4} m/s{}",
+            row.theta_deg,
+            row.params,
+            gait_list(&row.gaits),
+            row.mean_speed_m_s,
+            if row.fell { " FELL" } else { "" }
+        );
+        bar.set_message(line.clone());
+        append_log(&dir, &line);
+    })
+    .map_err(anyhow::Error::msg)?;
+    bar.finish_and_clear();
+    sayln!(
+        "{}: {} conditions ({} already there, {} run now) in {:.1} s on {} threads",
+        outcome.table.display(),
+        outcome.planned,
+        outcome.skipped,
+        outcome.ran,
+        wall.elapsed().as_secs_f64(),
+        jobs
+    );
+    for line in crate::run::sweep::summary_lines(&outcome.rows) {
+        sayln!("  {line}");
+    }
+    if shard.count > 1 {
+        // Shards share the directory on a cluster: one chart per shard would race and show a
+        // part of the sweep. `merge --chart` draws the whole.
+        sayln!(
+            "shard {}/{}: merge the shard tables to draw fig12.png",
+            shard.index,
+            shard.count
+        );
+    } else {
+        draw_sweep_charts(&args.out, &plan.param_keys(), &outcome.rows)?;
+    }
+    if outcome.interrupted {
+        eprintln!("interrupted: rerun the same command to resume");
+        return Ok(ExitCode::from(130));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
+    use crate::run::convergence::{compare, refinements, report_lines, sweep_dir};
+    use crate::run::sweep_run::{SweepPlan, append_log, run_sweep};
+    let robot_path = args
+        .params
+        .robot
+        .clone()
+        .unwrap_or_else(RobotConfig::default_path);
+    let user_overrides = args.params.config_overrides();
+    let config = RobotConfig::load_with(&robot_path, &user_overrides)?;
+    let settings = refinements(&config);
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |j| j as usize,
+    );
+    let stop = stop_flag();
+    let mut tables = Vec::new();
+    for r in &settings {
+        let plan = SweepPlan {
+            theta: SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
+                .map_err(anyhow::Error::msg)?,
+            axes: Vec::new(),
+            base: args.params.params(),
+            robot_path: robot_path.clone(),
+            overrides: [user_overrides.clone(), r.overrides.clone()].concat(),
+            duration_s: args.duration_s,
+            jobs,
+            shard: Shard::ALL,
+            out_dir: sweep_dir(&args.out, r),
+        };
+        let wall = Instant::now();
+        let dir = plan.out_dir.clone();
+        let outcome = run_sweep(&plan, &stop, &|done, total, row| {
+            append_log(
+                &dir,
+                &format!("{done}/{total} theta {:.2}: {:?}", row.theta_deg, row.gaits),
+            );
+        })
+        .map_err(anyhow::Error::msg)?;
+        sayln!(
+            "{} ({}): {} conditions ({} already there) in {:.1} s",
+            r.name,
+            r.describe,
+            outcome.planned,
+            outcome.skipped,
+            wall.elapsed().as_secs_f64()
+        );
+        if outcome.interrupted {
+            eprintln!("interrupted: rerun the same command to resume");
+            return Ok(ExitCode::from(130));
+        }
+        tables.push(outcome.rows);
+    }
+    let lines = report_lines(&settings, &compare(&tables));
+    let text = format!(
+        "# quadgait convergence, robot {}{}, {} s per condition\n{}\n",
+        robot_path.display(),
+        user_overrides
+            .iter()
+            .map(|o| format!(" --set {}={}", o.key, o.value))
+            .collect::<String>(),
+        args.duration_s,
+        lines.join("\n")
+    );
+    let report = args.out.join("convergence.txt");
+    std::fs::write(&report, &text).with_context(|| format!("cannot write {}", report.display()))?;
+    say(&text);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `fig12.png` always (ω0 on x, as the paper); `heatmap.png` over the swept keys when there are
+/// any (θ' on x unless it is fixed, then the first key).
+fn draw_sweep_charts(
+    dir: &std::path::Path,
+    keys: &[String],
+    rows: &[crate::run::sweep::SweepRow],
+) -> Result<()> {
+    use crate::output::charts::{fig12_chart, heatmap_chart};
+    if rows.is_empty() {
+        return Ok(());
+    }
+    let fig12 = dir.join("fig12.png");
+    fig12_chart(
+        &fig12,
+        rows,
+        "Gaits maintained (> 5 LF cycles) vs unloaded angular velocity",
+    )?;
+    sayln!("wrote {}", fig12.display());
+    if !keys.is_empty() {
+        let thetas: std::collections::BTreeSet<u64> =
+            rows.iter().map(|r| r.theta_deg.to_bits()).collect();
+        let (x, y) = if thetas.len() > 1 {
+            ("theta_deg", keys.first().map(String::as_str))
+        } else if keys.len() == 2 {
+            (keys[0].as_str(), Some(keys[1].as_str()))
+        } else {
+            (keys[0].as_str(), None)
+        };
+        let heat = dir.join("heatmap.png");
+        heatmap_chart(&heat, rows, x, y, "Gait held longest, and its cycles")?;
+        sayln!("wrote {}", heat.display());
+    }
+    Ok(())
+}
+
+fn merge(args: MergeArgs) -> Result<ExitCode> {
+    let (header, rows) =
+        crate::run::sweep::merge_tables(&args.inputs).map_err(anyhow::Error::msg)?;
+    crate::run::sweep::write_table(&args.out, &header, &rows).map_err(anyhow::Error::msg)?;
+    sayln!(
+        "{}: {} conditions from {} tables",
+        args.out.display(),
+        rows.len(),
+        args.inputs.len()
+    );
+    for line in crate::run::sweep::summary_lines(&rows) {
+        sayln!("  {line}");
+    }
+    if let Some(chart) = &args.chart {
+        crate::output::charts::fig12_chart(
+            chart,
+            &rows,
+            "Gaits maintained (> 5 LF cycles) vs unloaded angular velocity",
+        )?;
+        sayln!("wrote {}", chart.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn plot(args: PlotArgs) -> Result<ExitCode> {
+    use crate::output::charts::{read_run_csv, run_chart};
+    let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;
+    trace.marks = args.marks.clone();
+    if let Some(w) = &args.window_s {
+        let (a, b) = w
+            .split_once(':')
+            .and_then(|(a, b)| Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?)))
+            .filter(|(a, b)| a < b)
+            .ok_or_else(|| anyhow::anyhow!("--window-s '{w}' is not FROM:TO with FROM < TO"))?;
+        let keep: Vec<usize> = (0..trace.t_s.len())
+            .filter(|&i| (a..=b).contains(&trace.t_s[i]))
+            .collect();
+        if keep.is_empty() {
+            anyhow::bail!("--window-s {w}: the run has no samples in that window");
+        }
+        trace.dphi = keep.iter().map(|&i| trace.dphi[i]).collect();
+        trace.stance = keep.iter().map(|&i| trace.stance[i]).collect();
+        trace.t_s = keep.iter().map(|&i| trace.t_s[i]).collect();
+        trace
+            .episodes
+            .retain(|e| e.start_s + e.duration_s >= a && e.start_s <= b);
+    }
+    // The file's name, not the directory it happens to be in.
+    let title = args.run_csv.file_name().map_or_else(
+        || args.run_csv.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    run_chart(&args.out, &trace, &title)?;
+    sayln!("wrote {}", args.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn export(args: ExportArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    let params = args.params.params();
+    params.validate().map_err(anyhow::Error::msg)?;
+    let config_path = args
+        .params
+        .robot
+        .clone()
+        .unwrap_or_else(RobotConfig::default_path);
+    let dir = config_path.parent().unwrap_or(std::path::Path::new("."));
+    let mut inputs = vec![config_path.clone()];
+    inputs.extend(crate::model::PartKind::ALL.map(|k| dir.join(robot.config.mesh_path(k))));
+    if let Some(urdf) = &args.urdf {
+        let meshes = crate::output::urdf::write_urdf(&robot, params, urdf, &inputs)?;
+        sayln!("wrote {} and {} hull meshes", urdf.display(), meshes.len());
+    }
+    let Some(mjcf) = &args.mjcf else {
+        return Ok(ExitCode::SUCCESS);
+    };
+    let e = crate::output::mjcf::write_mjcf(&robot, params, mjcf, &inputs)?;
+    let dt_s = robot.config.physics.dt_ms * 1e-3;
+    let s = e.solref;
+    sayln!(
+        "wrote {} and {} hull meshes in {}: total mass {:.4} kg (rapier's)",
+        e.mjcf_path.display(),
+        e.mesh_paths.len(),
+        crate::output::mjcf::mesh_dir_of(mjcf).display(),
+        e.total_mass_kg
+    );
+    sayln!(
+        "contact: rapier {} Hz, zeta {} -> solref ({:.6} s, {}); MuJoCo clamps timeconst to >= 2 \
+         timesteps: {:.4} s at {} ms, {:.4} s at {} ms (substeps 5)",
+        s.natural_frequency_hz,
+        s.damping_ratio,
+        s.timeconst_s,
+        s.dampratio,
+        s.effective_timeconst_s(dt_s),
+        dt_s * 1e3,
+        s.effective_timeconst_s(dt_s / 5.0),
+        dt_s * 1e3 / 5.0
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Each run CSV through the analysis `quadgait run` and `sweep` use, as a sweep row.
+fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
+    use crate::run::sweep::{SweepRow, header, summary_lines};
+    if args.theta_deg.len() != args.runs.len() {
+        anyhow::bail!(
+            "{} runs but {} --theta-deg values: give one per run, in order",
+            args.runs.len(),
+            args.theta_deg.len()
+        );
+    }
+    let mut rows = Vec::new();
+    for (path, &theta_deg) in args.runs.iter().zip(&args.theta_deg) {
+        let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, args.contact_threshold_n);
+        let mut last_t_s = 0.0;
+        let has_pose = crate::output::charts::for_each_run_sample(path, |s, _| {
+            analyzer.push(s);
+            last_t_s = s.t_s;
+        })?;
+        let params = GaitParams {
+            theta_deg,
+            t1_ms: args.t1_ms,
+            sigma_ms_per_n: f64::NAN,
+        };
+        let steps = analyzer.samples();
+        let result = ConditionResult {
+            params,
+            changes: Vec::new(),
+            analyzer,
+            steps,
+            dt_s: last_t_s / steps.saturating_sub(1).max(1) as f64,
+            ending: Ending::Completed,
+        };
+        let row = SweepRow::from_result(theta_deg, Vec::new(), params.omega0_deg_s(), &result);
+        sayln!(
+            "{}: theta' {:.2}, {:.0} s, {} LF cycles, gaits {}, speed {}, fell {}",
+            path.display(),
+            theta_deg,
+            result.simulated_s(),
+            row.lf_cycles,
+            gait_list(&row.gaits),
+            if has_pose {
+                format!("{:.4} m/s", row.mean_speed_m_s)
+            } else {
+                "n/a (no pose columns)".into()
+            },
+            if has_pose {
+                if row.fell { "yes" } else { "no" }
+            } else {
+                "n/a"
+            }
+        );
+        rows.push(row);
+    }
+    let head = header(&[]);
+    sayln!("{}", head.join(","));
+    for r in &rows {
+        sayln!("{}", r.to_record().join(","));
+    }
+    for line in summary_lines(&rows) {
+        sayln!("  {line}");
+    }
+    if let Some(out) = &args.out {
+        crate::run::sweep::write_table(out, &head, &rows).map_err(anyhow::Error::msg)?;
+        sayln!("wrote {}", out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(all(test, feature = "gui"))]
+mod tests {
+    use super::{Cli, Command};
+    use clap::Parser;
+
+    #[test]
+    fn the_app_and_run_open_at_the_papers_walk_condition() {
+        let app = Cli::try_parse_from(["quadgait"]).expect("parses");
+        assert!(app.command.is_none());
+        let p = app.app.params.params();
+        assert_eq!(p, crate::controller::GaitParams::PAPER_WALK);
+        let given = Cli::try_parse_from(["quadgait", "--theta-deg", "1.2"]).expect("parses");
+        assert_eq!(given.app.params.params().theta_deg, 1.2);
+        let run = Cli::try_parse_from(["quadgait", "run"]).expect("parses");
+        let Some(Command::Run(r)) = run.command else {
+            panic!("not run: {:?}", run.command);
+        };
+        assert_eq!(r.params.params(), crate::controller::GaitParams::PAPER_WALK);
+    }
+}

@@ -1,0 +1,126 @@
+//! The end-of-run report `quadgait run` prints: the parameters, the maintained gaits, duty
+//! factors, speed and wall time.
+
+use crate::analysis::{Gait, GaitAnalyzer, gait_name};
+use crate::model::config::ControllerKind;
+use crate::model::{Leg, RobotConfig};
+use crate::run::experiment::ConditionResult;
+
+/// The end-of-run report of the paper's rule: its parameters, then [`summary_body`].
+pub fn summary(result: &ConditionResult, wall_s: f64) -> String {
+    let p = result.params;
+    let sim_s = result.simulated_s();
+    let head = format!(
+        "theta' = {:.2} deg, T1 = {} ms, sigma' = {} ms/N (omega0 = {:.1} deg/s); {:.0} s simulated\n",
+        p.theta_deg,
+        p.t1_ms,
+        p.sigma_ms_per_n,
+        p.omega0_deg_s(),
+        sim_s
+    );
+    head + &changes_lines(result) + &summary_body(result, wall_s)
+}
+
+/// One "then at T s: ..." line per scheduled change that was applied.
+fn changes_lines(result: &ConditionResult) -> String {
+    result
+        .changes
+        .iter()
+        .map(|c| format!("then {}\n", c.describe()))
+        .collect()
+}
+
+/// The end-of-run report of whichever rule `config` ran: for the paper's rule [`summary`]; for
+/// Tegotae a first line naming the rule, ω, σ, A, A′ and B, then [`summary_body`].
+pub fn run_summary(result: &ConditionResult, config: &RobotConfig, wall_s: f64) -> String {
+    match config.controller.kind {
+        ControllerKind::Paper => summary(result, wall_s),
+        ControllerKind::Tegotae => {
+            let g = &config.tegotae;
+            let sim_s = result.simulated_s();
+            let head = format!(
+                "controller tegotae (dphi/dt = omega - sigma N cos phi): omega = {} rad/s ({:.3} Hz), \
+                 sigma = {} rad/s/N, A = {} mm, A' = {} mm, B = {} mm; {:.0} s simulated\n",
+                g.omega_rad_s,
+                g.omega_rad_s / std::f64::consts::TAU,
+                g.sigma_rad_per_s_per_n,
+                g.amplitude_swing_mm,
+                g.amplitude_stance_mm,
+                g.half_stroke_mm,
+                sim_s
+            );
+            head + &summary_body(result, wall_s)
+        }
+    }
+}
+
+/// The rule-independent part of the report: maintained episodes, cycle counts, duty factors,
+/// speed, fall, wall time.
+pub fn summary_body(result: &ConditionResult, wall_s: f64) -> String {
+    use std::fmt::Write;
+    let a: &GaitAnalyzer = &result.analyzer;
+    let mut out = String::new();
+    let maintained = a.maintained();
+    if maintained.is_empty() {
+        let _ = writeln!(out, "maintained gaits (> 5 LF cycles): none");
+    } else {
+        let _ = writeln!(out, "maintained gaits (> 5 LF cycles):");
+        for e in &maintained {
+            let _ = writeln!(
+                out,
+                "  {:<13} from {:>8.1} s for {:>8.1} s ({} cycles)",
+                e.gait.name(),
+                e.start_s,
+                e.duration_s,
+                e.cycles
+            );
+        }
+    }
+    let cycles = a.cycles();
+    let mut counts: Vec<String> = Gait::ALL
+        .iter()
+        .map(|g| (g, cycles.iter().filter(|c| c.gait == Some(*g)).count()))
+        .filter(|(_, n)| *n > 0)
+        .map(|(g, n)| format!("{} {n}", g.name()))
+        .collect();
+    let none = cycles.iter().filter(|c| c.gait.is_none()).count();
+    if none > 0 {
+        counts.push(format!("{} {none}", gait_name(None)));
+    }
+    let _ = writeln!(out, "LF cycles: {} ({})", cycles.len(), counts.join(", "));
+    let duty = a.contact_duty();
+    let phase_duty = a.phase_duty();
+    let legs: Vec<String> = Leg::ALL
+        .iter()
+        .map(|l| {
+            format!(
+                "{} {:.2}/{:.2}",
+                l.name().to_uppercase(),
+                duty[l.index()],
+                phase_duty[l.index()]
+            )
+        })
+        .collect();
+    let _ = writeln!(out, "duty factor (contact/phase): {}", legs.join(", "));
+    let _ = writeln!(
+        out,
+        "mean forward speed: {:.4} m/s along the heading (net displacement {:.2} m)",
+        a.mean_speed_m_s(),
+        a.net_displacement_m()
+    );
+    match a.fell_at_s() {
+        Some(t) => {
+            let _ = writeln!(out, "fell: yes, at {t:.2} s");
+        }
+        None => {
+            let _ = writeln!(out, "fell: no");
+        }
+    }
+    let _ = writeln!(
+        out,
+        "wall time: {:.1} s ({:.0} steps/s)",
+        wall_s,
+        result.steps as f64 / wall_s.max(1e-9)
+    );
+    out
+}
