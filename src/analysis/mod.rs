@@ -332,3 +332,34 @@ impl GaitAnalyzer {
         self.samples
     }
 }
+
+/// The gait the last LF cycles showed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurrentGait {
+    /// The gait of the latest cycle, if it matched one.
+    pub gait: Option<Gait>,
+    /// Consecutive cycles of it up to now.
+    pub cycles: usize,
+}
+
+impl CurrentGait {
+    /// The gait of the analyzer's latest LF cycle and how many cycles in a row it has held.
+    pub fn of(analyzer: &GaitAnalyzer) -> Self {
+        let cycles = analyzer.cycles();
+        let Some(last) = cycles.last() else {
+            return CurrentGait {
+                gait: None,
+                cycles: 0,
+            };
+        };
+        let held = cycles
+            .iter()
+            .rev()
+            .take_while(|c| c.gait == last.gait)
+            .count();
+        CurrentGait {
+            gait: last.gait,
+            cycles: held,
+        }
+    }
+}

@@ -8,10 +8,10 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 
+use crate::analysis::CurrentGait;
 use crate::analysis::{DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
 use crate::app::ui::UiState;
 use crate::app::ui::compose::{Compositor, draw_ui_offscreen};
-use crate::app::worker::CurrentGait;
 use crate::controller::GaitParams;
 use crate::model::Robot;
 use crate::render::offscreen::{Gpu, Image, OFFSCREEN_FORMAT, OffscreenTarget};

@@ -15,12 +15,13 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crate::analysis::{DEFAULT_TOLERANCE_RAD, Gait, GaitAnalyzer};
+use crate::analysis::{CurrentGait, DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
+use crate::controller::Controller;
 use crate::controller::GaitParams;
 use crate::controller::tegotae::TegotaeParams;
 use crate::model::Robot;
 use crate::output::RunCsvWriter;
-use crate::sim::{Controller, Simulation, Snapshot, StepSample};
+use crate::sim::{Simulation, Snapshot, StepSample};
 
 /// How fast simulated time runs against the wall clock.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -88,37 +89,6 @@ pub enum Status {
     Paused,
     /// The simulation failed (diverged, NaN, a panic); reset recovers.
     Faulted(String),
-}
-
-/// The gait the last LF cycles showed.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CurrentGait {
-    /// The gait of the latest cycle, if it matched one.
-    pub gait: Option<Gait>,
-    /// Consecutive cycles of it up to now.
-    pub cycles: usize,
-}
-
-impl CurrentGait {
-    /// The gait of the analyzer's latest LF cycle and how many cycles in a row it has held.
-    pub fn of(analyzer: &GaitAnalyzer) -> Self {
-        let cycles = analyzer.cycles();
-        let Some(last) = cycles.last() else {
-            return CurrentGait {
-                gait: None,
-                cycles: 0,
-            };
-        };
-        let held = cycles
-            .iter()
-            .rev()
-            .take_while(|c| c.gait == last.gait)
-            .count();
-        CurrentGait {
-            gait: last.gait,
-            cycles: held,
-        }
-    }
 }
 
 /// Most samples of a run the worker keeps for "export CSV": 10 000 s at 10 ms, 120 MB. Longer

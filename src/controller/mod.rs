@@ -6,11 +6,13 @@
 
 pub mod kinematics;
 pub mod paper;
+mod rule;
 pub mod tegotae;
 pub mod trajectory;
 
 pub use kinematics::{JointAngles, LegGeometry};
 pub use paper::PaperController;
+pub use rule::Controller;
 pub use tegotae::{TegotaeController, TegotaeParams};
 pub use trajectory::{TargetPoint, Trajectory};
 

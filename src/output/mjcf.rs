@@ -20,10 +20,11 @@ use std::path::{Path, PathBuf};
 use glam::{Quat, Vec3};
 use rapier3d::prelude::*;
 
+use crate::controller::Controller;
 use crate::controller::{GaitController, GaitParams};
 use crate::model::config::{ControllerKind, JointStepping, ServoModel, TimingMode};
 use crate::model::{Leg, PartKind, Robot, RobotConfig};
-use crate::sim::{Controller, Simulation};
+use crate::sim::Simulation;
 
 /// What can go wrong exporting.
 #[derive(Debug, thiserror::Error)]

@@ -10,11 +10,12 @@ use std::time::Duration;
 
 use quadgait::app::ui::{Action, UiState};
 use quadgait::app::worker::{Command, Speed, Status, Telemetry, Worker};
+use quadgait::controller::Controller;
 use quadgait::controller::GaitParams;
 use quadgait::controller::tegotae::TegotaeParams;
 use quadgait::model::{Robot, RobotConfig};
 use quadgait::render::offscreen::Image;
-use quadgait::sim::{Controller, Simulation};
+use quadgait::sim::Simulation;
 
 /// A worker whose waker signals a channel: tests wait on that, never on a sleep.
 fn worker(paused: bool, speed: Speed) -> (Worker, Receiver<()>) {
@@ -441,7 +442,7 @@ fn a_failed_simulation_shows_in_the_status_bar() {
         speed: Speed::RealTime(1.0),
         real_time_factor: 0.0,
         steps_per_s: 0.0,
-        gait: quadgait::app::worker::CurrentGait {
+        gait: quadgait::analysis::CurrentGait {
             gait: None,
             cycles: 0,
         },

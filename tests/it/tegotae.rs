@@ -8,6 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::path::{Path, PathBuf};
 
 use glam::DVec2;
+use quadgait::controller::Controller;
 use quadgait::controller::tegotae::{ToePath, reachable_toe};
 use quadgait::controller::{
     GaitController, GaitParams, LegGeometry, Phase, TegotaeController, TegotaeParams, Trajectory,
@@ -17,7 +18,7 @@ use quadgait::model::{ConfigError, ConfigOverride, Leg, Robot, RobotConfig};
 use quadgait::output::RUN_CSV_HEADER;
 use quadgait::run::sweep::{Condition, SweepAxis};
 use quadgait::run::sweep_run::SweepPlan;
-use quadgait::sim::{Controller, Simulation};
+use quadgait::sim::Simulation;
 
 fn controller(config: &RobotConfig) -> TegotaeController {
     TegotaeController::new(config, GaitParams::PAPER_WALK).expect("controller")

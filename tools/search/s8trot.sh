@@ -5,7 +5,7 @@ name=$1; dur=$2; shift 2
 for band in "0.3 0.6" "1.35 1.7"; do
   set -- "$@"
   b=($band)
-  target/release/quadgait sweep --robot assets/robot.toml --sigma 8 --from-deg ${b[0]} --to-deg ${b[1]} --step-deg 0.05 --duration-s $dur --jobs 1 --quiet "$@" --out out/s6/$name/${b[0]} >/dev/null 2>&1
+  target/release/quadgait sweep --robot assets/robot-one-iteration.toml --sigma 8 --from-deg ${b[0]} --to-deg ${b[1]} --step-deg 0.05 --duration-s $dur --jobs 1 --quiet "$@" --out out/s6/$name/${b[0]} >/dev/null 2>&1
 done
 python3 - "$name" <<'PY'
 import csv,sys,glob

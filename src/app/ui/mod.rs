@@ -12,8 +12,9 @@ use std::f64::consts::TAU;
 use egui::{Color32, RichText};
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
 
+use crate::analysis::CurrentGait;
 use crate::analysis::{MAINTAINED_MIN_CYCLES, footfalls, gait_name, phase_differences};
-use crate::app::worker::{CurrentGait, SPEEDS, Speed, Status, Telemetry};
+use crate::app::worker::{SPEEDS, Speed, Status, Telemetry};
 use crate::controller::GaitParams;
 use crate::output::charts::LEG_RGB;
 use crate::render::{Camera, CameraPreset};
