@@ -134,6 +134,7 @@ fn insert_optional_defaults(table: &mut toml::Table) {
         "no_load_speed_rad_s",
         toml::Value::Float(unlimited()),
     );
+    default("servo", "dead_band_deg", toml::Value::Float(0.0));
     default(
         "contact",
         "natural_frequency_hz",
@@ -319,6 +320,10 @@ pub struct ServoConfig {
     /// at rest to zero at this joint speed (a DC motor's torque–speed line). `inf`: no limit.
     #[serde(default = "unlimited")]
     pub no_load_speed_rad_s: f64,
+    /// Position error the servo leaves uncorrected (a hobby servo's dead band, a few µs of its
+    /// pulse width); outside it the servo corrects what exceeds the band. 0: none.
+    #[serde(default)]
+    pub dead_band_deg: f64,
 }
 
 fn unlimited() -> f64 {
@@ -670,6 +675,12 @@ impl RobotConfig {
                 why: "must be > 0 (inf: no limit)",
             });
         }
+        check(
+            "servo.dead_band_deg",
+            s.dead_band_deg,
+            (0.0..=10.0).contains(&s.dead_band_deg),
+            "must be in [0, 10]",
+        )?;
         check(
             "contact.natural_frequency_hz",
             self.contact.natural_frequency_hz,

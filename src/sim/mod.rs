@@ -71,6 +71,8 @@ pub struct Simulation {
     servo_max_torque_nm: f32,
     /// Joint speed at which the servo's torque falls to zero (`servo.no_load_speed_rad_s`).
     servo_no_load_speed_rad_s: f32,
+    /// Position error the servo does not correct (`servo.dead_band_deg`).
+    servo_dead_band_rad: f32,
     /// Physics steps per control step (`physics.substeps`).
     substeps: usize,
     /// Each toe's contact force averaged over the last control step's physics steps.
@@ -112,6 +114,17 @@ impl ForceSensor {
     }
 }
 
+/// A hobby servo's dead band: errors within ±`band_rad` are not corrected, larger ones are
+/// corrected by what exceeds the band (so the drive is continuous at the band's edge). A zero band
+/// passes the error through unchanged.
+fn dead_band(error_rad: f32, band_rad: f32) -> f32 {
+    if band_rad <= 0.0 {
+        error_rad
+    } else {
+        error_rad.signum() * (error_rad.abs() - band_rad).max(0.0)
+    }
+}
+
 impl Simulation {
     /// A robot standing at its start phases (φ = 3π/2 on every leg by default), driven by the
     /// rule `controller.kind` names; `params` are the paper rule's (stored, unused, by Tegotae).
@@ -147,6 +160,7 @@ impl Simulation {
             servo_model: config.servo.model,
             servo_max_torque_nm: config.servo.max_torque_nm as f32,
             servo_no_load_speed_rad_s: config.servo.no_load_speed_rad_s as f32,
+            servo_dead_band_rad: config.servo.dead_band_deg.to_radians() as f32,
             substeps: config.physics.substeps,
             mean_contact_forces_n: [0.0; 4],
             sensor: ForceSensor::new(
@@ -290,7 +304,8 @@ impl Simulation {
                         } else {
                             (-max_error, max_error)
                         };
-                        let rest = q + (target as f32 - q).clamp(lo, hi.max(lo));
+                        let error = dead_band(target as f32 - q, self.servo_dead_band_rad);
+                        let rest = q + error.clamp(lo, hi.max(lo));
                         link.joint.set_spring(SERVO_DOF_AXIS, kp, rest);
                     } else {
                         link.joint
@@ -416,7 +431,17 @@ impl Simulation {
 
 #[cfg(test)]
 mod tests {
-    use super::ForceSensor;
+    use super::{ForceSensor, dead_band};
+
+    #[test]
+    fn the_dead_band_ignores_small_errors_and_is_continuous_at_its_edge() {
+        assert_eq!(dead_band(0.3, 0.0), 0.3);
+        assert_eq!(dead_band(0.004, 0.005), 0.0);
+        assert_eq!(dead_band(-0.004, 0.005), 0.0);
+        assert!((dead_band(0.015, 0.005) - 0.010).abs() < 1e-7);
+        assert!((dead_band(-0.015, 0.005) + 0.010).abs() < 1e-7);
+        assert!(dead_band(0.005 + 1e-6, 0.005) < 1e-5);
+    }
 
     #[test]
     fn force_sensor_passes_through_at_zero_time_constant_and_lags_otherwise() {
