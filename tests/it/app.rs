@@ -203,26 +203,33 @@ fn harness() -> Harness<'static, Panels> {
         )
 }
 
+/// Moves the slider labelled `label` to `value` and returns the last action `pick` finds.
+fn slide<T>(
+    h: &mut Harness<'static, Panels>,
+    label: &str,
+    value: f64,
+    pick: impl Fn(&Action) -> Option<T>,
+) -> T {
+    h.get(
+        by().role(egui::accesskit::Role::Slider)
+            .label_contains(label),
+    )
+    .set_value_accesskit(value);
+    h.run();
+    let sent: Vec<T> = h.state().actions.iter().filter_map(pick).collect();
+    sent.into_iter()
+        .last()
+        .unwrap_or_else(|| panic!("the {label} slider sent nothing"))
+}
+
 #[test]
 fn the_theta_slider_sends_new_params_that_the_worker_applies() {
     let mut h = harness();
     h.run();
-    let slider = h.get(
-        by().role(egui::accesskit::Role::Slider)
-            .label_contains("θ′"),
-    );
-    slider.set_value_accesskit(1.23);
-    h.run();
-    let sent: Vec<GaitParams> = h
-        .state()
-        .actions
-        .iter()
-        .filter_map(|a| match a {
-            Action::SetParams(p) => Some(*p),
-            _ => None,
-        })
-        .collect();
-    let last = *sent.last().expect("the slider sent parameters");
+    let last = slide(&mut h, "θ′", 1.23, |a| match a {
+        Action::SetParams(p) => Some(*p),
+        _ => None,
+    });
     assert!((last.theta_deg - 1.23).abs() < 1e-9, "{last:?}");
     assert_eq!((last.t1_ms, last.sigma_ms_per_n), (20.0, 8.0));
     // The worker applies what the UI sent.
@@ -302,22 +309,10 @@ fn with_the_tegotae_rule_the_panel_shows_omega_and_sigma_and_the_worker_applies_
         h.query_by_label_contains("θ′").is_none(),
         "θ′ slider shown for Tegotae"
     );
-    let omega = h.get(
-        by().role(egui::accesskit::Role::Slider)
-            .label_contains("ω (rad/s)"),
-    );
-    omega.set_value_accesskit(4.2);
-    h.run();
-    let sent: Vec<TegotaeParams> = h
-        .state()
-        .actions
-        .iter()
-        .filter_map(|a| match a {
-            Action::SetTegotae(p) => Some(*p),
-            _ => None,
-        })
-        .collect();
-    let last = *sent.last().expect("the ω slider sent parameters");
+    let last: TegotaeParams = slide(&mut h, "ω (rad/s)", 4.2, |a| match a {
+        Action::SetTegotae(p) => Some(*p),
+        _ => None,
+    });
     assert!((last.omega_rad_s - 4.2).abs() < 1e-9, "{last:?}");
     assert_eq!(
         last.sigma_rad_per_s_per_n,
