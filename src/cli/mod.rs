@@ -314,11 +314,12 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
         c.contact.friction
     );
     sayln!(
-        "servo: {} N*m/rad, {} N*m*s/rad, stall torque {} N*m, no-load speed {} rad/s, armature {} kg*m^2",
+        "servo: {} N*m/rad, {} N*m*s/rad, stall torque {} N*m, no-load speed {} rad/s, dead band {} deg, armature {} kg*m^2",
         c.servo.stiffness_nm_per_rad,
         c.servo.damping_nms_per_rad,
         c.servo.max_torque_nm,
         c.servo.no_load_speed_rad_s,
+        c.servo.dead_band_deg,
         c.servo.armature_kgm2
     );
     sayln!(

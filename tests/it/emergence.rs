@@ -122,3 +122,20 @@ fn trot_and_no_walk_on_the_converged_default_robot() {
     assert!(trot >= 45, "trot held only {trot} cycles at 1.5 deg");
     assert_eq!(longest_in(&high, Gait::Walk), 0, "{high:?}");
 }
+
+/// The lead of docs/reproduction.md: with a 1.25° servo dead band the one-iteration body walks at
+/// converged numerics (4 iterations) at θ' = 1.2°.
+#[test]
+fn walk_emerges_at_four_iterations_on_the_dead_band_variant() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robot-dead-band.toml");
+    let robot = Robot::load(&path).expect("dead-band variant loads");
+    assert_eq!(robot.config.physics.solver_iterations, 4);
+    assert_eq!(robot.config.servo.dead_band_deg, 1.25);
+    let at = GaitParams {
+        theta_deg: 1.2,
+        ..GaitParams::PAPER_WALK
+    };
+    // Measured: walk from 510.5 s, 50 cycles to the end of a 600 s run.
+    let walk = longest(&robot, at, 600.0, Gait::Walk);
+    assert!(walk >= 30, "walk held only {walk} cycles at 1.2 deg");
+}
