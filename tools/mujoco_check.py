@@ -146,6 +146,10 @@ class Check:
         self.sigma_ms_per_n = num("sigma_ms_per_n")[0]
         self.threshold_n = num("contact_threshold_n")[0]
         self.filter_ms = num("force_filter_ms")[0]
+        # servo.dead_band_deg (exports before it existed have none): errors inside the band are
+        # not corrected, larger ones by what exceeds it, as Simulation::command_servos does.
+        has_band = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_NUMERIC, "qg_servo_dead_band_rad") >= 0
+        self.dead_band_rad = num("servo_dead_band_rad")[0] if has_band else 0.0
         self.rapier_mass_kg = num("total_mass_kg")[0]
         self.stepping = text("joint_stepping")
         self.timing = text("timing")
@@ -160,6 +164,9 @@ class Check:
         self.toe = [gid("toe_" + leg) for leg in LEGS]
         aid = lambda n: mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
         self.act = [(aid("hip_" + leg), aid("knee_" + leg)) for leg in LEGS]
+        qadr = lambda a: int(self.model.jnt_qposadr[self.model.actuator_trnid[a, 0]])
+        self.act_qpos = [(qadr(h), qadr(k)) for h, k in self.act]
+        self.targets = None
         self.key = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_KEY, "start")
         self._force = np.zeros(6)
 
@@ -174,6 +181,7 @@ class Check:
 
     def reset(self):
         self.mj.mj_resetDataKeyframe(self.model, self.data, self.key)
+        self.targets = None
 
     def toe_forces_n(self):
         """Normal force of each toe sphere against the floor, summed over its contacts."""
@@ -194,9 +202,21 @@ class Check:
         """K substeps; returns each toe's mean normal force over them (impulse / dt)."""
         total = [0.0] * 4
         for _ in range(self.substeps):
+            self.apply_dead_band()
             self.mj.mj_step(self.model, self.data)
             total = [a + b for a, b in zip(total, self.toe_forces_n())]
         return [f / self.substeps for f in total]
+
+    def apply_dead_band(self):
+        """With a dead band, each servo is driven toward its target only by the error beyond it."""
+        if self.dead_band_rad <= 0.0 or self.targets is None:
+            return
+        band = self.dead_band_rad
+        for (hip, knee), (qh, qk), (th, tk) in zip(self.act, self.act_qpos, self.targets):
+            for a, qa, target in ((hip, qh, th), (knee, qk, tk)):
+                q = float(self.data.qpos[qa])
+                e = target - q
+                self.data.ctrl[a] = q + math.copysign(max(abs(e) - band, 0.0), e)
 
     def pose(self):
         q = self.data.qpos
@@ -263,6 +283,7 @@ class Check:
                 for rule, (hip, knee) in zip(rules, self.act):
                     self.data.ctrl[hip] = rule.hip
                     self.data.ctrl[knee] = rule.knee
+                self.targets = [(rule.hip, rule.knee) for rule in rules]
                 phases = [r.phase() for r in rules]
                 dphi = [wrap(phases[0] - p) for p in phases[1:]]
                 x, y, z, up_z, heading = self.pose()
