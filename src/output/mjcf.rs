@@ -392,7 +392,10 @@ fn custom(
         vec![cfg.controller.contact_threshold_n],
     );
     num("force_filter_ms", vec![cfg.controller.force_filter_ms]);
-    num("servo_dead_band_rad", vec![cfg.servo.dead_band_deg.to_radians()]);
+    num(
+        "servo_dead_band_rad",
+        vec![cfg.servo.dead_band_deg.to_radians()],
+    );
     num(
         "start_phase_lag_cycles",
         cfg.controller.start_phase_lag_cycles.to_vec(),
