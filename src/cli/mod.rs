@@ -226,6 +226,14 @@ fn bench_render(
     Ok(ExitCode::SUCCESS)
 }
 
+/// `--jobs`, or every core when it is not given.
+fn jobs_or_all_cores(jobs: Option<u32>) -> usize {
+    jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |j| j as usize,
+    )
+}
+
 /// Maintained gaits as `walk+trot`, or `none`.
 fn gait_list(gaits: &[Gait]) -> String {
     if gaits.is_empty() {
@@ -370,10 +378,7 @@ fn sweep(args: SweepArgs) -> Result<ExitCode> {
             None => Shard::ALL,
         },
     };
-    let jobs = args.jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        |j| j as usize,
-    );
+    let jobs = jobs_or_all_cores(args.jobs);
     let plan = SweepPlan {
         theta,
         axes: args.axes.clone(),
@@ -460,10 +465,7 @@ fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
     let user_overrides = args.params.config_overrides();
     let config = RobotConfig::load_with(&robot_path, &user_overrides)?;
     let settings = refinements(&config);
-    let jobs = args.jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        |j| j as usize,
-    );
+    let jobs = jobs_or_all_cores(args.jobs);
     let stop = stop_flag();
     let mut tables = Vec::new();
     for r in &settings {

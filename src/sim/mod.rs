@@ -246,23 +246,13 @@ impl Simulation {
         let targets = self.controller.joint_targets();
         let sample = self.sample_with(t_s, forces);
         self.check(&sample)?;
-        let mut sum_n = [0.0; 4];
-        for _ in 0..self.substeps {
-            // The servo's torque limit follows the joint within the control step.
-            self.command_servos(targets);
-            // rapier panics on some non-finite states instead of returning them; a blow-up must
-            // stop the run with a message, not abort it.
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.world.step())).map_err(
-                |_| SimError::Diverged {
-                    t_s,
-                    why: "the physics engine failed on a non-finite state".into(),
-                },
-            )?;
-            for (sum, f) in sum_n.iter_mut().zip(self.contact_forces_n()) {
-                *sum += f;
-            }
-        }
-        self.mean_contact_forces_n = sum_n.map(|f| f / self.substeps as f64);
+        // rapier panics on some non-finite states instead of returning them; a blow-up must stop
+        // the run with a message, not abort it.
+        self.advance_physics(Some(targets))
+            .map_err(|_| SimError::Diverged {
+                t_s,
+                why: "the physics engine failed on a non-finite state".into(),
+            })?;
         self.step_index += 1;
         Ok(sample)
     }
@@ -320,15 +310,29 @@ impl Simulation {
     /// Advances the physics alone by one control step (servos keep their targets); for tests of
     /// the body.
     pub fn step_physics_only(&mut self) {
+        if let Err(panic) = self.advance_physics(None) {
+            std::panic::resume_unwind(panic);
+        }
+        self.step_index += 1;
+    }
+
+    /// The physics steps of one control step (`physics.substeps`): before each, the servos
+    /// re-apply `targets` (their torque limit follows the joint within the control step); after
+    /// each, the toe forces add to the control step's mean, which is what the rule senses.
+    fn advance_physics(&mut self, targets: Option<[JointAngles; 4]>) -> std::thread::Result<()> {
         let mut sum_n = [0.0; 4];
         for _ in 0..self.substeps {
-            self.world.step();
+            if let Some(targets) = targets {
+                self.command_servos(targets);
+            }
+            let world = &mut self.world;
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| world.step()))?;
             for (sum, f) in sum_n.iter_mut().zip(self.contact_forces_n()) {
                 *sum += f;
             }
         }
         self.mean_contact_forces_n = sum_n.map(|f| f / self.substeps as f64);
-        self.step_index += 1;
+        Ok(())
     }
 
     /// Joint speeds (hip, knee) of every leg, from the multibody's generalised velocity.

@@ -12,22 +12,21 @@ pub fn quadgait(args: &[&str]) -> Output {
         .expect("the quadgait binary runs")
 }
 
-/// The default robot config with `--set`-style changes (`key=value`).
-pub fn config_with(sets: &[&str]) -> RobotConfig {
-    let overrides: Vec<ConfigOverride> = sets
-        .iter()
+/// `--set`-style changes (`key=value`) as config overrides.
+fn overrides(sets: &[&str]) -> Vec<ConfigOverride> {
+    sets.iter()
         .map(|s| ConfigOverride::parse(s).expect("override"))
-        .collect();
-    RobotConfig::load_with(&RobotConfig::default_path(), &overrides).expect("config")
+        .collect()
+}
+
+/// The default robot config with `--set`-style changes.
+pub fn config_with(sets: &[&str]) -> RobotConfig {
+    RobotConfig::load_with(&RobotConfig::default_path(), &overrides(sets)).expect("config")
 }
 
 /// The default robot (config and meshes) with `--set`-style changes.
 pub fn robot_with(sets: &[&str]) -> Robot {
-    let overrides: Vec<ConfigOverride> = sets
-        .iter()
-        .map(|s| ConfigOverride::parse(s).expect("override"))
-        .collect();
-    Robot::load_with(&RobotConfig::default_path(), &overrides).expect("robot")
+    Robot::load_with(&RobotConfig::default_path(), &overrides(sets)).expect("robot")
 }
 
 /// A failure the way users should see it: the exit code, one line naming the problem, no panic.
