@@ -31,3 +31,4 @@ pub mod output;
 pub mod render;
 pub mod run;
 pub mod sim;
+pub mod style;

@@ -178,6 +178,36 @@ pub fn episodes(cycles: &[Cycle]) -> Vec<Episode> {
     out
 }
 
+/// The (start, end) times of each stance (a run of `true` in `stance`, sampled at `t_s`), merged
+/// across swing gaps shorter than `min_gap_s` (0: none merged); a stance still open at the end
+/// closes at the last sample. The footfall diagrams of the app and of `plot` both draw these.
+pub fn stance_intervals(
+    t_s: &[f64],
+    stance: impl IntoIterator<Item = bool>,
+    min_gap_s: f64,
+) -> Vec<(f64, f64)> {
+    let mut runs: Vec<(f64, f64)> = Vec::new();
+    let mut push = |run: (f64, f64)| match runs.last_mut() {
+        Some(last) if run.0 - last.1 < min_gap_s => last.1 = run.1,
+        _ => runs.push(run),
+    };
+    let (mut start, mut last_t) = (None, None);
+    for (&t, standing) in t_s.iter().zip(stance) {
+        last_t = Some(t);
+        match (standing, start) {
+            (true, None) => start = Some(t),
+            (false, Some(a)) => {
+                push((a, t));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let (Some(a), Some(b)) = (start, last_t) {
+        push((a, b));
+    }
+    runs
+}
 /// Whether each leg is in stance by its toe force (a footfall diagram's row), LF, LH, RF, RH.
 pub fn footfalls(normal_forces_n: [f64; 4], threshold_n: f64) -> [bool; 4] {
     normal_forces_n.map(|n| n > threshold_n)

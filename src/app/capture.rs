@@ -45,13 +45,7 @@ impl OffscreenScene {
         let Gpu { device, queue, .. } = &self.gpu;
         let frame = Frame { snapshot, camera };
         self.renderer
-            .prepare(device, queue, self.target.size(), &frame);
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("capture"),
-        });
-        self.renderer.render(&mut encoder, self.target.view());
-        self.target.copy_to_readback(&mut encoder);
-        queue.submit([encoder.finish()]);
+            .draw_to(device, queue, &self.target, &frame, true);
         self.target.read(device)
     }
 }

@@ -17,12 +17,11 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
-use crate::app::ui::compose::{Compositor, EguiFrame, run_ui};
+use crate::app::ui::compose::{Compositor, EguiFrame};
 use crate::app::ui::{Action, UiState};
 use crate::app::worker::{Command, Speed, Worker};
 use crate::controller::GaitParams;
 use crate::model::Robot;
-use crate::render::Frame;
 use crate::render::offscreen::{Gpu, OffscreenTarget};
 
 /// How the app starts.
@@ -272,27 +271,10 @@ impl App {
         let Some(gfx) = &mut self.gfx else { return };
         let size_px = (gfx.config.width, gfx.config.height);
         let raw = gfx.egui_state.take_egui_input(&gfx.window);
-        let (frame, actions, platform) = run_ui(
-            &self.ctx,
-            raw,
-            &mut self.ui,
-            gfx.compositor.scene_texture(),
-            size_px,
-        );
+        let (frame, actions, platform) =
+            gfx.compositor
+                .prepare_frame(&gfx.gpu, &self.ctx, raw, &mut self.ui, size_px);
         gfx.egui_state.handle_platform_output(&gfx.window, platform);
-        if let Some(snapshot) = self.ui.snapshot.clone() {
-            gfx.compositor.render_scene(
-                &gfx.gpu.device,
-                &gfx.gpu.queue,
-                self.ui.view_px,
-                &Frame {
-                    snapshot: &snapshot,
-                    camera: self.ui.camera,
-                },
-            );
-        }
-        gfx.compositor
-            .upload_textures(&gfx.gpu.device, &gfx.gpu.queue, &frame);
         self.present(&frame);
         for a in actions {
             self.apply(a);
@@ -375,16 +357,8 @@ impl App {
             OffscreenTarget::with_format(&gfx.gpu.device, frame.size_px, gfx.config.format)
                 .with_context(|| format!("screenshots of a {:?} surface", gfx.config.format))?;
         gfx.compositor
-            .paint(&gfx.gpu.device, &gfx.gpu.queue, target.view(), frame);
-        let mut encoder = gfx
-            .gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("screenshot"),
-            });
-        target.copy_to_readback(&mut encoder);
-        gfx.gpu.queue.submit([encoder.finish()]);
-        target.read(&gfx.gpu.device).save_png(path)?;
+            .paint_and_read(&gfx.gpu, &target, frame)
+            .save_png(path)?;
         Ok(())
     }
 }

@@ -9,7 +9,7 @@ use clap::{Args, Parser, Subcommand};
 use crate::controller::GaitParams;
 use crate::model::config::ControllerKind;
 use crate::model::{ConfigOverride, Robot, RobotConfig};
-use crate::output::charts::TimeMark;
+use crate::output::run_csv::TimeMark;
 #[cfg(feature = "gui")]
 use crate::render::CameraPreset;
 use crate::run::experiment::ParamChange;
@@ -426,6 +426,14 @@ fn parse_f64(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A value of the rule parameter `key` ([`crate::controller::rule_param`]), checked against the
+/// range the rule itself checks.
+fn parse_rule_param(s: &str, key: &str) -> Result<f64, String> {
+    let param =
+        crate::controller::rule_param(key).ok_or_else(|| format!("no rule parameter {key}"))?;
+    param.check(parse_f64(s)?)
+}
+
 /// A number that `valid` accepts, or the usage error `why, got <value>`.
 fn parse_checked(s: &str, valid: fn(f64) -> bool, why: &str) -> Result<f64, String> {
     let v = parse_f64(s)?;
@@ -437,27 +445,15 @@ fn parse_checked(s: &str, valid: fn(f64) -> bool, why: &str) -> Result<f64, Stri
 }
 
 fn parse_theta_deg(s: &str) -> Result<f64, String> {
-    parse_checked(
-        s,
-        GaitParams::theta_deg_valid,
-        "theta' must be in (0, 30] degrees (the paper sweeps 0.20-1.70)",
-    )
+    parse_rule_param(s, "theta_deg")
 }
 
 fn parse_t1_ms(s: &str) -> Result<f64, String> {
-    parse_checked(
-        s,
-        GaitParams::t1_ms_valid,
-        "T1 must be in (0, 10000] ms (paper: 20)",
-    )
+    parse_rule_param(s, "t1_ms")
 }
 
 fn parse_sigma(s: &str) -> Result<f64, String> {
-    parse_checked(
-        s,
-        GaitParams::sigma_ms_per_n_valid,
-        "sigma' must be in [0, 10000] ms/N (paper: 8.0)",
-    )
+    parse_rule_param(s, "sigma")
 }
 
 fn parse_controller(s: &str) -> Result<ControllerKind, String> {
@@ -466,19 +462,11 @@ fn parse_controller(s: &str) -> Result<ControllerKind, String> {
 }
 
 fn parse_omega_rad_s(s: &str) -> Result<f64, String> {
-    parse_checked(
-        s,
-        |v| v > 0.0 && v <= 1000.0,
-        "omega must be in (0, 1000] rad/s",
-    )
+    parse_rule_param(s, "omega_rad_s")
 }
 
 fn parse_sigma_tegotae(s: &str) -> Result<f64, String> {
-    parse_checked(
-        s,
-        |v| (0.0..=1000.0).contains(&v),
-        "Tegotae sigma must be in [0, 1000] rad/s/N",
-    )
+    parse_rule_param(s, "sigma_tegotae")
 }
 
 fn parse_duration_s(s: &str) -> Result<f64, String> {

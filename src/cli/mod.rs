@@ -581,7 +581,8 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
 }
 
 fn plot(args: PlotArgs) -> Result<ExitCode> {
-    use crate::output::charts::{read_run_csv, run_chart};
+    use crate::output::charts::run_chart;
+    use crate::output::run_csv::read_run_csv;
     let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;
     trace.marks = args.marks.clone();
     if let Some(w) = &args.window_s {
@@ -671,7 +672,7 @@ fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
     for (path, &theta_deg) in args.runs.iter().zip(&args.theta_deg) {
         let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, args.contact_threshold_n);
         let mut last_t_s = 0.0;
-        let has_pose = crate::output::charts::for_each_run_sample(path, |s, _| {
+        let has_pose = crate::output::run_csv::for_each_run_sample(path, |s, _| {
             analyzer.push(s);
             last_t_s = s.t_s;
         })?;

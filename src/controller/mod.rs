@@ -12,7 +12,7 @@ pub mod trajectory;
 
 pub use kinematics::{JointAngles, LegGeometry};
 pub use paper::PaperController;
-pub use rule::Controller;
+pub use rule::{Controller, RuleDescription, RuleParam, RuleValues, rule_param};
 pub use tegotae::{TegotaeController, TegotaeParams};
 pub use trajectory::{TargetPoint, Trajectory};
 
@@ -62,41 +62,10 @@ impl GaitParams {
         self.theta_deg / (self.t1_ms * 1e-3)
     }
 
-    /// θ' in (0, 30]°: positive, and far below a cycle's joint travel (the paper sweeps 0.20–1.70).
-    pub fn theta_deg_valid(v: f64) -> bool {
-        v.is_finite() && v > 0.0 && v <= 30.0
-    }
-
-    /// T1 in (0, 10000] ms.
-    pub fn t1_ms_valid(v: f64) -> bool {
-        v.is_finite() && v > 0.0 && v <= 10_000.0
-    }
-
-    /// σ' in [0, 10000] ms/N (0: no load feedback).
-    pub fn sigma_ms_per_n_valid(v: f64) -> bool {
-        v.is_finite() && (0.0..=10_000.0).contains(&v)
-    }
-
-    /// Checks the ranges in which the rule is meaningful; the message names the parameter.
-    /// The CLI's flag parsers use the same predicates.
+    /// Checks the ranges in which the rule is meaningful ([`rule::PAPER_RULE`]); the message
+    /// names the parameter. The CLI's flag parsers check with the same descriptions.
     pub fn validate(&self) -> Result<(), String> {
-        let GaitParams {
-            theta_deg,
-            t1_ms,
-            sigma_ms_per_n,
-        } = *self;
-        if !Self::theta_deg_valid(theta_deg) {
-            return Err(format!("theta' = {theta_deg} deg must be in (0, 30]"));
-        }
-        if !Self::t1_ms_valid(t1_ms) {
-            return Err(format!("T1 = {t1_ms} ms must be in (0, 10000]"));
-        }
-        if !Self::sigma_ms_per_n_valid(sigma_ms_per_n) {
-            return Err(format!(
-                "sigma' = {sigma_ms_per_n} ms/N must be in [0, 10000]"
-            ));
-        }
-        Ok(())
+        RuleValues::check(self)
     }
 }
 

@@ -45,14 +45,6 @@ const REACH_CHECK_SAMPLES: usize = 3600;
 /// so the inverse kinematics is well away from its singular, straight-leg solution.
 const REACH_MARGIN: f64 = 1e-6;
 
-/// The app's ω slider: from one cycle in 21 s to one in 0.6 s (the shipped ω, 2.65 rad/s, is the
-/// paper rule's cadence at θ' = 0.99°).
-pub const OMEGA_RANGE_RAD_S: std::ops::RangeInclusive<f64> = 0.3..=10.0;
-
-/// The app's σ slider: up to twice the freezing limit of this robot (σ·N > ω stops a loaded leg;
-/// N ≈ 2.45 N standing, so σ ≈ 1.1 rad/s/N at the shipped ω).
-pub const SIGMA_RANGE_RAD_PER_S_PER_N: std::ops::RangeInclusive<f64> = 0.0..=3.0;
-
 /// The Tegotae rule's two parameters: ω and σ of dφ/dt = ω − σ·N·cos φ (Owaki & Ishiguro 2017).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TegotaeParams {
@@ -82,21 +74,10 @@ impl TegotaeParams {
         self.omega_rad_s - self.sigma_rad_per_s_per_n * n * phi_rad.cos()
     }
 
-    /// Checks the ranges in which the rule is meaningful; the message names the parameter.
+    /// Checks the ranges in which the rule is meaningful ([`super::rule::TEGOTAE_RULE`]); the
+    /// message names the parameter.
     pub fn validate(&self) -> Result<(), String> {
-        let TegotaeParams {
-            omega_rad_s,
-            sigma_rad_per_s_per_n,
-        } = *self;
-        if !(omega_rad_s.is_finite() && omega_rad_s > 0.0 && omega_rad_s <= 1000.0) {
-            return Err(format!("omega = {omega_rad_s} rad/s must be in (0, 1000]"));
-        }
-        if !(sigma_rad_per_s_per_n.is_finite() && (0.0..=1000.0).contains(&sigma_rad_per_s_per_n)) {
-            return Err(format!(
-                "sigma = {sigma_rad_per_s_per_n} rad/s/N must be in [0, 1000]"
-            ));
-        }
-        Ok(())
+        super::RuleValues::check(self)
     }
 }
 

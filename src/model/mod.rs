@@ -54,6 +54,16 @@ impl Leg {
         }
     }
 
+    /// Uppercase name, as in the paper's figures and every plot's labels.
+    pub fn label(self) -> &'static str {
+        match self {
+            Leg::LF => "LF",
+            Leg::LH => "LH",
+            Leg::RF => "RF",
+            Leg::RH => "RH",
+        }
+    }
+
     /// +1 for front legs, −1 for hind legs (sign of the hip's x).
     pub fn fore_aft_sign(self) -> f32 {
         if self.is_front() { 1.0 } else { -1.0 }

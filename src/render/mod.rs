@@ -19,6 +19,7 @@
 
 pub mod camera;
 pub mod offscreen;
+mod pipelines;
 
 use std::ops::Range;
 
@@ -31,6 +32,7 @@ use crate::model::{Leg, PartKind, Robot};
 use crate::sim::Snapshot;
 
 pub use camera::{Camera, CameraPreset};
+use pipelines::{BindLayouts, Pipelines, shadow_map};
 
 /// The scene's WGSL, validated by naga in a unit test.
 pub const SCENE_WGSL: &str = include_str!("../../shaders/scene.wgsl");
@@ -82,6 +84,8 @@ pub fn part_colour(kind: PartKind, leg: Option<Leg>, normal_force_n: f64) -> [f3
     }
 }
 
+/// A flat-shaded vertex: position and face normal. Keep in sync with the vertex inputs of
+/// `shaders/scene.wgsl` (locations 0–1 of `vs_mesh`) and the vertex layout in `pipelines.rs`.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct Vertex {
@@ -89,6 +93,8 @@ struct Vertex {
     normal: [f32; 3],
 }
 
+/// One drawn part: its model matrix and colour. Keep in sync with `struct Instance` in
+/// `shaders/scene.wgsl` (locations 2–6) and the instance layout in `pipelines.rs`.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct Instance {
@@ -96,6 +102,8 @@ struct Instance {
     colour: [f32; 4],
 }
 
+/// The frame's uniforms. Keep in sync with `struct Globals` in `shaders/scene.wgsl` (field order
+/// and padding).
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct Globals {
@@ -149,14 +157,7 @@ pub struct PixelRect {
 /// The scene renderer; see the module docs.
 pub struct Renderer {
     format: wgpu::TextureFormat,
-    mesh_pipeline: wgpu::RenderPipeline,
-    /// The floor at one sample, unshadowed / shadowed.
-    ground_pipeline: wgpu::RenderPipeline,
-    ground_shadowed_pipeline: wgpu::RenderPipeline,
-    /// The floor inside the MSAA rectangle.
-    ground_msaa_pipeline: wgpu::RenderPipeline,
-    shadow_pipeline: wgpu::RenderPipeline,
-    blit_pipeline: wgpu::RenderPipeline,
+    pipelines: Pipelines,
     blit_layout: wgpu::BindGroupLayout,
     vertices: wgpu::Buffer,
     /// Vertex range of each mesh, indexed like [`PartKind::ALL`].
@@ -206,11 +207,8 @@ impl Renderer {
     /// Builds the pipelines for `format` (the format of the views it will draw into) and uploads
     /// the robot's meshes.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, robot: &Robot) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("scene.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
-        });
-
+        let layouts = BindLayouts::new(device);
+        let pipelines = Pipelines::new(device, format, &layouts);
         let mut verts = Vec::new();
         let mesh_ranges: [Range<u32>; 6] = std::array::from_fn(|i| {
             let start = verts.len() as u32;
@@ -240,44 +238,10 @@ impl Renderer {
         let globals = uniform("globals");
         let rect_globals = uniform("MSAA rectangle globals");
 
-        let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("globals"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-        let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadow map"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                    count: None,
-                },
-            ],
-        });
         let globals_group_of = |buffer: &wgpu::Buffer| {
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("globals"),
-                layout: &globals_layout,
+                layout: &layouts.globals,
                 entries: &[wgpu::BindGroupEntry {
                     binding: 0,
                     resource: buffer.as_entire_binding(),
@@ -286,219 +250,12 @@ impl Renderer {
         };
         let globals_group = globals_group_of(&globals);
         let rect_globals_group = globals_group_of(&rect_globals);
-        let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("blit source"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
-        let shadow_texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("shadow map"),
-            size: wgpu::Extent3d {
-                width: SHADOW_MAP_SIZE,
-                height: SHADOW_MAP_SIZE,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
-        let shadow_view = shadow_texture.create_view(&wgpu::TextureViewDescriptor::default());
-        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("shadow comparison"),
-            address_mode_u: wgpu::AddressMode::ClampToEdge,
-            address_mode_v: wgpu::AddressMode::ClampToEdge,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            compare: Some(wgpu::CompareFunction::LessEqual),
-            ..Default::default()
-        });
-        let shadow_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow map"),
-            layout: &shadow_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&shadow_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::Sampler(&shadow_sampler),
-                },
-            ],
-        });
-
-        let scene_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("scene"),
-            bind_group_layouts: &[Some(&globals_layout), Some(&shadow_layout)],
-            immediate_size: 0,
-        });
-        let blit_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("blit"),
-            bind_group_layouts: &[Some(&globals_layout), None, Some(&blit_layout)],
-            immediate_size: 0,
-        });
-        let shadow_pipeline_layout =
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("shadow"),
-                bind_group_layouts: &[Some(&globals_layout)],
-                immediate_size: 0,
-            });
-
-        let vertex_layouts = [
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<Vertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-            }),
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<Instance>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![
-                    2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4
-                ],
-            }),
-        ];
-        let depth = |bias: wgpu::DepthBiasState| {
-            Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: wgpu::StencilState::default(),
-                bias,
-            })
-        };
-        let msaa = wgpu::MultisampleState {
-            count: SAMPLE_COUNT,
-            ..Default::default()
-        };
-        let colour_target = [Some(wgpu::ColorTargetState {
-            format,
-            blend: None,
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
-
-        let shadow_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow"),
-            layout: Some(&shadow_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_shadow"),
-                compilation_options: Default::default(),
-                buffers: &vertex_layouts,
-            },
-            // Both faces cast: some STL parts are thin plates.
-            primitive: wgpu::PrimitiveState::default(),
-            // Slope-scaled bias against shadow acne on the lit faces.
-            depth_stencil: depth(wgpu::DepthBiasState {
-                constant: 2,
-                slope_scale: 2.0,
-                clamp: 0.0,
-            }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
-        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("parts"),
-            layout: Some(&scene_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_mesh"),
-                compilation_options: Default::default(),
-                buffers: &vertex_layouts,
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: depth(wgpu::DepthBiasState::default()),
-            multisample: msaa,
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_mesh"),
-                compilation_options: Default::default(),
-                targets: &colour_target,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let ground = |label, entry_point, msaa_pass: bool| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&scene_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_ground"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: if msaa_pass {
-                    depth(wgpu::DepthBiasState::default())
-                } else {
-                    None
-                },
-                multisample: if msaa_pass {
-                    msaa
-                } else {
-                    wgpu::MultisampleState::default()
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(entry_point),
-                    compilation_options: Default::default(),
-                    targets: &colour_target,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let ground_pipeline = ground("floor", "fs_ground", false);
-        let ground_shadowed_pipeline = ground("floor, shadowed", "fs_ground_shadowed", false);
-        let ground_msaa_pipeline = ground("floor, MSAA", "fs_ground_shadowed", true);
-        let blit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("blit"),
-            layout: Some(&blit_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_blit"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_blit"),
-                compilation_options: Default::default(),
-                targets: &colour_target,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let (shadow_view, shadow_group) = shadow_map(device, &layouts.shadow);
 
         Renderer {
             format,
-            mesh_pipeline,
-            ground_pipeline,
-            ground_shadowed_pipeline,
-            ground_msaa_pipeline,
-            shadow_pipeline,
-            blit_pipeline,
-            blit_layout,
+            pipelines,
+            blit_layout: layouts.blit,
             vertices,
             mesh_ranges,
             mesh_bounds,
@@ -728,6 +485,28 @@ impl Renderer {
         }
     }
 
+    /// Draws `frame` into `target`: prepare, record, submit; with `read_back`, also the copy to
+    /// the target's readback buffer in the same submission. The app's 3D view and the scene-only
+    /// capture both draw so.
+    pub fn draw_to(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        target: &offscreen::OffscreenTarget,
+        frame: &Frame<'_>,
+        read_back: bool,
+    ) {
+        self.prepare(device, queue, target.size(), frame);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("scene"),
+        });
+        self.render(&mut encoder, target.view());
+        if read_back {
+            target.copy_to_readback(&mut encoder);
+        }
+        queue.submit([encoder.finish()]);
+    }
+
     /// Records the frame into `encoder`, drawing into `view` (of the size given to `prepare`).
     pub fn render(&self, encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView) {
         let Some(frame_size) = self.frame_size else {
@@ -749,7 +528,7 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.shadow_pipeline);
+            pass.set_pipeline(&self.pipelines.shadow);
             pass.set_bind_group(0, &self.globals_group, &[]);
             self.draw_parts(&mut pass);
         }
@@ -774,9 +553,9 @@ impl Renderer {
             });
             pass.set_bind_group(0, &self.globals_group, &[]);
             pass.set_bind_group(1, &self.shadow_group, &[]);
-            pass.set_pipeline(&self.ground_pipeline);
+            pass.set_pipeline(&self.pipelines.ground);
             pass.draw(0..6, 0..1);
-            pass.set_pipeline(&self.ground_shadowed_pipeline);
+            pass.set_pipeline(&self.pipelines.ground_shadowed);
             pass.draw(0..6, 1..2);
         }
         let (Some(rect), Some(targets)) = (self.rect, &self.rect_targets) else {
@@ -815,9 +594,9 @@ impl Renderer {
             pass.set_bind_group(0, &self.rect_globals_group, &[]);
             pass.set_bind_group(1, &self.shadow_group, &[]);
             // Parts first, so the depth test spares the floor's shading under them.
-            pass.set_pipeline(&self.mesh_pipeline);
+            pass.set_pipeline(&self.pipelines.mesh);
             self.draw_parts(&mut pass);
-            pass.set_pipeline(&self.ground_msaa_pipeline);
+            pass.set_pipeline(&self.pipelines.ground_msaa);
             pass.draw(0..6, 0..1);
         }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -845,7 +624,7 @@ impl Renderer {
             1.0,
         );
         pass.set_scissor_rect(rect.x0, rect.y0, rect.w, rect.h);
-        pass.set_pipeline(&self.blit_pipeline);
+        pass.set_pipeline(&self.pipelines.blit);
         pass.set_bind_group(0, &self.rect_globals_group, &[]);
         pass.set_bind_group(2, &targets.blit_group, &[]);
         pass.draw(0..3, 0..1);

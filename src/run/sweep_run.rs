@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use crate::controller::GaitParams;
+use crate::controller::{GaitParams, RuleValues};
 use crate::model::config::ControllerKind;
 use crate::model::{ConfigOverride, Robot, RobotConfig, RobotError};
 use crate::run::experiment::run_condition;
@@ -75,17 +75,16 @@ impl SweepPlan {
         };
         let mut overrides = self.overrides.clone();
         for (key, v) in &c.params {
-            match key.as_str() {
-                "t1_ms" => params.t1_ms = *v,
-                "sigma" | "sigma_ms_per_n" => params.sigma_ms_per_n = *v,
-                // The Tegotae rule's ω and σ live in the robot config (`[tegotae]`).
-                "omega_rad_s" => {
-                    overrides.push(ConfigOverride::number("tegotae.omega_rad_s", *v));
+            // A rule parameter goes where its rule keeps it: the paper's in the flags' values,
+            // Tegotae's in the robot config (`[tegotae]`); any other key is a config key.
+            match crate::controller::rule_param(key).map(|p| p.config_key) {
+                Some(None) => {
+                    if let Some(slot) = params.value_mut(key) {
+                        *slot = *v;
+                    }
                 }
-                "sigma_tegotae" | "sigma_rad_per_s_per_n" => {
-                    overrides.push(ConfigOverride::number("tegotae.sigma_rad_per_s_per_n", *v))
-                }
-                _ => overrides.push(ConfigOverride::number(key, *v)),
+                Some(Some(config_key)) => overrides.push(ConfigOverride::number(config_key, *v)),
+                None => overrides.push(ConfigOverride::number(key, *v)),
             }
         }
         if let Err(why) = params.validate() {

@@ -6,15 +6,18 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use quadgait::analysis::Gait;
+use quadgait::analysis::stance_intervals;
+use quadgait::controller::GaitParams;
 use quadgait::model::Leg;
+use quadgait::output::OutputError;
 use quadgait::output::RUN_CSV_HEADER;
 use quadgait::output::charts::{
     BACKGROUND_RGB, ChartError, EPISODE_SHADE_ALPHA, FIG12_SIZE, HEATMAP_SIZE_1D, HEATMAP_SIZE_2D,
-    LEG_RGB, NO_GAIT_RGB, PAPER_TROT_OMEGA0_DEG_S, PAPER_WALK_OMEGA0_DEG_S, RUN_CHART_SIZE,
-    RunTrace, TimeMark, fig12_chart, fig12_marker_px, gait_rgb, heatmap_cell_px, heatmap_chart,
-    read_run_csv, run_chart,
+    RUN_CHART_SIZE, fig12_chart, fig12_marker_px, heatmap_cell_px, heatmap_chart, run_chart,
 };
+use quadgait::output::run_csv::{RunTrace, TimeMark, read_run_csv};
 use quadgait::run::sweep::{GaitStats, SweepRow};
+use quadgait::style::{LEG_RGB, NO_GAIT_RGB, gait_rgb};
 
 /// A decoded RGB image.
 struct Image {
@@ -176,8 +179,8 @@ fn fig12_markers_sit_on_their_gait_bands() {
     );
     // The paper's conditions: hollow black rings (empty centre, dark rim) on walk and trot.
     for (w, g) in [
-        (PAPER_WALK_OMEGA0_DEG_S, Gait::Walk),
-        (PAPER_TROT_OMEGA0_DEG_S, Gait::Trot),
+        (GaitParams::PAPER_WALK.omega0_deg_s(), Gait::Walk),
+        (GaitParams::PAPER_TROT.omega0_deg_s(), Gait::Trot),
     ] {
         let (x, y) = fig12_marker_px(&rows, w, Some(g));
         assert_eq!(img.at(x, y), BACKGROUND_RGB, "ring centre at {w} is hollow");
@@ -529,12 +532,12 @@ fn run_csv_problems() {
     std::fs::write(&csv, "a,b\n1,2\n").expect("csv");
     assert!(matches!(
         read_run_csv(&csv, 0.5),
-        Err(ChartError::Read { .. })
+        Err(OutputError::Read { .. })
     ));
     // Missing.
     assert!(matches!(
         read_run_csv(&dir.path().join("missing.csv"), 0.5),
-        Err(ChartError::Read { .. })
+        Err(OutputError::Read { .. })
     ));
     // Nothing to draw.
     let e = run_chart(&dir.path().join("x.png"), &RunTrace::default(), "x").expect_err("empty");
@@ -686,5 +689,20 @@ fn run_csv_round_trip_finds_the_simulations_own_episodes() {
         (decode(&png).w, decode(&png).h),
         RUN_CHART_SIZE,
         "run chart size"
+    );
+}
+
+#[test]
+fn stance_intervals_are_the_runs_of_contact_merged_across_short_gaps() {
+    let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+    let s = [true, true, false, true, false, true];
+    assert_eq!(
+        stance_intervals(&t, s, 0.0),
+        vec![(0.0, 2.0), (3.0, 4.0), (5.0, 5.0)]
+    );
+    assert_eq!(
+        stance_intervals(&t, s, 1.5),
+        vec![(0.0, 5.0)],
+        "gaps of 1 s merge below 1.5 s"
     );
 }

@@ -91,12 +91,48 @@ impl Compositor {
         let Some(target) = &self.scene_target else {
             return;
         };
-        self.scene.prepare(device, queue, size_px, frame);
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("3D view"),
-        });
-        self.scene.render(&mut encoder, target.view());
-        queue.submit([encoder.finish()]);
+        self.scene.draw_to(device, queue, target, frame, false);
+    }
+
+    /// Runs the panels for one frame at `size_px`, renders the 3D scene at the size they gave
+    /// its view, and uploads the frame's textures: the frame sequence of the window and of the
+    /// offscreen capture alike. Paint the frame (any number of times), then [`Self::finish`] it.
+    pub fn prepare_frame(
+        &mut self,
+        gpu: &Gpu,
+        ctx: &egui::Context,
+        raw: egui::RawInput,
+        state: &mut UiState,
+        size_px: (u32, u32),
+    ) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
+        let (frame, actions, platform) = run_ui(ctx, raw, state, self.scene_texture(), size_px);
+        if let Some(snapshot) = state.snapshot.clone() {
+            let scene = Frame {
+                snapshot: &snapshot,
+                camera: state.camera,
+            };
+            self.render_scene(&gpu.device, &gpu.queue, state.view_px, &scene);
+        }
+        self.upload_textures(&gpu.device, &gpu.queue, &frame);
+        (frame, actions, platform)
+    }
+
+    /// Paints `frame` into `target` and reads it back: a screenshot of exactly that frame.
+    pub fn paint_and_read(
+        &mut self,
+        gpu: &Gpu,
+        target: &OffscreenTarget,
+        frame: &EguiFrame,
+    ) -> Image {
+        self.paint(&gpu.device, &gpu.queue, target.view(), frame);
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("readback"),
+            });
+        target.copy_to_readback(&mut encoder);
+        gpu.queue.submit([encoder.finish()]);
+        target.read(&gpu.device)
     }
 
     /// Uploads the frame's texture changes (fonts, images). Call once per frame, before painting
@@ -213,35 +249,12 @@ pub fn draw_ui_offscreen(
     size_px: (u32, u32),
 ) -> Image {
     let target = OffscreenTarget::new(&gpu.device, size_px);
-    for pass in 0..2 {
-        let (frame, _, _) = run_ui(
-            ctx,
-            headless_input(size_px, pass as f64 * 0.1),
-            state,
-            compositor.scene_texture(),
-            size_px,
-        );
-        if let Some(snapshot) = state.snapshot.clone() {
-            compositor.render_scene(
-                &gpu.device,
-                &gpu.queue,
-                state.view_px,
-                &Frame {
-                    snapshot: &snapshot,
-                    camera: state.camera,
-                },
-            );
-        }
-        compositor.upload_textures(&gpu.device, &gpu.queue, &frame);
-        compositor.paint(&gpu.device, &gpu.queue, target.view(), &frame);
-        compositor.finish(frame);
-    }
-    let mut encoder = gpu
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("readback"),
-        });
-    target.copy_to_readback(&mut encoder);
-    gpu.queue.submit([encoder.finish()]);
-    target.read(&gpu.device)
+    let (first, _, _) =
+        compositor.prepare_frame(gpu, ctx, headless_input(size_px, 0.0), state, size_px);
+    compositor.finish(first);
+    let (frame, _, _) =
+        compositor.prepare_frame(gpu, ctx, headless_input(size_px, 0.1), state, size_px);
+    let image = compositor.paint_and_read(gpu, &target, &frame);
+    compositor.finish(frame);
+    image
 }

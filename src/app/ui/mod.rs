@@ -5,18 +5,17 @@
 //! the app renders the scene into.
 
 pub mod compose;
+mod plots;
 mod rule;
 
-use std::f64::consts::TAU;
+pub use plots::{History, LEG_COLOURS, MAX_HISTORY, MAX_PLOT_POINTS, SPANS_S};
 
 use egui::{Color32, RichText};
-use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
 
 use crate::analysis::CurrentGait;
-use crate::analysis::{MAINTAINED_MIN_CYCLES, footfalls, gait_name, phase_differences};
+use crate::analysis::{MAINTAINED_MIN_CYCLES, gait_name};
 use crate::app::worker::{SPEEDS, Speed, Status, Telemetry};
 use crate::controller::GaitParams;
-use crate::output::charts::LEG_RGB;
 use crate::render::{Camera, CameraPreset};
 use crate::sim::{Snapshot, StepSample};
 
@@ -25,7 +24,7 @@ use crate::sim::{Snapshot, StepSample};
 pub fn install_fonts(ctx: &egui::Context) {
     ctx.add_font(egui::epaint::text::FontInsert {
         name: "DejaVuSans".into(),
-        data: egui::FontData::from_static(crate::output::charts::DEJAVU_SANS),
+        data: egui::FontData::from_static(crate::style::DEJAVU_SANS),
         families: [egui::FontFamily::Proportional, egui::FontFamily::Monospace]
             .into_iter()
             .map(|family| egui::epaint::text::InsertFontFamily {
@@ -59,133 +58,6 @@ pub enum Action {
     LoadRobot(std::path::PathBuf),
     /// The Tegotae sliders changed (`controller.kind = "tegotae"`).
     SetTegotae(crate::controller::tegotae::TegotaeParams),
-}
-
-/// Slider ranges: θ' is the paper's sweep; T1 and σ' span a few times the paper's values.
-pub const THETA_RANGE_DEG: std::ops::RangeInclusive<f64> = 0.20..=1.70;
-/// T1 slider range, ms.
-pub const T1_RANGE_MS: std::ops::RangeInclusive<f64> = 5.0..=60.0;
-/// σ' slider range, ms/N.
-pub const SIGMA_RANGE_MS_PER_N: std::ops::RangeInclusive<f64> = 0.0..=30.0;
-
-/// Plot time spans on offer, seconds; `None` is the whole run.
-pub const SPANS_S: [Option<f64>; 5] = [Some(5.0), Some(20.0), Some(60.0), Some(300.0), None];
-
-/// Most points drawn per plotted series (the history is decimated to this). Every marker is a
-/// handful of small triangles, which a software rasteriser pays for one by one: 4000 per
-/// series cost 40 ms a frame on lavapipe.
-pub const MAX_PLOT_POINTS: usize = 1500;
-
-/// Most samples the plots keep (≈ 60 MB); see [`History::extend`].
-pub const MAX_HISTORY: usize = 1_000_000;
-
-/// Leg colours in the plots (LF, LH, RF, RH): the PNG charts' [`LEG_RGB`].
-pub const LEG_COLOURS: [Color32; 4] = {
-    let c = LEG_RGB;
-    [
-        Color32::from_rgb(c[0][0], c[0][1], c[0][2]),
-        Color32::from_rgb(c[1][0], c[1][1], c[1][2]),
-        Color32::from_rgb(c[2][0], c[2][1], c[2][2]),
-        Color32::from_rgb(c[3][0], c[3][1], c[3][2]),
-    ]
-};
-const LEG_NAMES: [&str; 4] = ["LF", "LH", "RF", "RH"];
-
-/// The run's series as the plots want them, appended from the worker's samples.
-#[derive(Clone, Debug, Default)]
-pub struct History {
-    /// Sample times.
-    pub t_s: Vec<f64>,
-    /// Δφ of LH, RF, RH relative to LF, in [0, 2π).
-    pub dphi: [Vec<f64>; 3],
-    /// N_i.
-    pub forces_n: [Vec<f64>; 4],
-    /// Stance by toe force.
-    pub stance: [Vec<bool>; 4],
-}
-
-impl History {
-    /// Appends samples; past [`MAX_HISTORY`] the older half is thinned to every other sample, so
-    /// an hours-long run keeps its whole-run view in bounded memory.
-    pub fn extend(&mut self, samples: &[StepSample], contact_threshold_n: f64) {
-        if self.t_s.len() + samples.len() > MAX_HISTORY {
-            self.thin_older_half();
-        }
-        for s in samples {
-            self.t_s.push(s.t_s);
-            let d = phase_differences(s.phases);
-            for (k, v) in d.iter().enumerate() {
-                self.dphi[k].push(v.rem_euclid(TAU));
-            }
-            let st = footfalls(s.normal_forces_n, contact_threshold_n);
-            for (i, stance) in st.into_iter().enumerate() {
-                self.forces_n[i].push(s.normal_forces_n[i]);
-                self.stance[i].push(stance);
-            }
-        }
-    }
-
-    fn thin_older_half(&mut self) {
-        let half = self.t_s.len() / 2;
-        fn thin<T: Copy>(v: &mut Vec<T>, half: usize) {
-            let recent = v.split_off(half);
-            let mut kept: Vec<T> = v.iter().step_by(2).copied().collect();
-            kept.extend(recent);
-            *v = kept;
-        }
-        thin(&mut self.t_s, half);
-        for v in &mut self.dphi {
-            thin(v, half);
-        }
-        for v in &mut self.forces_n {
-            thin(v, half);
-        }
-        for v in &mut self.stance {
-            thin(v, half);
-        }
-    }
-
-    /// Index range of samples within the last `span_s` (all for `None`), and a stride that keeps
-    /// it under [`MAX_PLOT_POINTS`].
-    fn window(&self, span_s: Option<f64>) -> (usize, usize, usize) {
-        let end = self.t_s.len();
-        let start = match (span_s, self.t_s.last()) {
-            (Some(span), Some(&last)) => self.t_s.partition_point(|&t| t < last - span),
-            _ => 0,
-        };
-        let stride = (end - start).div_ceil(MAX_PLOT_POINTS).max(1);
-        (start, end, stride)
-    }
-
-    /// Number of samples.
-    pub fn len(&self) -> usize {
-        self.t_s.len()
-    }
-
-    /// No samples yet.
-    pub fn is_empty(&self) -> bool {
-        self.t_s.is_empty()
-    }
-}
-
-/// The (start, end) times of each run of `true` in `stance`.
-pub fn stance_intervals(t_s: &[f64], stance: &[bool]) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    let mut start = None;
-    for (&t, &s) in t_s.iter().zip(stance) {
-        match (s, start) {
-            (true, None) => start = Some(t),
-            (false, Some(a)) => {
-                out.push((a, t));
-                start = None;
-            }
-            _ => {}
-        }
-    }
-    if let (Some(a), Some(&b)) = (start, t_s.last()) {
-        out.push((a, b));
-    }
-    out
 }
 
 /// Everything the panels show and edit.
@@ -470,110 +342,6 @@ impl UiState {
         );
     }
 
-    fn plots(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
-            ui.label("span");
-            for span in SPANS_S {
-                let name = span.map_or("whole run".into(), |s| format!("{s:.0} s"));
-                if ui.selectable_label(self.span_s == span, name).clicked() {
-                    self.span_s = span;
-                }
-            }
-            ui.label(RichText::new(format!("{} samples", self.history.len())).weak());
-        });
-        let h = &self.history;
-        let (start, end, stride) = h.window(self.span_s);
-        let series = |v: &[f64]| -> PlotPoints<'static> {
-            (start..end)
-                .step_by(stride)
-                .map(|i| [h.t_s[i], v[i]])
-                .collect()
-        };
-        let (x0, x1) = match (h.t_s.get(start), h.t_s.last()) {
-            (Some(&a), Some(&b)) => (a, b.max(a + 1.0)),
-            _ => (0.0, 1.0),
-        };
-        let x0 = match self.span_s {
-            Some(span) => x0.min(x1 - span).max(0.0).min(x1 - span),
-            None => x0,
-        };
-        let avail = ui.available_height();
-        Plot::new("dphi")
-            .height(avail * 0.5)
-            .legend(Legend::default())
-            .include_y(0.0)
-            .include_y(TAU)
-            .default_x_bounds(x0, x1)
-            .default_y_bounds(0.0, TAU)
-            .y_axis_label("Δφ vs LF (rad)")
-            .allow_drag(false)
-            .allow_zoom(false)
-            .allow_scroll(false)
-            .show(ui, |p| {
-                p.set_plot_bounds_x(x0..=x1);
-                p.set_plot_bounds_y(0.0..=TAU);
-                for k in 0..3 {
-                    p.points(
-                        Points::new(LEG_NAMES[k + 1], series(&h.dphi[k]))
-                            .color(LEG_COLOURS[k + 1])
-                            .radius(1.5),
-                    );
-                }
-            });
-        let avail = ui.available_height();
-        ui.columns(2, |cols| {
-            Plot::new("forces")
-                .height(avail)
-                .legend(Legend::default())
-                .y_axis_label("N (newtons)")
-                .allow_drag(false)
-                .allow_zoom(false)
-                .allow_scroll(false)
-                .show(&mut cols[0], |p| {
-                    p.set_plot_bounds_x(x0..=x1);
-                    p.set_plot_bounds_y(-0.5..=10.0);
-                    for i in 0..4 {
-                        p.line(
-                            Line::new(LEG_NAMES[i], series(&h.forces_n[i])).color(LEG_COLOURS[i]),
-                        );
-                    }
-                });
-            Plot::new("footfalls")
-                .height(avail)
-                .y_axis_label("stance")
-                .show_grid([true, false])
-                .allow_drag(false)
-                .allow_zoom(false)
-                .allow_scroll(false)
-                .y_axis_formatter(|m, _| {
-                    let i = m.value.round() as i64;
-                    if (0..4).contains(&i) && (m.value - i as f64).abs() < 1e-6 {
-                        LEG_NAMES[3 - i as usize].into()
-                    } else {
-                        String::new()
-                    }
-                })
-                .show(&mut cols[1], |p| {
-                    p.set_plot_bounds_x(x0..=x1);
-                    p.set_plot_bounds_y(-0.6..=3.6);
-                    // One thick bar per stance interval (full resolution, a few dozen shapes).
-                    for i in 0..4 {
-                        let row = (3 - i) as f64;
-                        let intervals =
-                            stance_intervals(&h.t_s[start..end], &h.stance[i][start..end]);
-                        for (k, (a, b)) in intervals.into_iter().enumerate() {
-                            p.line(
-                                Line::new(LEG_NAMES[i], vec![[a, row], [b, row]])
-                                    .id(("stance", i, k))
-                                    .width(7.0)
-                                    .color(LEG_COLOURS[i]),
-                            );
-                        }
-                    }
-                });
-        });
-    }
-
     fn view(&mut self, ui: &mut egui::Ui, scene: Option<egui::TextureId>) {
         let rect = ui.available_rect_before_wrap();
         let ppp = ui.ctx().pixels_per_point();
@@ -600,54 +368,5 @@ impl UiState {
                 self.camera.zoom((-scroll * 0.002).exp());
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::controller::Phase;
-
-    fn sample(t_s: f64) -> StepSample {
-        StepSample {
-            t_s,
-            phases: [Phase(0.0), Phase(1.0), Phase(2.0), Phase(3.0)],
-            normal_forces_n: [1.0, 0.0, 2.0, 0.0],
-            body_position_m: glam::DVec3::ZERO,
-            body_up_z: 1.0,
-            body_heading_xy: glam::DVec2::X,
-        }
-    }
-
-    #[test]
-    fn a_long_history_is_thinned_not_grown() {
-        let mut h = History::default();
-        let batch: Vec<StepSample> = (0..1000).map(|i| sample(i as f64 * 0.01)).collect();
-        for k in 0..1500 {
-            let b: Vec<StepSample> = batch
-                .iter()
-                .map(|s| sample(s.t_s + k as f64 * 10.0))
-                .collect();
-            h.extend(&b, 0.05);
-        }
-        assert!(h.len() <= MAX_HISTORY, "{}", h.len());
-        assert_eq!(h.t_s[0], 0.0, "the start of the run is kept");
-        let n = h.len();
-        assert!(
-            (h.t_s[n - 1] - h.t_s[n - 2] - 0.01).abs() < 1e-9,
-            "recent samples at full rate"
-        );
-        assert!(h.t_s.windows(2).all(|w| w[1] > w[0]), "still in time order");
-        assert_eq!(h.stance[0].len(), n);
-    }
-
-    #[test]
-    fn stance_intervals_are_the_runs_of_contact() {
-        let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
-        let s = [true, true, false, true, false, true];
-        assert_eq!(
-            stance_intervals(&t, &s),
-            vec![(0.0, 2.0), (3.0, 4.0), (5.0, 5.0)]
-        );
     }
 }

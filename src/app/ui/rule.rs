@@ -2,9 +2,8 @@
 //! (dφ/dt = ω − σ·N·cos φ), never the sliders of a rule that is not running; the condition
 //! buttons and the robot buttons.
 
-use super::{Action, SIGMA_RANGE_MS_PER_N, T1_RANGE_MS, THETA_RANGE_DEG, UiState};
-use crate::controller::GaitParams;
-use crate::controller::tegotae::{OMEGA_RANGE_RAD_S, SIGMA_RANGE_RAD_PER_S_PER_N};
+use super::{Action, UiState};
+use crate::controller::{GaitParams, RuleValues};
 use crate::model::RobotConfig;
 use crate::model::config::ControllerKind;
 
@@ -19,24 +18,8 @@ impl UiState {
     }
 
     fn paper_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        ui.heading("Rule T′ = T1 + N·σ′");
         let before = self.params;
-        ui.add(
-            egui::Slider::new(&mut self.params.theta_deg, THETA_RANGE_DEG)
-                .step_by(0.01)
-                .fixed_decimals(2)
-                .text("θ′ (deg)"),
-        );
-        ui.add(
-            egui::Slider::new(&mut self.params.t1_ms, T1_RANGE_MS)
-                .step_by(0.5)
-                .text("T1 (ms)"),
-        );
-        ui.add(
-            egui::Slider::new(&mut self.params.sigma_ms_per_n, SIGMA_RANGE_MS_PER_N)
-                .step_by(0.1)
-                .text("σ′ (ms/N)"),
-        );
+        rule_sliders(ui, &mut self.params);
         ui.label(format!(
             "unloaded ω0 = θ′/T1 = {:.1} deg/s",
             self.params.omega0_deg_s()
@@ -73,21 +56,8 @@ impl UiState {
     }
 
     fn tegotae_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        ui.heading("Rule dφ/dt = ω − σ·N·cos φ");
         let before = self.tegotae;
-        ui.add(
-            egui::Slider::new(&mut self.tegotae.omega_rad_s, OMEGA_RANGE_RAD_S)
-                .step_by(0.05)
-                .text("ω (rad/s)"),
-        );
-        ui.add(
-            egui::Slider::new(
-                &mut self.tegotae.sigma_rad_per_s_per_n,
-                SIGMA_RANGE_RAD_PER_S_PER_N,
-            )
-            .step_by(0.01)
-            .text("σ (rad/s/N)"),
-        );
+        rule_sliders(ui, &mut self.tegotae);
         ui.label(format!(
             "unloaded: one cycle in {:.2} s (Owaki & Ishiguro's Tegotae rule)",
             std::f64::consts::TAU / self.tegotae.omega_rad_s
@@ -99,6 +69,24 @@ impl UiState {
 }
 
 /// Restart on the default robot or on the one-iteration variant.
+/// The rule's heading and one slider per parameter of its description, in its units.
+fn rule_sliders(ui: &mut egui::Ui, values: &mut impl RuleValues) {
+    let rule = values.description();
+    ui.heading(format!("Rule {}", rule.equation));
+    for p in rule.params {
+        let Some(v) = values.value_mut(p.key) else {
+            continue;
+        };
+        let mut slider = egui::Slider::new(v, p.slider.clone())
+            .step_by(p.slider_step)
+            .text(format!("{} ({})", p.label, p.unit));
+        if let Some(decimals) = p.slider_decimals {
+            slider = slider.fixed_decimals(decimals);
+        }
+        ui.add(slider);
+    }
+}
+
 fn robot_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         if ui

@@ -4,9 +4,9 @@ default 4 solver iterations (the one-iteration body walks only at 1; docs/reprod
 iterations are not neutral"). Draws every knob around assets/robot-one-iteration.toml, biased toward the
 walk side found at 1 iteration (front stance centre back, more damping, CoM forward), and runs
 theta' 0.35/0.45/0.55 and 1.45/1.60 for DUR s each at sigma' = 8.
-usage: it4.py OUT.jsonl N SEED [DUR] [ITERATIONS]"""
+usage: random_search_4_iterations.py OUT.jsonl N SEED [DUR] [ITERATIONS]"""
 import json, random, sys
-from s8common import sweep
+from sweep_runner import sweep
 
 out = sys.argv[1]; n = int(sys.argv[2]); seed = int(sys.argv[3])
 dur = sys.argv[4] if len(sys.argv) > 4 else "300"
@@ -30,9 +30,9 @@ RANGES = {
 for i in range(n):
     s = {k: round(rng.uniform(a, b), 3) for k, (a, b) in RANGES.items()}
     s4 = dict(s, **{"physics.solver_iterations": iters})
-    res = sweep(s4, "0.35", "0.55", "0.1", dur, f"/tmp/it4/{seed}_{i}a", robot="assets/robot-one-iteration.toml")
+    res = sweep(s4, "0.35", "0.55", "0.1", dur, f"out/search/it4/{seed}_{i}a", robot="assets/robot-one-iteration.toml")
     # Only bodies that walk somewhere at low theta' are worth the high band's time.
     if any(r["w"] > 5 for r in res):
-        res += sweep(s4, "1.45", "1.6", "0.15", dur, f"/tmp/it4/{seed}_{i}b", robot="assets/robot-one-iteration.toml")
+        res += sweep(s4, "1.45", "1.6", "0.15", dur, f"out/search/it4/{seed}_{i}b", robot="assets/robot-one-iteration.toml")
     with open(out, "a") as f:
         f.write(json.dumps({"seed": seed, "i": i, "iters": iters, "set": s, "res": res}) + "\n")

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Evaluate one robot config at sigma'=8 over a few theta' and print a compact summary line.
-usage: s8eval.py ROBOT OUTDIR DURATION THETAS(comma) [key=value ...]"""
+usage: evaluate_body.py ROBOT OUTDIR DURATION THETAS(comma) [key=value ...]"""
 import csv, subprocess, sys, os, shutil
 robot, outdir, dur, thetas = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
 sets = sys.argv[5:]

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Local random search around a base --set dict at sigma'=8: score walk at low theta' and trot at
 high theta'. The three searches of docs/search-sigma8.md differ only in the numbers of SEARCHES.
-usage: s8local.py 1|2|3 BASE.json OUT.jsonl N SEED [DUR]   (DUR: searches 1 and 2, default 300)"""
+usage: local_search.py 1|2|3 BASE.json OUT.jsonl N SEED [DUR]   (DUR: searches 1 and 2, default 300)"""
 import json, random, sys
-from s8common import sweep
+from sweep_runner import sweep
 
 KNOBS = ["servo.stiffness_nm_per_rad", "servo.damping_nms_per_rad", "trajectory.stance_height_mm",
          "trajectory.stance_length_front_mm", "trajectory.stance_length_hind_mm",
@@ -45,6 +45,6 @@ for i in range(n):
     s = dict(base) if i == 0 and cfg["base_first"] else draw()
     res = []
     for band, (lo, hi, step, d) in zip("ab", cfg["bands"]):
-        res += sweep(s, lo, hi, step, d or dur, f"/tmp/s8/loc/{seed}_{i}{band}")
+        res += sweep(s, lo, hi, step, d or dur, f"out/search/local/{seed}_{i}{band}")
     with open(out, "a") as f:
         f.write(json.dumps({"seed": seed, "i": i, "set": s, "res": res}) + "\n")

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Random search at sigma'=8 (T1=20): each draw sweeps theta' 0.5,0.8,1.1,1.4 for DUR s and appends a
-JSON line to OUT. usage: s8random.py OUT.jsonl N SEED [DUR]"""
+JSON line to OUT. usage: random_search.py OUT.jsonl N SEED [DUR]"""
 import csv, json, random, subprocess, sys, os, shutil
 out, n, seed = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 dur = sys.argv[4] if len(sys.argv) > 4 else "300"
@@ -41,7 +41,7 @@ def fmt(v):
     return f'"{v}"' if isinstance(v, str) else str(v)
 for i in range(n):
     s = draw()
-    d = f"/tmp/s8/rand/{seed}_{i}"
+    d = f"out/search/random/{seed}_{i}"
     shutil.rmtree(d, ignore_errors=True)
     cmd = ["target/release/quadgait", "sweep", "--robot", "assets/robot-trot.toml", "--sigma", "8",
            "--from-deg", "0.5", "--to-deg", "1.4", "--step-deg", "0.3", "--duration-s", dur,

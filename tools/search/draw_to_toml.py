@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Write a robot TOML: assets/robot-trot.toml (the first model) with the keys of SET.json replaced (each marked with a
-comment giving the first model's value). usage: s8toml.py SET.json OUT.toml HEADER.txt"""
+comment giving the first model's value). usage: draw_to_toml.py SET.json OUT.toml HEADER.txt"""
 import json, re, sys
 s = json.load(open(sys.argv[1])); out = sys.argv[2]; header = open(sys.argv[3]).read()
 lines = open("assets/robot-trot.toml").read().split("\n")

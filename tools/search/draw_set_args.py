@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Print --set arguments of draw SEED_I from a jsonl file. usage: s8args.py FILE SEED_I [key=val overrides]"""
+"""Print --set arguments of draw SEED_I from a jsonl file. usage: draw_set_args.py FILE SEED_I [key=val overrides]"""
 import json, sys
 f, ident = sys.argv[1], sys.argv[2]
 over = dict(a.split("=", 1) for a in sys.argv[3:])

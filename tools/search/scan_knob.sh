@@ -1,5 +1,5 @@
 #!/bin/bash
-# usage: s8scan.sh ROBOT OUT KEY=FROM:TO:STEP [extra sweep args]
+# usage: scan_knob.sh ROBOT OUT KEY=FROM:TO:STEP [extra sweep args]
 robot=$1; out=$2; p=$3; shift 3
 target/release/quadgait sweep --robot $robot --sigma ${SIGMA:-8} --from-deg ${FROM:-0.4} --to-deg ${TO:-1.2} --step-deg ${STEP:-0.4} --duration-s ${DUR:-300} --jobs 1 --quiet --param "$p" --out $out "$@" >/dev/null 2>&1
 python3 - "$out/sweep.csv" <<'PY'

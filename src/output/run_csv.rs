@@ -1,0 +1,256 @@
+//! The run CSV: one row per 10 ms step (time, phases, phase differences, toe forces, the
+//! instantaneous gait), streamed and flushed so an interrupted run keeps what it wrote, and read
+//! back for `plot` and `summarize`.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use super::OutputError;
+use crate::analysis::{
+    DEFAULT_TOLERANCE_RAD, Episode, GaitAnalyzer, classify, gait_name, phase_differences,
+};
+use crate::controller::Phase;
+use crate::sim::StepSample;
+
+/// The run CSV's header, in the column order of the issue/README.
+pub const RUN_CSV_HEADER: [&str; 13] = [
+    "t_s", "phase_lf", "phase_lh", "phase_rf", "phase_rh", "dphi_lh", "dphi_rf", "dphi_rh", "n_lf",
+    "n_lh", "n_rf", "n_rh", "gait",
+];
+
+/// Optional columns after [`RUN_CSV_HEADER`]: the body's pose, so a run CSV alone gives the
+/// speed and the fall of `quadgait summarize`. `quadgait run` does not write them (its summary
+/// has them already); `tools/mujoco_check.py` does. Body origin in metres, the cosine of its tilt
+/// (1 = level), and its heading (the forward axis projected on the floor), radians from +x.
+pub const RUN_CSV_POSE_COLUMNS: [&str; 5] = [
+    "body_x_m",
+    "body_y_m",
+    "body_z_m",
+    "body_up_z",
+    "heading_rad",
+];
+
+/// Flush at least this often (rows), so a killed run loses at most this many steps (1 s).
+pub const FLUSH_EVERY_ROWS: u64 = 100;
+
+/// Streams one row per step to a CSV file.
+pub struct RunCsvWriter {
+    path: PathBuf,
+    out: csv::Writer<BufWriter<File>>,
+    rows: u64,
+    tolerance_rad: f64,
+}
+
+impl RunCsvWriter {
+    /// Creates (truncates) `path` and writes the header. The `gait` column classifies each row's
+    /// instantaneous phase differences with `tolerance_rad`.
+    pub fn create(path: &Path, tolerance_rad: f64) -> Result<Self, OutputError> {
+        let io = |source| OutputError::Io {
+            path: path.to_owned(),
+            source,
+        };
+        let file = File::create(path).map_err(io)?;
+        let mut out = csv::Writer::from_writer(BufWriter::new(file));
+        out.write_record(RUN_CSV_HEADER)
+            .map_err(|e| io(std::io::Error::other(e)))?;
+        Ok(RunCsvWriter {
+            path: path.to_owned(),
+            out,
+            rows: 0,
+            tolerance_rad,
+        })
+    }
+
+    /// Appends one sample's row.
+    pub fn write(&mut self, s: &StepSample) -> Result<(), OutputError> {
+        let dphi = phase_differences(s.phases);
+        let mut row: Vec<String> = Vec::with_capacity(13);
+        row.push(format!("{:.2}", s.t_s));
+        row.extend(s.phases.iter().map(|p| format!("{:.6}", p.rad())));
+        row.extend(dphi.iter().map(|d| format!("{d:.6}")));
+        row.extend(s.normal_forces_n.iter().map(|n| format!("{n:.4}")));
+        row.push(gait_name(classify(dphi, self.tolerance_rad)).to_owned());
+        self.out
+            .write_record(&row)
+            .map_err(|e| self.io(std::io::Error::other(e)))?;
+        self.rows += 1;
+        if self.rows.is_multiple_of(FLUSH_EVERY_ROWS) {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Pushes everything written so far to the file.
+    pub fn flush(&mut self) -> Result<(), OutputError> {
+        self.out.flush().map_err(|e| self.io(e))
+    }
+
+    /// Rows written.
+    pub fn rows(&self) -> u64 {
+        self.rows
+    }
+
+    fn io(&self, source: std::io::Error) -> OutputError {
+        OutputError::Io {
+            path: self.path.clone(),
+            source,
+        }
+    }
+}
+
+impl Drop for RunCsvWriter {
+    fn drop(&mut self) {
+        // Keep what was computed even when the run ends in an error.
+        let _ = self.out.flush();
+    }
+}
+
+/// One run read back from its CSV, ready to chart: per step the time, the phase differences of
+/// LH, RF, RH behind LF and which legs stand, and the maintained gait episodes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RunTrace {
+    /// Time of each step, s.
+    pub t_s: Vec<f64>,
+    /// Δφ of LH, RF, RH behind LF at each step, radians in [0, 2π).
+    pub dphi: Vec<[f64; 3]>,
+    /// Whether each toe (LF, LH, RF, RH) was in stance (force above the threshold) at each step.
+    pub stance: Vec<[bool; 4]>,
+    /// Maintained episodes (more than five LF cycles), in time order.
+    pub episodes: Vec<Episode>,
+    /// Moments to mark with a vertical line and a label, e.g. where `run --change` moved θ'
+    /// (the run CSV does not record the parameters, so the plot is told).
+    pub marks: Vec<TimeMark>,
+}
+
+/// A labelled moment on a run chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeMark {
+    /// When, seconds of simulated time.
+    pub t_s: f64,
+    /// What happened then.
+    pub label: String,
+}
+
+/// Reads a run CSV (header [`RUN_CSV_HEADER`], as `quadgait run --out` writes it) into a
+/// [`RunTrace`]: stance where a toe's force exceeds `contact_threshold_n`, and the episodes that a
+/// [`GaitAnalyzer`] with the default 30° tolerance finds maintained in the rebuilt samples. A
+/// malformed last line (a run killed mid-write) is skipped; one anywhere else is an error.
+pub fn read_run_csv(path: &Path, contact_threshold_n: f64) -> Result<RunTrace, OutputError> {
+    let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, contact_threshold_n);
+    let mut trace = RunTrace::default();
+    for_each_run_sample(path, |sample, dphi| {
+        analyzer.push(sample);
+        trace.t_s.push(sample.t_s);
+        trace.dphi.push(dphi);
+        trace
+            .stance
+            .push(sample.normal_forces_n.map(|n| n > contact_threshold_n));
+    })?;
+    trace.episodes = analyzer.maintained();
+    Ok(trace)
+}
+
+/// Streams a run CSV's rows as [`StepSample`]s (with the row's Δφ) to `each`; the one reader
+/// behind `plot` and `summarize`. The header is [`RUN_CSV_HEADER`], optionally followed by
+/// [`RUN_CSV_POSE_COLUMNS`] (written by `tools/mujoco_check.py`); without them the samples'
+/// body stays at the origin, level, heading +x. Returns whether the pose columns were there.
+/// A malformed last line (a run killed mid-write) is skipped; one anywhere else is an error.
+pub fn for_each_run_sample(
+    path: &Path,
+    mut each: impl FnMut(&StepSample, [f64; 3]),
+) -> Result<bool, OutputError> {
+    let err = |why: String| OutputError::Read {
+        path: path.to_owned(),
+        why,
+    };
+    let mut rdr = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_path(path)
+        .map_err(|e| err(e.to_string()))?;
+    let header = rdr.headers().map_err(|e| err(e.to_string()))?;
+    let base = RUN_CSV_HEADER.len();
+    let has_pose = header.len() == base + RUN_CSV_POSE_COLUMNS.len()
+        && header.iter().skip(base).eq(RUN_CSV_POSE_COLUMNS);
+    if !header.iter().take(base).eq(RUN_CSV_HEADER) || !(header.len() == base || has_pose) {
+        return Err(err(format!(
+            "header is not the run CSV's ({}, optionally then {})",
+            RUN_CSV_HEADER.join(","),
+            RUN_CSV_POSE_COLUMNS.join(",")
+        )));
+    }
+    let columns = header.len();
+    let mut pending: Option<String> = None;
+    let mut rec = csv::StringRecord::new();
+    loop {
+        let line = rdr.position().line();
+        match rdr.read_record(&mut rec) {
+            Ok(false) => break,
+            Ok(true) => {
+                if let Some(why) = pending.take() {
+                    return Err(err(why));
+                }
+                let line = rec.position().map_or(line, |p| p.line());
+                match parse_run_record(&rec, columns) {
+                    Ok((sample, dphi)) => each(&sample, dphi),
+                    Err(why) => pending = Some(format!("line {line}: {why}")),
+                }
+            }
+            Err(e) if e.is_io_error() => return Err(err(e.to_string())),
+            Err(e) => {
+                if let Some(why) = pending.take() {
+                    return Err(err(why));
+                }
+                pending = Some(e.to_string());
+            }
+        }
+    }
+    Ok(has_pose)
+}
+
+fn parse_run_record(
+    rec: &csv::StringRecord,
+    columns: usize,
+) -> Result<(StepSample, [f64; 3]), String> {
+    if rec.len() != columns {
+        return Err(format!("{} columns, expected {columns}", rec.len()));
+    }
+    let name = |i: usize| {
+        RUN_CSV_HEADER
+            .iter()
+            .chain(RUN_CSV_POSE_COLUMNS.iter())
+            .nth(i)
+            .copied()
+            .unwrap_or("?")
+    };
+    let mut v = [0.0; 12 + RUN_CSV_POSE_COLUMNS.len()];
+    // Every column but `gait` (the 13th) is a number.
+    for (slot, i) in v.iter_mut().zip((0..columns).filter(|&i| i != 12)) {
+        let cell = rec.get(i).unwrap_or("");
+        *slot = cell
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("{} '{cell}' is not a finite number", name(i)))?;
+    }
+    let (position, up_z, heading) = if columns > RUN_CSV_HEADER.len() {
+        let [x, y, z, up, heading] = [v[12], v[13], v[14], v[15], v[16]];
+        (
+            glam::DVec3::new(x, y, z),
+            up,
+            glam::DVec2::new(heading.cos(), heading.sin()),
+        )
+    } else {
+        (glam::DVec3::ZERO, 1.0, glam::DVec2::X)
+    };
+    let sample = StepSample {
+        t_s: v[0],
+        phases: [v[1], v[2], v[3], v[4]].map(Phase::wrap),
+        normal_forces_n: [v[8], v[9], v[10], v[11]],
+        body_position_m: position,
+        body_up_z: up_z,
+        body_heading_xy: heading,
+    };
+    Ok((sample, [v[5], v[6], v[7]]))
+}
