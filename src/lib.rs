@@ -7,12 +7,17 @@
 //!   colliders; `sim` steps that world every 10 ms, sensing each toe's normal force and letting
 //!   `controller` (which sees only its own leg's force) command the servos; each step yields a
 //!   plain [`sim::StepSample`] that `analysis` turns into phase differences, gaits, episodes and
-//!   duty factors. The core knows nothing of rendering or windows.
+//!   duty factors. Each rule's description (`controller::rule`: its parameters, units, ranges)
+//!   is what the layers above read to show, parse and check it. The core knows nothing of
+//!   rendering or windows.
 //! - `run`: headless runs — one condition and its schedule, sweeps and their tables, the same
 //!   sweep at refined numerics (`run::convergence`).
-//! - `output`: files — the run CSV, the charts, the robot for MuJoCo (`mjcf`, `urdf`).
+//! - `output`: files — the run CSV's writer and reader, the charts (one file per chart), the
+//!   robot for MuJoCo (`mjcf`, `urdf`); `style` holds the palette and font that the PNGs and the
+//!   app's panels share.
 //! - `render` (wgpu): draws a [`sim::Snapshot`] (plain glam poses), all it sees of a simulation.
-//! - `app`: the window, the simulation's worker thread, the egui panels and offscreen capture.
+//! - `app`: the window, the simulation's worker thread, the egui panels and offscreen capture,
+//!   drawn by one frame sequence (`app::ui::compose`).
 //! - `cli`: the command line over all of it.
 //!
 //! `render` and `app` are the `gui` feature (default on): without it the crate builds the

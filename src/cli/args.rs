@@ -380,8 +380,8 @@ pub struct CaptureArgs {
     /// Frame size, WIDTHxHEIGHT.
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
     pub size: (u32, u32),
-    /// Camera placement (it follows the robot).
-    #[arg(long, value_enum, default_value_t = CameraPreset::ThreeQuarter)]
+    /// Camera placement, following the robot: side, front, top or three-quarter.
+    #[arg(long, default_value = "three-quarter", value_parser = str::parse::<CameraPreset>)]
     pub camera: CameraPreset,
     /// Draw the 3D view alone, without the app's panels and plots.
     #[arg(long)]

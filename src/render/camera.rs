@@ -4,7 +4,7 @@
 use glam::{Mat4, Vec3};
 
 /// A named camera placement (`--camera`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CameraPreset {
     /// From the robot's right: it walks left to right across the frame (like Figs. 10–11's sketch).
     Side,
@@ -14,6 +14,40 @@ pub enum CameraPreset {
     Top,
     /// From ahead-right and above: the view that shows all four legs.
     ThreeQuarter,
+}
+
+impl CameraPreset {
+    /// Every preset.
+    pub const ALL: [CameraPreset; 4] = [
+        CameraPreset::Side,
+        CameraPreset::Front,
+        CameraPreset::Top,
+        CameraPreset::ThreeQuarter,
+    ];
+
+    /// The preset's name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            CameraPreset::Side => "side",
+            CameraPreset::Front => "front",
+            CameraPreset::Top => "top",
+            CameraPreset::ThreeQuarter => "three-quarter",
+        }
+    }
+}
+
+impl std::str::FromStr for CameraPreset {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Self::ALL.iter().map(|p| p.name()).collect();
+                format!("camera must be one of {}, got '{s}'", names.join(", "))
+            })
+    }
 }
 
 /// Where the camera looks from and at. Angles in degrees; yaw is measured about +Z from +X to
