@@ -188,6 +188,13 @@ pub struct ParamArgs {
 }
 
 impl ParamArgs {
+    /// The robot config file: `--robot`, or the shipped one.
+    pub fn robot_path(&self) -> std::path::PathBuf {
+        self.robot
+            .clone()
+            .unwrap_or_else(crate::model::RobotConfig::default_path)
+    }
+
     /// As the rule's parameters; θ' is the paper's walk condition unless given.
     pub fn params(&self) -> GaitParams {
         self.params_or(GaitParams::PAPER_WALK.theta_deg)

@@ -96,7 +96,38 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
     }
 }
 
-/// A flag set by Ctrl-C, so long runs stop cleanly and keep their data.
+/// Refuses an output path that is one of the run's inputs: the robot config or a mesh it names.
+fn refuse_overwriting_inputs(
+    out: &std::path::Path,
+    robot_path: &std::path::Path,
+    config: &RobotConfig,
+) -> Result<()> {
+    let dir = robot_path.parent().unwrap_or(std::path::Path::new("."));
+    let inputs = std::iter::once(robot_path.to_owned()).chain(
+        crate::model::PartKind::ALL
+            .into_iter()
+            .map(|k| dir.join(config.mesh_path(k))),
+    );
+    for input in inputs {
+        if crate::output::same_file(out, &input) {
+            anyhow::bail!(
+                "--out {} is an input of this run ({}); write to a new file",
+                out.display(),
+                input.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// A usage error found after parsing: one `error:` line and exit 2, like clap's own.
+fn usage_error(why: &str) -> Result<ExitCode> {
+    eprintln!("error: {why}");
+    Ok(ExitCode::from(2))
+}
+
+/// A flag set by Ctrl-C, SIGTERM or SIGHUP (`timeout`, Slurm's time limit, `scancel`,
+/// `docker stop`, a closed terminal), so long runs stop cleanly and keep their data.
 fn stop_flag() -> Arc<AtomicBool> {
     let stop = Arc::new(AtomicBool::new(false));
     let s = stop.clone();
@@ -119,7 +150,21 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     }
     let params = args.params.params();
     let mut writer = match &args.out {
-        Some(path) => Some(RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD)?),
+        Some(path) => {
+            let robot_path = args.params.robot_path();
+            refuse_overwriting_inputs(path, &robot_path, &robot.config)?;
+            let mut p = crate::run::provenance::Provenance::new("run");
+            p.set_robot(&robot_path, &args.params.config_overrides())?;
+            p.set("theta_deg", params.theta_deg);
+            p.set("t1_ms", params.t1_ms);
+            p.set("sigma_ms_per_n", params.sigma_ms_per_n);
+            p.set("duration_s", args.duration_s);
+            let changes: Vec<String> = args.changes.iter().map(|c| c.describe()).collect();
+            p.set("changes", changes);
+            let w = RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD)?;
+            p.write_for(path)?;
+            Some(w)
+        }
         None => None,
     };
     let stop = stop_flag();
@@ -363,11 +408,16 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
 
 fn sweep(args: SweepArgs) -> Result<ExitCode> {
     use crate::run::sweep_run::{SweepPlan, append_log, run_sweep};
+    if args.params.theta_deg.is_some() {
+        return usage_error(
+            "sweep takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg",
+        );
+    }
     if args.axes.len() > 2 {
-        anyhow::bail!(
+        return usage_error(&format!(
             "at most two --param axes (a 2-D map), got {}",
             args.axes.len()
-        );
+        ));
     }
     let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
         .map_err(anyhow::Error::msg)?;
@@ -557,15 +607,25 @@ fn draw_sweep_charts(
 }
 
 fn merge(args: MergeArgs) -> Result<ExitCode> {
-    let (header, rows) =
-        crate::run::sweep::merge_tables(&args.inputs).map_err(anyhow::Error::msg)?;
-    crate::run::sweep::write_table(&args.out, &header, &rows).map_err(anyhow::Error::msg)?;
+    let outcome =
+        crate::run::merge::merge_shards(&args.inputs, &args.out).map_err(anyhow::Error::msg)?;
+    for note in &outcome.notes {
+        eprintln!("note: {note}");
+    }
+    let rows = outcome.rows;
     sayln!(
         "{}: {} conditions from {} tables",
         args.out.display(),
         rows.len(),
         args.inputs.len()
     );
+    if !outcome.missing.is_empty() {
+        sayln!(
+            "  missing {} of the plan's conditions (a shard not run or not finished), e.g. {}",
+            outcome.missing.len(),
+            outcome.missing[0]
+        );
+    }
     for line in crate::run::sweep::summary_lines(&rows) {
         sayln!("  {line}");
     }

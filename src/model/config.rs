@@ -591,19 +591,48 @@ impl RobotConfig {
             path: path.to_owned(),
             message: message.replace('\n', " "),
         };
+        let table = Self::resolve(text, path, overrides)?;
+        let config: RobotConfig = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| parse_error(e.message().into()))?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// The TOML table of `text` with `overrides` applied (and, when there are any, the optional
+    /// sections' defaults written out), before it is turned into a config.
+    fn resolve(
+        text: &str,
+        path: &Path,
+        overrides: &[ConfigOverride],
+    ) -> Result<toml::Table, ConfigError> {
         let mut table: toml::Table =
-            toml::from_str(text).map_err(|e: toml::de::Error| parse_error(e.message().into()))?;
+            toml::from_str(text).map_err(|e: toml::de::Error| ConfigError::Parse {
+                path: path.to_owned(),
+                message: e.message().replace('\n', " "),
+            })?;
         if !overrides.is_empty() {
             insert_optional_defaults(&mut table);
         }
         for o in overrides {
             o.apply(&mut table)?;
         }
-        let config: RobotConfig = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| parse_error(e.message().into()))?;
-        config.validate()?;
-        Ok(config)
+        Ok(table)
+    }
+
+    /// The file at `path` as a TOML table with `overrides` applied and every optional section's
+    /// default written out: what a run reads, for its provenance record.
+    pub fn resolved_table(
+        path: &Path,
+        overrides: &[ConfigOverride],
+    ) -> Result<toml::Table, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+            path: path.to_owned(),
+            source,
+        })?;
+        let mut table = Self::resolve(&text, path, overrides)?;
+        insert_optional_defaults(&mut table);
+        Ok(table)
     }
 
     /// Reads and validates a file.

@@ -102,6 +102,18 @@ impl PartKind {
         PartKind::Sensor,
         PartKind::Toe,
     ];
+
+    /// Lowercase name, as in records and messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            PartKind::Body => "body",
+            PartKind::Weight => "weight",
+            PartKind::Thigh => "thigh",
+            PartKind::Shank => "shank",
+            PartKind::Sensor => "sensor",
+            PartKind::Toe => "toe",
+        }
+    }
 }
 
 /// A validated robot: its configuration and the meshes it names, loaded once and shared by every

@@ -41,3 +41,40 @@ pub fn write_text(path: &Path, text: &str) -> Result<(), OutputError> {
             source,
         })
 }
+
+/// Writes a whole text file through a temp file in the same folder renamed over `path`, so a
+/// reader never sees it half written. Refuses to replace anything but a regular file (a
+/// symlink, a device such as `/dev/full`); the temp file is removed when any step fails.
+pub fn write_text_atomic(path: &Path, text: &str) -> Result<(), OutputError> {
+    let io = |source| OutputError::Io {
+        path: path.to_owned(),
+        source,
+    };
+    if let Ok(meta) = std::fs::symlink_metadata(path)
+        && !meta.file_type().is_file()
+    {
+        return Err(io(std::io::Error::other(
+            "exists and is not a regular file; not replacing it",
+        )));
+    }
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(format!(".tmp-{}", std::process::id()));
+    let tmp = path.with_file_name(name);
+    let written = std::fs::File::create(&tmp)
+        .and_then(|mut f| f.write_all(text.as_bytes()).and_then(|()| f.sync_all()))
+        .and_then(|()| std::fs::rename(&tmp, path));
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io(e));
+    }
+    Ok(())
+}
+
+/// Whether `a` and `b` name the same file (after resolving links), or the same path where
+/// either does not exist yet: an output must never be written over an input.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
+}

@@ -3,7 +3,7 @@
 //! back for `plot` and `summarize`.
 
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use super::OutputError;
@@ -37,7 +37,9 @@ pub const FLUSH_EVERY_ROWS: u64 = 100;
 /// Streams one row per step to a CSV file.
 pub struct RunCsvWriter {
     path: PathBuf,
-    out: csv::Writer<BufWriter<File>>,
+    /// Rows go in whole (one `write_all` of a line each), so every write the buffer passes to the
+    /// file ends at a row boundary: a killed run leaves whole rows only.
+    out: BufWriter<File>,
     rows: u64,
     tolerance_rad: f64,
 }
@@ -51,9 +53,8 @@ impl RunCsvWriter {
             source,
         };
         let file = File::create(path).map_err(io)?;
-        let mut out = csv::Writer::from_writer(BufWriter::new(file));
-        out.write_record(RUN_CSV_HEADER)
-            .map_err(|e| io(std::io::Error::other(e)))?;
+        let mut out = BufWriter::new(file);
+        writeln!(out, "{}", RUN_CSV_HEADER.join(",")).map_err(io)?;
         Ok(RunCsvWriter {
             path: path.to_owned(),
             out,
@@ -71,9 +72,11 @@ impl RunCsvWriter {
         row.extend(dphi.iter().map(|d| format!("{d:.6}")));
         row.extend(s.normal_forces_n.iter().map(|n| format!("{n:.4}")));
         row.push(gait_name(classify(dphi, self.tolerance_rad)).to_owned());
+        let mut line = row.join(",");
+        line.push('\n');
         self.out
-            .write_record(&row)
-            .map_err(|e| self.io(std::io::Error::other(e)))?;
+            .write_all(line.as_bytes())
+            .map_err(|e| self.io(e))?;
         self.rows += 1;
         if self.rows.is_multiple_of(FLUSH_EVERY_ROWS) {
             self.flush()?;

@@ -347,10 +347,16 @@ pub fn read_table(path: &Path) -> Result<(Vec<String>, Vec<SweepRow>), SweepFile
         path: path.to_owned(),
         why,
     };
+    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    // Rows reach the file whole, newline last: a last line without one was cut off mid-write
+    // (a killed run, a full disk) and is dropped even where it still parses (it reruns).
+    let whole = match text.rfind('\n') {
+        Some(i) => &text[..=i],
+        None => "",
+    };
     let mut rdr = csv::ReaderBuilder::new()
         .flexible(false)
-        .from_path(path)
-        .map_err(|e| err(e.to_string()))?;
+        .from_reader(whole.as_bytes());
     let header: Vec<String> = rdr
         .headers()
         .map_err(|e| err(e.to_string()))?
@@ -448,11 +454,41 @@ impl Shard {
         Ok(Shard { index: k, count: n })
     }
 
-    /// From a Slurm job array (`SLURM_ARRAY_TASK_ID`, `SLURM_ARRAY_TASK_COUNT`), if set.
+    /// From a Slurm job array, if one is set: shard `SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN`
+    /// of `SLURM_ARRAY_TASK_COUNT`, so `--array=1-8` and `--array=0-7` both run shards 0–7.
+    /// (An array with a step, `--array=0-15:2`, is refused: its IDs do not number the shards.)
     pub fn from_slurm_env() -> Option<Result<Self, String>> {
-        let id = std::env::var("SLURM_ARRAY_TASK_ID").ok()?;
-        let count = std::env::var("SLURM_ARRAY_TASK_COUNT").ok()?;
-        Some(Self::parse(&format!("{id}/{count}")))
+        let var = |name| std::env::var(name).ok();
+        let id = var("SLURM_ARRAY_TASK_ID")?;
+        let count = var("SLURM_ARRAY_TASK_COUNT")?;
+        Some(Self::from_slurm(
+            &id,
+            var("SLURM_ARRAY_TASK_MIN").as_deref(),
+            &count,
+        ))
+    }
+
+    /// The shard of Slurm task `id` in an array of `count` tasks numbered from `min` (0 if unset).
+    pub fn from_slurm(id: &str, min: Option<&str>, count: &str) -> Result<Self, String> {
+        let num = |name: &str, v: &str| {
+            v.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("{name}='{v}' is not a whole number"))
+        };
+        let id = num("SLURM_ARRAY_TASK_ID", id)?;
+        let min = min.map_or(Ok(0), |m| num("SLURM_ARRAY_TASK_MIN", m))?;
+        let count = num("SLURM_ARRAY_TASK_COUNT", count)?;
+        let index = id.checked_sub(min).ok_or_else(|| {
+            format!("SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}")
+        })?;
+        if count == 0 || index >= count {
+            return Err(format!(
+                "Slurm task {id} of an array of {count} from {min} is not a shard (use \
+                 --array=0-{} or 1-{count}, without a step)",
+                count.saturating_sub(1)
+            ));
+        }
+        Ok(Shard { index, count })
     }
 
     /// Does this shard run condition `index`?
@@ -482,20 +518,19 @@ pub fn sort_rows(rows: &mut [SweepRow]) {
     });
 }
 
-/// Writes a whole table (header + sorted rows) atomically: to a temp file, then renamed over.
+/// Writes a whole table (header + sorted rows) atomically: to a temp file in the same folder,
+/// then renamed over `path` — only over a regular file or a new path (never a link or a device);
+/// the temp file is removed when any step fails.
 pub fn write_table(path: &Path, header: &[String], rows: &[SweepRow]) -> Result<(), String> {
-    let tmp = path.with_extension("csv.tmp");
-    let write = || -> Result<(), Box<dyn std::error::Error>> {
-        let mut w = csv::Writer::from_path(&tmp)?;
-        w.write_record(header)?;
-        for r in rows {
-            w.write_record(r.to_record())?;
-        }
-        w.flush()?;
-        std::fs::rename(&tmp, path)?;
-        Ok(())
-    };
-    write().map_err(|e| format!("cannot write {}: {e}", path.display()))
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let encoded = std::iter::once(header.to_vec())
+        .chain(rows.iter().map(SweepRow::to_record))
+        .try_for_each(|r| w.write_record(r))
+        .map_err(|e| e.to_string())
+        .and_then(|()| w.into_inner().map_err(|e| e.to_string()))
+        .and_then(|bytes| String::from_utf8(bytes).map_err(|e| e.to_string()));
+    let text = encoded.map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    crate::output::write_text_atomic(path, &text).map_err(|e| e.to_string())
 }
 
 /// Merges tables with the same header: union by condition, sorted. Conditions present in more

@@ -13,6 +13,7 @@ use crate::controller::{GaitParams, RuleValues};
 use crate::model::config::ControllerKind;
 use crate::model::{ConfigOverride, Robot, RobotConfig, RobotError};
 use crate::run::experiment::run_condition;
+use crate::run::provenance::Provenance;
 use crate::run::sweep::{
     Condition, Shard, SweepAxis, SweepRow, conditions, header, read_table, sort_rows, write_table,
 };
@@ -111,6 +112,7 @@ pub fn run_sweep(
 ) -> Result<SweepOutcome, String> {
     let base_robot =
         Robot::load_with(&plan.robot_path, &plan.overrides).map_err(|e| e.to_string())?;
+    check_plan(plan)?;
     std::fs::create_dir_all(&plan.out_dir)
         .map_err(|e| format!("cannot create {}: {e}", plan.out_dir.display()))?;
     let table = plan.out_dir.join(plan.shard.file_name());
@@ -127,22 +129,16 @@ pub fn run_sweep(
             .map_err(|e| format!("condition {}: {e}", c.key()))?;
     }
 
-    let mut rows: Vec<SweepRow> = Vec::new();
-    if table.exists() {
-        let (h, existing) = read_table(&table).map_err(|e| e.to_string())?;
-        if h != head {
-            return Err(format!(
-                "{} was written by a different sweep (other columns); use another --out",
-                table.display()
-            ));
-        }
-        rows = existing;
-    }
+    let _lock = lock_table(&table)?;
+    let provenance = plan.provenance()?;
+    let rows = existing_rows(&table, &head, &provenance, &mine)?;
     let done: BTreeSet<String> = rows.iter().map(SweepRow::key).collect();
     let todo: Vec<&Condition> = mine.iter().filter(|c| !done.contains(&c.key())).collect();
     let skipped = mine.len() - todo.len();
-    // Rewrite what is there (drops a partial last line of a killed run), then append.
+    // Rewrite what is there (without a torn last line or rows foreign to the plan), record what
+    // makes the rows, then append.
     write_table(&table, &head, &rows)?;
+    provenance.write_for(&table).map_err(|e| e.to_string())?;
     let file = std::fs::OpenOptions::new()
         .append(true)
         .open(&table)
@@ -235,6 +231,134 @@ pub fn run_sweep(
         interrupted: rows.len() < total,
         rows,
     })
+}
+
+impl SweepPlan {
+    /// What decides this plan's rows: the resolved robot and meshes, the rule's fixed values,
+    /// the duration, and every condition's values (θ' and each axis).
+    pub fn provenance(&self) -> Result<Provenance, String> {
+        let mut p = Provenance::new("sweep");
+        p.set_robot(&self.robot_path, &self.overrides)
+            .map_err(|e| e.to_string())?;
+        p.set("t1_ms", self.base.t1_ms);
+        p.set("sigma_ms_per_n", self.base.sigma_ms_per_n);
+        p.set("duration_s", self.duration_s);
+        p.set("theta_deg", self.theta.values.clone());
+        let axes: Vec<toml::Value> = self.axes.iter().map(axis_record).collect();
+        p.set("axes", axes);
+        Ok(p)
+    }
+}
+
+/// An axis as the sidecar records it: `{ key = "...", values = [...] }`.
+fn axis_record(a: &SweepAxis) -> toml::Value {
+    let mut t = toml::Table::new();
+    t.insert("key".into(), a.key.clone().into());
+    t.insert("values".into(), a.values.clone().into());
+    toml::Value::Table(t)
+}
+
+/// Most conditions one sweep may plan (a 5000 s Fig. 12 has 151).
+pub const MAX_CONDITIONS: usize = 1_000_000;
+
+/// Refuses a plan that sweeps a key twice (the rows would be labelled with values the later
+/// axis overrides) or has more than [`MAX_CONDITIONS`] conditions (before allocating them).
+fn check_plan(plan: &SweepPlan) -> Result<(), String> {
+    let total = std::iter::once(&plan.theta)
+        .chain(&plan.axes)
+        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+        .filter(|&n| n <= MAX_CONDITIONS)
+        .ok_or_else(|| {
+            format!("the sweep plans more than {MAX_CONDITIONS} conditions; narrow a range")
+        })?;
+    debug_assert!(total <= MAX_CONDITIONS);
+    let mut seen = BTreeSet::new();
+    for a in std::iter::once(&plan.theta).chain(&plan.axes) {
+        let name = crate::controller::rule_param(&a.key).map_or(a.key.as_str(), |p| p.key);
+        if !seen.insert(name) {
+            return Err(format!(
+                "{} is swept twice; give each --param key once",
+                a.key
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Takes the advisory lock of `table` (a `.lock` file beside it, holding the writer's process
+/// id), so a second sweep into the same table fails at once instead of interleaving rows.
+/// Released when the returned file is dropped (or the process dies).
+fn lock_table(table: &Path) -> Result<std::fs::File, String> {
+    let mut name = table.file_name().unwrap_or_default().to_os_string();
+    name.push(".lock");
+    let path = table.with_file_name(name);
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+    match file.try_lock() {
+        Ok(()) => {
+            file.set_len(0)
+                .and_then(|()| writeln!(file, "{}", std::process::id()))
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            Ok(file)
+        }
+        Err(std::fs::TryLockError::WouldBlock) => {
+            let holder = std::fs::read_to_string(&path).unwrap_or_default();
+            Err(format!(
+                "another quadgait (pid {}) is writing {}; wait for it, or use another --out",
+                holder.trim(),
+                table.display()
+            ))
+        }
+        Err(std::fs::TryLockError::Error(e)) => Err(format!("cannot lock {}: {e}", path.display())),
+    }
+}
+
+/// The rows of an existing `table` that this plan can keep: none if there is no table; else the
+/// table must have this plan's columns and sidecar settings (else the error names the first
+/// difference), and only rows of the plan's own conditions are kept, each once.
+fn existing_rows(
+    table: &Path,
+    head: &[String],
+    provenance: &Provenance,
+    mine: &[Condition],
+) -> Result<Vec<SweepRow>, String> {
+    if !table.exists() {
+        return Ok(Vec::new());
+    }
+    let refuse = |why: String| {
+        format!(
+            "{} was made with other settings ({why}); rerun with the same settings, \
+             or use another --out",
+            table.display()
+        )
+    };
+    let Some(before) = Provenance::read_for(table).map_err(|e| e.to_string())? else {
+        return Err(refuse(format!(
+            "it has no {}",
+            Provenance::sidecar_of(table).display()
+        )));
+    };
+    if let Some(d) = provenance.first_difference(&before) {
+        return Err(refuse(d));
+    }
+    if let Some(d) = provenance.origin_difference(&before) {
+        eprintln!("note: {}: {d}", table.display());
+    }
+    let (h, existing) = read_table(table).map_err(|e| e.to_string())?;
+    if h != head {
+        return Err(refuse("other columns".into()));
+    }
+    let mut wanted: BTreeSet<String> = mine.iter().map(Condition::key).collect();
+    let rows: Vec<SweepRow> = existing
+        .into_iter()
+        .filter(|r| wanted.remove(&r.key()))
+        .collect();
+    Ok(rows)
 }
 
 /// Flushes a line to a log file beside the table (best effort).

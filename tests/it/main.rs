@@ -15,6 +15,7 @@ mod features;
 mod kinematics;
 mod mass;
 mod mujoco;
+mod provenance;
 #[cfg(feature = "gui")]
 mod render;
 mod schedule;

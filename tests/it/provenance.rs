@@ -1,0 +1,340 @@
+//! Trust in the tables: every table has a provenance sidecar; resume and merge refuse other
+//! settings; one writer per table; rows reach the file whole; outputs never replace inputs.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+use quadgait::run::provenance::Provenance;
+use quadgait::run::sweep::Shard;
+
+use crate::common::{assert_clean_failure, quadgait};
+
+/// A 3-condition sweep of `duration` seconds into `out`, plus `extra` flags.
+fn small_sweep(out: &Path, duration: &str, extra: &[&str]) -> std::process::Output {
+    let out = out.to_str().expect("utf-8 path");
+    let mut args = vec![
+        "sweep",
+        "--from-deg",
+        "0.5",
+        "--to-deg",
+        "0.7",
+        "--step-deg",
+        "0.1",
+        "--duration-s",
+        duration,
+        "--jobs",
+        "1",
+        "--quiet",
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    quadgait(&args)
+}
+
+fn stdout(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// The table without its last row (an interrupted sweep).
+fn drop_last_row(table: &Path) {
+    let text = std::fs::read_to_string(table).expect("table");
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.pop();
+    std::fs::write(table, lines.join("\n") + "\n").expect("write");
+}
+
+#[test]
+fn a_sweep_writes_its_sidecar_with_the_resolved_robot_and_the_build() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let o = small_sweep(dir.path(), "1", &["--set", "contact.friction=0.9"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = dir.path().join("sweep.csv");
+    let p = Provenance::read_for(&table)
+        .expect("readable")
+        .expect("a sidecar");
+    let robot = p.settings["robot"].as_table().expect("robot table");
+    assert_eq!(robot["contact"]["friction"].as_float(), Some(0.9));
+    assert_eq!(p.settings["duration_s"].as_float(), Some(1.0));
+    assert_eq!(p.settings["theta_deg"].as_array().map(Vec::len), Some(3));
+    let toe = p.settings["meshes"]["toe"].as_str().expect("toe hash");
+    assert!(toe.starts_with("sha256:") && toe.len() == 7 + 64, "{toe}");
+    assert_eq!(
+        p.origin["quadgait_version"].as_str(),
+        Some(env!("CARGO_PKG_VERSION"))
+    );
+}
+
+#[test]
+fn resuming_with_other_settings_is_refused_naming_the_setting() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    assert!(small_sweep(dir.path(), "1", &[]).status.success());
+    let table = dir.path().join("sweep.csv");
+    drop_last_row(&table);
+    let before = std::fs::read(&table).expect("table");
+    for (extra, names) in [
+        (vec![], "duration_s"),
+        (vec!["--set", "body.mass_kg=0.9"], "robot.body.mass_kg"),
+        (vec!["--sigma", "4"], "sigma_ms_per_n"),
+        (vec!["--t1-ms", "25"], "t1_ms"),
+        (vec!["--controller", "tegotae"], "robot.controller.kind"),
+    ] {
+        let duration = if extra.is_empty() { "2" } else { "1" };
+        let o = small_sweep(dir.path(), duration, &extra);
+        assert_clean_failure(&o, 1, names);
+        assert_eq!(
+            std::fs::read(&table).expect("table"),
+            before,
+            "table untouched"
+        );
+    }
+    // The same settings resume it.
+    let o = small_sweep(dir.path(), "1", &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        stdout(&o).contains("2 already there, 1 run now"),
+        "{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn a_resumed_table_drops_a_torn_row_and_rows_foreign_to_the_plan() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    assert!(small_sweep(dir.path(), "1", &[]).status.success());
+    let table = dir.path().join("sweep.csv");
+    let whole = std::fs::read_to_string(&table).expect("table");
+    // A torn last row: cut inside its last field, so it still parses.
+    let cut = whole.trim_end_matches('\n');
+    let mut text = cut[..cut.len() - 1].to_owned();
+    // And a foreign row before it (another θ', outside the plan).
+    let lines: Vec<&str> = whole.lines().collect();
+    let foreign = lines[1].replacen("0.5", "0.9", 1);
+    text = text.replacen(lines[1], &format!("{}\n{foreign}", lines[1]), 1);
+    std::fs::write(&table, &text).expect("write");
+    let o = small_sweep(dir.path(), "1", &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        stdout(&o).contains("2 already there, 1 run now"),
+        "{}",
+        stdout(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(&table).expect("table"),
+        whole,
+        "the resumed table equals the uninterrupted one"
+    );
+}
+
+#[test]
+fn a_second_sweep_into_a_table_being_written_fails_at_once_naming_the_holder() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().to_str().expect("utf-8");
+    let mut first = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args([
+            "sweep",
+            "--from-deg",
+            "0.5",
+            "--to-deg",
+            "0.5",
+            "--step-deg",
+            "0.1",
+            "--duration-s",
+            "100000",
+            "--jobs",
+            "1",
+            "--quiet",
+            "--out",
+            out,
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn");
+    // The first holds the lock once its pid is in the lock file.
+    let lock = dir.path().join("sweep.csv.lock");
+    let pid = first.id().to_string();
+    while std::fs::read_to_string(&lock)
+        .ok()
+        .as_deref()
+        .map(str::trim)
+        != Some(pid.as_str())
+    {
+        assert!(
+            first.try_wait().expect("wait").is_none(),
+            "first sweep ended"
+        );
+        std::thread::yield_now();
+    }
+    let o = small_sweep(dir.path(), "100000", &[]);
+    let _ = first.kill();
+    let _ = first.wait();
+    assert_clean_failure(&o, 1, &format!("another quadgait (pid {pid})"));
+}
+
+#[test]
+fn the_same_param_key_twice_and_theta_deg_in_a_sweep_are_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let o = small_sweep(
+        dir.path(),
+        "1",
+        &["--param", "sigma=4:8:4", "--param", "sigma=20:20:1"],
+    );
+    assert_clean_failure(&o, 1, "swept twice");
+    let o = small_sweep(dir.path(), "1", &["--theta-deg", "1.2"]);
+    assert_clean_failure(&o, 2, "--from-deg");
+    assert!(!dir.path().join("sweep.csv").exists());
+}
+
+#[test]
+fn merge_refuses_other_settings_and_its_own_input_and_reports_missing_conditions() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let a = dir.path().join("a");
+    let b = dir.path().join("b");
+    assert!(small_sweep(&a, "1", &["--shard", "0/2"]).status.success());
+    assert!(small_sweep(&b, "2", &["--shard", "1/2"]).status.success());
+    let sa = a.join("sweep.shard-0-of-2.csv");
+    let sb = b.join("sweep.shard-1-of-2.csv");
+    let merged = dir.path().join("merged.csv");
+    let (sa_s, sb_s, m_s) = (
+        sa.to_str().expect("utf-8"),
+        sb.to_str().expect("utf-8"),
+        merged.to_str().expect("utf-8"),
+    );
+    assert_clean_failure(
+        &quadgait(&["merge", sa_s, sb_s, "--out", m_s]),
+        1,
+        "duration_s",
+    );
+    assert_clean_failure(
+        &quadgait(&["merge", sa_s, "--out", sa_s]),
+        1,
+        "one of the inputs",
+    );
+    let o = quadgait(&["merge", sa_s, "--out", m_s]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        stdout(&o).contains("missing 1 of the plan's conditions"),
+        "{}",
+        stdout(&o)
+    );
+    assert!(
+        Provenance::sidecar_of(&merged).exists(),
+        "the merge has a sidecar"
+    );
+}
+
+#[test]
+fn a_table_is_never_renamed_over_a_link_or_a_device() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    assert!(
+        small_sweep(dir.path(), "1", &["--shard", "0/2"])
+            .status
+            .success()
+    );
+    let shard = dir.path().join("sweep.shard-0-of-2.csv");
+    let link = dir.path().join("full.csv");
+    std::os::unix::fs::symlink("/dev/full", &link).expect("symlink");
+    let o = quadgait(&[
+        "merge",
+        shard.to_str().expect("utf-8"),
+        "--out",
+        link.to_str().expect("utf-8"),
+    ]);
+    assert_clean_failure(&o, 1, "not a regular file");
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .expect("link")
+            .file_type()
+            .is_symlink()
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn run_refuses_to_write_over_its_robot_config() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let config = dir.path().join("v.toml");
+    let shipped = quadgait::model::RobotConfig::default_path();
+    let text = std::fs::read_to_string(&shipped).expect("config");
+    // Mesh paths are relative to the config: point them at the shipped assets.
+    let assets = shipped.parent().expect("assets").display().to_string();
+    let text = text.replace("mesh = \"", &format!("mesh = \"{assets}/"));
+    std::fs::write(&config, &text).expect("write");
+    let c = config.to_str().expect("utf-8");
+    let o = quadgait(&["run", "--robot", c, "--duration-s", "1", "--out", c]);
+    assert_clean_failure(&o, 1, "is an input of this run");
+    assert_eq!(std::fs::read_to_string(&config).expect("config"), text);
+}
+
+#[test]
+fn slurm_arrays_from_0_or_from_1_number_the_shards_from_0() {
+    assert_eq!(
+        Shard::from_slurm("1", Some("1"), "8"),
+        Ok(Shard { index: 0, count: 8 })
+    );
+    assert_eq!(
+        Shard::from_slurm("8", Some("1"), "8"),
+        Ok(Shard { index: 7, count: 8 })
+    );
+    assert_eq!(
+        Shard::from_slurm("7", None, "8"),
+        Ok(Shard { index: 7, count: 8 })
+    );
+    assert!(Shard::from_slurm("8", Some("0"), "8").is_err());
+    assert!(Shard::from_slurm("0", Some("1"), "8").is_err());
+}
+
+/// SIGTERM (what `timeout`, Slurm and `docker stop` send) and SIGKILL at random points of a
+/// `run --out`: every row kept is whole, and SIGTERM still prints the summary.
+#[test]
+fn killed_runs_keep_whole_rows_and_sigterm_ends_like_ctrl_c() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+    for trial in 0..20 {
+        let csv = dir.path().join(format!("run{trial}.csv"));
+        let mut child = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+            .args(["run", "--duration-s", "100000", "--out"])
+            .arg(&csv)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("spawn");
+        // Wait for a random number of rows (a few hundred to a few thousand) to reach the file.
+        seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        let rows_wanted = 300 + (seed >> 33) % 3000;
+        while std::fs::metadata(&csv).map_or(0, |m| m.len()) < rows_wanted * 120 {
+            assert!(child.try_wait().expect("wait").is_none(), "run ended early");
+            std::thread::yield_now();
+        }
+        let signal = if trial % 2 == 0 { "-TERM" } else { "-KILL" };
+        let killed = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .expect("kill");
+        assert!(killed.success());
+        let out = child.wait_with_output().expect("wait");
+        let text = std::fs::read_to_string(&csv).expect("csv");
+        assert!(
+            text.ends_with('\n'),
+            "trial {trial} ({signal}): a torn last row"
+        );
+        assert!(
+            text.lines().all(|l| l.split(',').count() == 13),
+            "trial {trial}: a row without 13 fields"
+        );
+        if signal == "-TERM" {
+            assert_eq!(out.status.code(), Some(130), "trial {trial}");
+            let summary = String::from_utf8_lossy(&out.stdout);
+            assert!(
+                summary.contains("wrote"),
+                "trial {trial}: no summary: {summary}"
+            );
+        }
+    }
+}
