@@ -343,6 +343,10 @@ pub struct RobotArgs {
     /// Robot configuration (TOML); default: the shipped assets/robot.toml.
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
+    /// Write the shipped robots and their meshes (compiled into this binary) into DIR, to edit
+    /// and pass back with `--robot DIR/robot.toml`. Files already in DIR are not replaced.
+    #[arg(long, value_name = "DIR", conflicts_with = "robot")]
+    pub write: Option<PathBuf>,
 }
 
 /// `quadgait bench`.

@@ -96,6 +96,29 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
     }
 }
 
+/// `quadgait robot --write DIR`: the embedded robots and meshes, never over existing files.
+fn write_shipped_robots(dir: &std::path::Path) -> Result<ExitCode> {
+    use crate::model::assets::SHIPPED;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    if let Some((name, _)) = SHIPPED.iter().find(|(name, _)| dir.join(name).exists()) {
+        anyhow::bail!(
+            "{} already exists; write the shipped robots into an empty folder",
+            dir.join(name).display()
+        );
+    }
+    for (name, bytes) in &SHIPPED {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    sayln!(
+        "wrote {} files to {}: edit robot.toml and run with --robot {}",
+        SHIPPED.len(),
+        dir.display(),
+        dir.join("robot.toml").display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
 /// Refuses an output path that is one of the run's inputs: the robot config or a mesh it names.
 fn refuse_overwriting_inputs(
     out: &std::path::Path,
@@ -347,6 +370,9 @@ fn capture(args: CaptureArgs) -> Result<ExitCode> {
 }
 
 fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
+    if let Some(dir) = &args.write {
+        return write_shipped_robots(dir);
+    }
     let path = args.robot.unwrap_or_else(RobotConfig::default_path);
     let robot = Robot::load(&path)?;
     let c = &robot.config;

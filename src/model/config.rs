@@ -561,11 +561,10 @@ pub struct RobotConfig {
 }
 
 impl RobotConfig {
-    /// The shipped configuration, `assets/robot.toml` of this source tree.
+    /// The shipped configuration, `assets/robot.toml`: the source tree's, or the copy compiled
+    /// into the binary ([`super::assets::shipped_dir`]).
     pub fn default_path() -> PathBuf {
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("assets")
-            .join("robot.toml")
+        super::assets::shipped_dir().join("robot.toml")
     }
 
     /// The one-iteration variant, `assets/robot-one-iteration.toml`: the body whose walk exists

@@ -3,6 +3,7 @@
 //!
 //! Owns the *body*; knows nothing of the gait rule (`controller`) or of stepping (`sim`).
 
+pub mod assets;
 pub mod build;
 pub mod config;
 pub mod mesh;

@@ -338,3 +338,36 @@ fn killed_runs_keep_whole_rows_and_sigterm_ends_like_ctrl_c() {
         }
     }
 }
+
+#[test]
+fn the_binary_runs_on_its_embedded_robot_without_the_source_tree() {
+    let o = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(["run", "--duration-s", "1"])
+        .env(quadgait::model::assets::EMBEDDED_ENV, "1")
+        .output()
+        .expect("run");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .arg("robot")
+        .env(quadgait::model::assets::EMBEDDED_ENV, "1")
+        .output()
+        .expect("robot");
+    assert!(stdout(&o).contains("quadgait-assets-"), "{}", stdout(&o));
+    // The embedded robot is the shipped one.
+    let shipped = quadgait(&["robot"]);
+    let body = |o: &std::process::Output| stdout(o).lines().skip(1).collect::<Vec<_>>().join("\n");
+    assert_eq!(body(&o), body(&shipped));
+}
+
+#[test]
+fn robot_write_puts_the_shipped_files_in_a_folder_and_never_over_files() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path().join("mine");
+    let ds = d.to_str().expect("utf-8");
+    let o = quadgait(&["robot", "--write", ds]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let config = d.join("robot.toml");
+    let o = quadgait(&["robot", "--robot", config.to_str().expect("utf-8")]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_clean_failure(&quadgait(&["robot", "--write", ds]), 1, "already exists");
+}
