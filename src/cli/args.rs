@@ -298,15 +298,23 @@ pub struct PlotArgs {
     #[arg(long, value_name = "FILE.png")]
     pub out: PathBuf,
     /// Only this window of the run, seconds (e.g. `100:160`); a 5000 s footfall diagram is solid.
-    #[arg(long, value_name = "FROM:TO")]
+    #[arg(long, value_name = "FROM:TO", allow_hyphen_values = true)]
     pub window_s: Option<String>,
-    /// Toe force above which a leg counts as in stance.
-    #[arg(long, default_value_t = 0.05)]
+    /// Toe force above which a leg counts as in stance, newtons.
+    #[arg(long, default_value_t = 0.05, value_parser = parse_threshold_n, allow_negative_numbers = true)]
     pub contact_threshold_n: f64,
     /// Mark a moment with a dashed line and a label, `AT_S[:LABEL]` (e.g. where `run --change`
     /// moved θ': `--mark "400:theta' 0.40 -> 1.50"`); repeatable.
-    #[arg(long = "mark", value_name = "AT_S[:LABEL]", value_parser = parse_mark)]
+    #[arg(long = "mark", value_name = "AT_S[:LABEL]", value_parser = parse_mark, allow_hyphen_values = true)]
     pub marks: Vec<TimeMark>,
+}
+
+fn parse_threshold_n(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        |v| (0.0..=1000.0).contains(&v),
+        "the contact threshold must be in [0, 1000] N",
+    )
 }
 
 fn parse_mark(s: &str) -> Result<TimeMark, String> {

@@ -143,6 +143,10 @@ fn refuse_overwriting_inputs(
     Ok(())
 }
 
+/// Most frames one `capture` writes (20 minutes at 30 frames per second).
+#[cfg(feature = "gui")]
+const MAX_CAPTURE_FRAMES: usize = 36_000;
+
 /// A usage error found after parsing: one `error:` line and exit 2, like clap's own.
 fn usage_error(why: &str) -> Result<ExitCode> {
     eprintln!("error: {why}");
@@ -340,6 +344,15 @@ fn capture(args: CaptureArgs) -> Result<ExitCode> {
         && until < args.at_s
     {
         anyhow::bail!("--until-s {until} is before --at-s {}", args.at_s);
+    }
+    if let (Some(every_s), Some(until_s)) = (args.every_s, args.until_s) {
+        let frames = (until_s - args.at_s) / every_s;
+        if frames.is_nan() || frames > MAX_CAPTURE_FRAMES as f64 {
+            return usage_error(&format!(
+                "--every-s {every_s} to --until-s {until_s} asks for {frames:.0} frames, at most \
+                 {MAX_CAPTURE_FRAMES}"
+            ));
+        }
     }
     let times = crate::app::capture::capture_times(args.at_s, args.every_s.zip(args.until_s));
     let written = crate::app::capture::capture(

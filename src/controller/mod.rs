@@ -6,7 +6,7 @@
 
 pub mod kinematics;
 pub mod paper;
-mod rule;
+pub mod rule;
 pub mod tegotae;
 pub mod trajectory;
 

@@ -25,14 +25,14 @@ pub enum ConfigError {
         message: String,
     },
     /// A value is out of its physical range.
-    #[error("robot config: {key} = {value} is out of range ({why})")]
+    #[error("robot config: {key} = {} is out of range ({why})", show_number(*.value))]
     Range {
         /// Dotted key, e.g. `leg.thigh_length_mm`.
         key: String,
         /// The offending value.
         value: f64,
         /// The allowed range in words.
-        why: &'static str,
+        why: String,
     },
     /// The model could not be assembled.
     #[error("robot model: {0}")]
@@ -167,6 +167,17 @@ fn insert_optional_defaults(table: &mut toml::Table) {
                 .entry(key)
                 .or_insert_with(|| toml::Value::Float(value));
         }
+    }
+}
+
+/// A number as a person reads it: plain where that is short, else in exponent form (1e308,
+/// not three hundred digits).
+pub fn show_number(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e6).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 
@@ -646,192 +657,6 @@ impl RobotConfig {
             source,
         })?;
         Self::from_toml_with(&text, path, overrides)
-    }
-
-    /// Checks every value against its physical range.
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        fn check(key: &str, value: f64, ok: bool, why: &'static str) -> Result<(), ConfigError> {
-            if ok && value.is_finite() {
-                Ok(())
-            } else {
-                Err(ConfigError::Range {
-                    key: key.to_owned(),
-                    value,
-                    why,
-                })
-            }
-        }
-        let pos = |key: &str, v: f64| check(key, v, v > 0.0, "must be > 0");
-        let nonneg = |key: &str, v: f64| check(key, v, v >= 0.0, "must be >= 0");
-        let finite = |key: &str, v: f64| check(key, v, true, "must be finite");
-        let b = &self.body;
-        pos("body.mass_kg", b.mass_kg)?;
-        pos("body.hip_x_mm", b.hip_x_mm)?;
-        pos("body.hip_y_mm", b.hip_y_mm)?;
-        check(
-            "body.leg_plane_y_mm",
-            b.leg_plane_y_mm,
-            b.leg_plane_y_mm >= b.hip_y_mm,
-            "must be >= body.hip_y_mm",
-        )?;
-        for (i, c) in b.com_mm.iter().enumerate() {
-            finite(&format!("body.com_mm[{i}]"), *c)?;
-        }
-        nonneg("weight.mass_kg", self.weight.mass_kg)?;
-        for (i, c) in self.weight.position_mm.iter().enumerate() {
-            finite(&format!("weight.position_mm[{i}]"), *c)?;
-        }
-        let l = &self.leg;
-        pos("leg.thigh_mass_kg", l.thigh_mass_kg)?;
-        pos("leg.thigh_length_mm", l.thigh_length_mm)?;
-        pos("leg.shank_mass_kg", l.shank_mass_kg)?;
-        pos("leg.shank_length_mm", l.shank_length_mm)?;
-        nonneg("leg.shank_com_below_knee_mm", l.shank_com_below_knee_mm)?;
-        nonneg("leg.sensor_mass_kg", l.sensor_mass_kg)?;
-        pos("leg.toe_mass_kg", l.toe_mass_kg)?;
-        pos("leg.toe_radius_mm", l.toe_radius_mm)?;
-        let s = &self.servo;
-        pos("servo.stiffness_nm_per_rad", s.stiffness_nm_per_rad)?;
-        nonneg("servo.damping_nms_per_rad", s.damping_nms_per_rad)?;
-        pos("servo.max_torque_nm", s.max_torque_nm)?;
-        nonneg("servo.armature_kgm2", s.armature_kgm2)?;
-        // inf (no speed limit) is the one non-finite value allowed here.
-        if s.no_load_speed_rad_s.is_nan() || s.no_load_speed_rad_s <= 0.0 {
-            return Err(ConfigError::Range {
-                key: "servo.no_load_speed_rad_s".into(),
-                value: s.no_load_speed_rad_s,
-                why: "must be > 0 (inf: no limit)",
-            });
-        }
-        check(
-            "servo.dead_band_deg",
-            s.dead_band_deg,
-            (0.0..=10.0).contains(&s.dead_band_deg),
-            "must be in [0, 10]",
-        )?;
-        check(
-            "contact.natural_frequency_hz",
-            self.contact.natural_frequency_hz,
-            self.contact.natural_frequency_hz > 0.0
-                && self.contact.natural_frequency_hz <= 10_000.0,
-            "must be in (0, 10000]",
-        )?;
-        check(
-            "contact.damping_ratio",
-            self.contact.damping_ratio,
-            (0.0..=1000.0).contains(&self.contact.damping_ratio),
-            "must be in [0, 1000]",
-        )?;
-        nonneg("contact.friction", self.contact.friction)?;
-        check(
-            "contact.restitution",
-            self.contact.restitution,
-            (0.0..=1.0).contains(&self.contact.restitution),
-            "must be in [0, 1]",
-        )?;
-        let t = &self.trajectory;
-        pos("trajectory.stance_height_mm", t.stance_height_mm)?;
-        pos(
-            "trajectory.stance_length_front_mm",
-            t.stance_length_front_mm,
-        )?;
-        pos("trajectory.stance_length_hind_mm", t.stance_length_hind_mm)?;
-        finite(
-            "trajectory.stance_centre_front_mm",
-            t.stance_centre_front_mm,
-        )?;
-        finite("trajectory.stance_centre_hind_mm", t.stance_centre_hind_mm)?;
-        nonneg("trajectory.swing_clearance_mm", t.swing_clearance_mm)?;
-        check(
-            "trajectory.swing_knee_lift_deg",
-            t.swing_knee_lift_deg,
-            (0.0..=90.0).contains(&t.swing_knee_lift_deg),
-            "must be in [0, 90]",
-        )?;
-        check(
-            "trajectory.stance_points",
-            t.stance_points as f64,
-            t.stance_points >= 3 && t.stance_points % 2 == 1 && t.stance_points <= 1001,
-            "must be odd, 3..=1001",
-        )?;
-        check(
-            "trajectory.swing_points",
-            t.swing_points as f64,
-            (1..=1000).contains(&t.swing_points),
-            "must be 1..=1000",
-        )?;
-        for (i, lag) in self.controller.start_phase_lag_cycles.iter().enumerate() {
-            check(
-                &format!("controller.start_phase_lag_cycles[{i}]"),
-                *lag,
-                (0.0..1.0).contains(lag),
-                "must be in [0, 1)",
-            )?;
-        }
-        nonneg(
-            "controller.contact_threshold_n",
-            self.controller.contact_threshold_n,
-        )?;
-        check(
-            "controller.force_filter_ms",
-            self.controller.force_filter_ms,
-            (0.0..=10_000.0).contains(&self.controller.force_filter_ms),
-            "must be in [0, 10000]",
-        )?;
-        // The Tegotae section is checked whichever rule runs, so a bad value never waits for the
-        // day it is used. Reach is checked against the leg when the controller is built.
-        let g = &self.tegotae;
-        check(
-            "tegotae.amplitude_swing_mm",
-            g.amplitude_swing_mm,
-            (0.0..=200.0).contains(&g.amplitude_swing_mm),
-            "must be in [0, 200]",
-        )?;
-        check(
-            "tegotae.amplitude_stance_mm",
-            g.amplitude_stance_mm,
-            (0.0..=200.0).contains(&g.amplitude_stance_mm),
-            "must be in [0, 200]",
-        )?;
-        check(
-            "tegotae.half_stroke_mm",
-            g.half_stroke_mm,
-            g.half_stroke_mm > 0.0 && g.half_stroke_mm <= 200.0,
-            "must be in (0, 200]",
-        )?;
-        check(
-            "tegotae.omega_rad_s",
-            g.omega_rad_s,
-            g.omega_rad_s > 0.0 && g.omega_rad_s <= 1000.0,
-            "must be in (0, 1000]",
-        )?;
-        check(
-            "tegotae.sigma_rad_per_s_per_n",
-            g.sigma_rad_per_s_per_n,
-            (0.0..=1000.0).contains(&g.sigma_rad_per_s_per_n),
-            "must be in [0, 1000]",
-        )?;
-        let p = &self.physics;
-        check(
-            "physics.dt_ms",
-            p.dt_ms,
-            p.dt_ms > 0.0 && p.dt_ms <= 100.0,
-            "must be in (0, 100]",
-        )?;
-        nonneg("physics.gravity_m_s2", p.gravity_m_s2)?;
-        check(
-            "physics.solver_iterations",
-            p.solver_iterations as f64,
-            (1..=100).contains(&p.solver_iterations),
-            "must be 1..=100",
-        )?;
-        check(
-            "physics.substeps",
-            p.substeps as f64,
-            (1..=100).contains(&p.substeps),
-            "must be 1..=100",
-        )?;
-        Ok(())
     }
 
     /// A warning for robots whose gaits are a property of the solver rather than of the body:

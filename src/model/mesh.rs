@@ -49,6 +49,10 @@ pub struct TriMesh {
 /// close enough to convex for that to be honest). The shipped parts are ≥ 0.7.
 pub const MIN_VOLUME_FRACTION_OF_HULL: f64 = 0.5;
 
+/// Largest STL file read (a binary STL of about 1.3 M triangles), so that a wrong path such as a
+/// device or a huge file is refused before it is read into memory.
+pub const MAX_STL_BYTES: u64 = 64 * 1024 * 1024;
+
 impl TriMesh {
     /// Reads an STL (ASCII or binary) whose coordinates are in millimetres.
     pub fn load_stl_mm(path: &Path) -> Result<Self, MeshError> {
@@ -56,6 +60,23 @@ impl TriMesh {
             path: path.to_owned(),
             source,
         })?;
+        let unusable = |why: String| MeshError::Degenerate {
+            path: path.to_owned(),
+            why,
+        };
+        let meta = file.metadata().map_err(|source| MeshError::Open {
+            path: path.to_owned(),
+            source,
+        })?;
+        if !meta.is_file() {
+            return Err(unusable("not a regular file".into()));
+        }
+        if meta.len() > MAX_STL_BYTES {
+            return Err(unusable(format!(
+                "{} bytes, more than the {MAX_STL_BYTES} read",
+                meta.len()
+            )));
+        }
         let indexed = stl_io::read_stl(&mut file).map_err(|source| MeshError::Corrupt {
             path: path.to_owned(),
             source,

@@ -7,6 +7,7 @@ pub mod assets;
 pub mod build;
 pub mod config;
 pub mod mesh;
+mod ranges;
 
 use std::path::Path;
 

@@ -371,3 +371,97 @@ fn robot_write_puts_the_shipped_files_in_a_folder_and_never_over_files() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_clean_failure(&quadgait(&["robot", "--write", ds]), 1, "already exists");
 }
+
+#[test]
+fn physically_absurd_config_values_are_refused_with_their_range() {
+    for (set, key) in [
+        ("body.mass_kg=1e308", "body.mass_kg"),
+        ("body.mass_kg=1e-300", "body.mass_kg"),
+        ("physics.gravity_m_s2=1e6", "physics.gravity_m_s2"),
+        ("contact.friction=1e9", "contact.friction"),
+        ("leg.thigh_length_mm=1e12", "leg.thigh_length_mm"),
+        (
+            "servo.stiffness_nm_per_rad=1e300",
+            "servo.stiffness_nm_per_rad",
+        ),
+    ] {
+        let o = quadgait(&["run", "--duration-s", "1", "--set", set]);
+        assert_clean_failure(&o, 1, key);
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains("must be in"),
+            "{set}: no range"
+        );
+    }
+}
+
+#[test]
+fn the_config_accepts_exactly_the_tegotae_rules_ranges() {
+    use quadgait::controller::rule::TEGOTAE_RULE;
+    for p in TEGOTAE_RULE.params {
+        let key = p
+            .config_key
+            .expect("Tegotae keeps its values in the config");
+        let set = |v: f64| {
+            let o = format!("{key}={v}");
+            quadgait::model::RobotConfig::load_with(
+                &quadgait::model::RobotConfig::default_path(),
+                &[quadgait::model::ConfigOverride::parse(&o).expect("override")],
+            )
+        };
+        assert!(set(p.max).is_ok(), "{key} = max {}", p.max);
+        assert!(set(p.max * 1.01).is_err(), "{key} above max");
+        assert_eq!(set(p.min).is_ok(), p.min_inclusive, "{key} = min");
+    }
+}
+
+#[test]
+fn sizes_from_input_are_bounded_before_anything_is_allocated() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let o = small_sweep(
+        dir.path(),
+        "1",
+        &["--param", "sigma=0:500:0.01", "--param", "t1_ms=1:500:0.01"],
+    );
+    assert_clean_failure(&o, 1, "conditions");
+    for mesh in ["/dev/zero", "/dev/urandom"] {
+        let o = quadgait(&[
+            "run",
+            "--duration-s",
+            "1",
+            "--set",
+            &format!("weight.mesh=\"{mesh}\""),
+        ]);
+        assert_clean_failure(&o, 1, "not a regular file");
+    }
+}
+
+#[cfg(feature = "gui")]
+#[test]
+fn a_capture_of_absurdly_many_frames_is_a_usage_error() {
+    let o = quadgait(&[
+        "capture",
+        "--every-s",
+        "1e-7",
+        "--until-s",
+        "1e6",
+        "--out",
+        "x.png",
+    ]);
+    assert_clean_failure(&o, 2, "frames");
+}
+
+#[test]
+fn negative_values_given_as_separate_arguments_reach_their_parsers() {
+    let o = quadgait(&["plot", "x.csv", "--out", "x.png", "--window-s", "-5:0.005"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("unexpected argument"), "{err}");
+    let o = quadgait(&[
+        "plot",
+        "x.csv",
+        "--out",
+        "x.png",
+        "--contact-threshold-n",
+        "-1",
+    ]);
+    assert_clean_failure(&o, 2, "contact threshold");
+}
