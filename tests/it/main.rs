@@ -12,6 +12,7 @@ mod determinism;
 mod emergence;
 mod export;
 mod features;
+mod fuzz;
 mod kinematics;
 mod mass;
 mod mujoco;
