@@ -137,7 +137,26 @@ pub enum RobotError {
     /// One of the meshes.
     #[error(transparent)]
     Mesh(#[from] MeshError),
+    /// A geometry key disagrees with the meshes, which are not scaled from the config.
+    #[error(
+        "robot config: {key} = {config_mm} mm disagrees with {mesh}, which is built for \
+         {mesh_mm:.1} mm; the meshes do not follow the config: author them too \
+         (tools/author_meshes.py) or keep the value"
+    )]
+    Geometry {
+        /// The config key.
+        key: &'static str,
+        /// Its value.
+        config_mm: f64,
+        /// The mesh file it disagrees with.
+        mesh: String,
+        /// The value the mesh is built for.
+        mesh_mm: f64,
+    },
 }
+
+/// How far a geometry key may be from what its mesh is built for.
+pub const GEOMETRY_TOLERANCE_MM: f64 = 0.5;
 
 impl Robot {
     /// Loads the configuration at `path` and the meshes it names (relative to it).
@@ -167,7 +186,53 @@ impl Robot {
             mesh(PartKind::Sensor)?,
             mesh(PartKind::Toe)?,
         ];
-        Ok(Robot { config, meshes })
+        let robot = Robot { config, meshes };
+        robot.check_geometry()?;
+        Ok(robot)
+    }
+
+    /// The lengths the joints and the toe contact are built from (config) must be those the
+    /// meshes are built for (the conventions of `tools/author_meshes.py`): the thigh spans hip
+    /// axis to knee axis inside a bracket of equal margins above and below; the shank reaches
+    /// from the knee axis to the sensor, whose top is `sensor.zmax` above the toe centre; the toe
+    /// is a sphere about its origin.
+    fn check_geometry(&self) -> Result<(), RobotError> {
+        let (t_lo, t_hi) = self.mesh(PartKind::Thigh).aabb();
+        let (s_lo, _) = self.mesh(PartKind::Shank).aabb();
+        let (_, n_hi) = self.mesh(PartKind::Sensor).aabb();
+        let toe = self.mesh(PartKind::Toe).aabb_size();
+        let l = &self.config.leg;
+        let mm = |m: f32| f64::from(m) * 1e3;
+        for (key, config_mm, kind, mesh_mm) in [
+            (
+                "leg.thigh_length_mm",
+                l.thigh_length_mm,
+                PartKind::Thigh,
+                mm(-t_lo.z - t_hi.z),
+            ),
+            (
+                "leg.shank_length_mm",
+                l.shank_length_mm,
+                PartKind::Shank,
+                mm(n_hi.z - s_lo.z),
+            ),
+            (
+                "leg.toe_radius_mm",
+                l.toe_radius_mm,
+                PartKind::Toe,
+                mm(toe.max_element() / 2.0),
+            ),
+        ] {
+            if (config_mm - mesh_mm).abs() > GEOMETRY_TOLERANCE_MM {
+                return Err(RobotError::Geometry {
+                    key,
+                    config_mm,
+                    mesh: self.config.mesh_path(kind).display().to_string(),
+                    mesh_mm,
+                });
+            }
+        }
+        Ok(())
     }
 
     /// The mesh of a part.

@@ -465,3 +465,19 @@ fn negative_values_given_as_separate_arguments_reach_their_parsers() {
     ]);
     assert_clean_failure(&o, 2, "contact threshold");
 }
+
+#[test]
+fn geometry_keys_that_the_meshes_do_not_follow_are_refused() {
+    for (set, key) in [
+        ("leg.toe_radius_mm=12", "leg.toe_radius_mm"),
+        ("leg.thigh_length_mm=80", "leg.thigh_length_mm"),
+        ("leg.shank_length_mm=60", "leg.shank_length_mm"),
+    ] {
+        let o = quadgait(&["run", "--duration-s", "1", "--set", set]);
+        assert_clean_failure(&o, 1, key);
+        assert!(String::from_utf8_lossy(&o.stderr).contains("disagrees with"));
+    }
+    // Within the tolerance, the mesh's own value runs.
+    let o = quadgait(&["run", "--duration-s", "1", "--set", "leg.toe_radius_mm=8.2"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
