@@ -56,7 +56,7 @@ fn floor_groups() -> InteractionGroups {
 /// A convex-hull collider of `mesh` with total `mass_kg`; its inertia is the hull's, scaled to that
 /// mass, and its centre of mass is the hull's unless `com` overrides it (both in the mesh frame).
 fn hull_collider(mesh: &TriMesh, mass_kg: f64, com: Option<Vec3>) -> ColliderBuilder {
-    let builder = ColliderBuilder::convex_hull(&mesh.vertices)
+    let builder = ColliderBuilder::convex_hull(&mesh.hull_points())
         // `Robot::load` already rejected meshes with no hull; a ball keeps this total.
         .unwrap_or_else(|| ColliderBuilder::ball(0.001));
     let unit = builder.shape.mass_properties(1.0);

@@ -49,6 +49,9 @@ pub struct TriMesh {
 /// close enough to convex for that to be honest). The shipped parts are ≥ 0.7.
 pub const MIN_VOLUME_FRACTION_OF_HULL: f64 = 0.5;
 
+/// Most points a convex hull is built from ([`TriMesh::hull_points`]).
+pub const MAX_HULL_POINTS: usize = 1024;
+
 /// Largest STL file read (a binary STL of about 1.3 M triangles), so that a wrong path such as a
 /// device or a huge file is refused before it is read into memory.
 pub const MAX_STL_BYTES: u64 = 64 * 1024 * 1024;
@@ -146,9 +149,38 @@ impl TriMesh {
             .sum()
     }
 
+    /// The points the convex hull is built from: every vertex of a coarse mesh; for a fine one
+    /// (more than [`MAX_HULL_POINTS`] vertices) the most extreme vertex along each of
+    /// [`MAX_HULL_POINTS`] directions spread over the sphere. Quickhull on tens of thousands of
+    /// nearly coplanar f32 points returns a degenerate hull (a valid 20 k-triangle sphere came out
+    /// "flat"); the extreme points span the same hull to within the mesh's own facet size.
+    pub fn hull_points(&self) -> Vec<Vec3> {
+        if self.vertices.len() <= MAX_HULL_POINTS {
+            return self.vertices.clone();
+        }
+        let golden = std::f32::consts::PI * (3.0 - 5.0f32.sqrt());
+        let n = MAX_HULL_POINTS as f32;
+        let mut chosen: Vec<usize> = (0..MAX_HULL_POINTS)
+            .map(|i| {
+                let z = 1.0 - 2.0 * (i as f32 + 0.5) / n;
+                let r = (1.0 - z * z).sqrt();
+                let a = golden * i as f32;
+                let d = Vec3::new(r * a.cos(), r * a.sin(), z);
+                let dots = self.vertices.iter().map(|v| v.dot(d));
+                dots.enumerate()
+                    .max_by(|x, y| x.1.total_cmp(&y.1))
+                    .map_or(0, |(j, _)| j)
+            })
+            .collect();
+        chosen.sort_unstable();
+        chosen.dedup();
+        chosen.into_iter().map(|j| self.vertices[j]).collect()
+    }
+
     /// Volume of the convex hull, or `None` when the points span no volume.
     pub fn hull_volume_m3(&self) -> Option<f64> {
-        let shape = rapier3d::parry::shape::ConvexPolyhedron::from_convex_hull(&self.vertices)?;
+        let shape =
+            rapier3d::parry::shape::ConvexPolyhedron::from_convex_hull(&self.hull_points())?;
         let mprops = rapier3d::parry::shape::Shape::mass_properties(&shape, 1.0);
         Some(f64::from(mprops.mass()))
     }

@@ -481,3 +481,101 @@ fn geometry_keys_that_the_meshes_do_not_follow_are_refused() {
     let o = quadgait(&["run", "--duration-s", "1", "--set", "leg.toe_radius_mm=8.2"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// A closed sphere of about 80 000 triangles (an icosphere, 6 subdivisions), 22 mm across.
+fn fine_sphere_stl(path: &Path) {
+    let t = (1.0 + 5f32.sqrt()) / 2.0;
+    let mut v: Vec<[f32; 3]> = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .to_vec();
+    let mut f: Vec<[usize; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..6 {
+        let mut cache = std::collections::HashMap::new();
+        let mut mid = |a: usize, b: usize, v: &mut Vec<[f32; 3]>| {
+            *cache.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                let p = [0, 1, 2].map(|i| (v[a][i] + v[b][i]) / 2.0);
+                v.push(p);
+                v.len() - 1
+            })
+        };
+        f = f
+            .iter()
+            .flat_map(|&[a, b, c]| {
+                let (ab, bc, ca) = (mid(a, b, &mut v), mid(b, c, &mut v), mid(c, a, &mut v));
+                [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
+            })
+            .collect();
+    }
+    let on_sphere = |p: [f32; 3]| {
+        let n = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        p.map(|x| x / n * 11.0)
+    };
+    let mut bytes = vec![0u8; 80];
+    bytes.extend((f.len() as u32).to_le_bytes());
+    for tri in &f {
+        bytes.extend([0u8; 12]);
+        for &i in tri {
+            for x in on_sphere(v[i]) {
+                bytes.extend(x.to_le_bytes());
+            }
+        }
+        bytes.extend([0u8; 2]);
+    }
+    std::fs::write(path, bytes).expect("write STL");
+}
+
+#[test]
+fn a_fine_closed_mesh_is_a_valid_part_with_its_true_hull() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let stl = dir.path().join("sphere.stl");
+    fine_sphere_stl(&stl);
+    let mesh = quadgait::model::mesh::TriMesh::load_stl_mm(&stl).expect("a valid fine sphere");
+    assert!(mesh.triangles.len() >= 80_000);
+    let hull = mesh.hull_volume_m3().expect("hull");
+    let sphere = 4.0 / 3.0 * std::f64::consts::PI * 0.011f64.powi(3);
+    assert!(
+        (hull / sphere - 1.0).abs() < 0.02,
+        "hull {hull} vs sphere {sphere}"
+    );
+    let o = quadgait(&[
+        "run",
+        "--duration-s",
+        "1",
+        "--set",
+        &format!("weight.mesh=\"{}\"", stl.display()),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
