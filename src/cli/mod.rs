@@ -165,11 +165,10 @@ fn stop_flag() -> Arc<AtomicBool> {
 
 fn run(args: RunArgs) -> Result<ExitCode> {
     if let Some(late) = args.changes.iter().find(|c| c.at_s >= args.duration_s) {
-        anyhow::bail!(
+        return usage_error(&format!(
             "--change at {} s is not before the end of the run ({} s)",
-            late.at_s,
-            args.duration_s
-        );
+            late.at_s, args.duration_s
+        ));
     }
     let robot = args.params.load_robot()?;
     if !args.changes.is_empty() && robot.config.controller.kind != ControllerKind::Paper {

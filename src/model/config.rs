@@ -113,6 +113,21 @@ impl ConfigOverride {
                 toml::Value::Integer(*f as i64)
             }
             (toml::Value::Float(_), toml::Value::Integer(i)) => toml::Value::Float(*i as f64),
+            (old, new)
+                if old.type_str() != new.type_str() && !(old.is_integer() && new.is_float()) =>
+            {
+                let article = |t: &str| if t.starts_with(['a', 'i']) { "an" } else { "a" };
+                let (want, got) = (old.type_str(), new.type_str());
+                return Err(ConfigError::Parse {
+                    path: PathBuf::from("--set"),
+                    message: format!(
+                        "{} takes {} {want} (like {old}), got {} {got}: {new}",
+                        self.key,
+                        article(want),
+                        article(got)
+                    ),
+                });
+            }
             _ => self.value.clone(),
         };
         Ok(())
@@ -167,6 +182,24 @@ fn insert_optional_defaults(table: &mut toml::Table) {
                 .entry(key)
                 .or_insert_with(|| toml::Value::Float(value));
         }
+    }
+}
+
+/// "line 12 (in [servo]): " for a byte range of `text`, or nothing where there is none.
+fn where_in(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    let Some(span) = span else {
+        return String::new();
+    };
+    let before = text.get(..span.start).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let section = before
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('[') && l.ends_with(']'));
+    match section {
+        Some(s) => format!("line {line} (in {s}): "),
+        None => format!("line {line}: "),
     }
 }
 
@@ -602,11 +635,36 @@ impl RobotConfig {
             message: message.replace('\n', " "),
         };
         let table = Self::resolve(text, path, overrides)?;
-        let config: RobotConfig = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| parse_error(e.message().into()))?;
+        let config: RobotConfig = toml::Value::Table(table).try_into().map_err(
+            |e: toml::de::Error| match Self::culprit(text, path, overrides) {
+                Some(o) => ConfigError::Parse {
+                    path: PathBuf::from("--set"),
+                    message: format!("{} = {}: {}", o.key, o.value, e.message()),
+                },
+                None => parse_error(e.message().into()),
+            },
+        )?;
         config.validate()?;
         Ok(config)
+    }
+
+    /// The first override that makes a file that reads on its own unreadable, so the error can
+    /// name the `--set` rather than the file.
+    fn culprit<'a>(
+        text: &str,
+        path: &Path,
+        overrides: &'a [ConfigOverride],
+    ) -> Option<&'a ConfigOverride> {
+        let reads = |n: usize| {
+            Self::resolve(text, path, &overrides[..n])
+                .ok()
+                .and_then(|t| toml::Value::Table(t).try_into::<RobotConfig>().ok())
+                .is_some()
+        };
+        (1..=overrides.len())
+            .find(|&n| !reads(n))
+            .filter(|_| reads(0))
+            .map(|n| &overrides[n - 1])
     }
 
     /// The TOML table of `text` with `overrides` applied (and, when there are any, the optional
@@ -619,7 +677,11 @@ impl RobotConfig {
         let mut table: toml::Table =
             toml::from_str(text).map_err(|e: toml::de::Error| ConfigError::Parse {
                 path: path.to_owned(),
-                message: e.message().replace('\n', " "),
+                message: format!(
+                    "{}{}",
+                    where_in(text, e.span()),
+                    e.message().replace('\n', " ")
+                ),
             })?;
         if !overrides.is_empty() {
             insert_optional_defaults(&mut table);

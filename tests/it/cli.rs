@@ -111,7 +111,7 @@ fn bad_parameters_are_usage_errors() {
     }
     // A change after the end of the run is refused before anything runs.
     let late = quadgait(&["run", "--duration-s", "5", "--change", "5:theta_deg=1.5"]);
-    assert_clean_failure(&late, 1, "not before the end of the run");
+    assert_clean_failure(&late, 2, "not before the end of the run");
 }
 
 #[test]

@@ -579,3 +579,22 @@ fn a_fine_closed_mesh_is_a_valid_part_with_its_true_hull() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+#[test]
+fn config_errors_name_the_key_the_type_and_the_line() {
+    let o = quadgait(&["run", "--duration-s", "1", "--set", "body.mass_kg=abc"]);
+    assert_clean_failure(&o, 1, "body.mass_kg takes a float");
+    let o = quadgait(&[
+        "run",
+        "--duration-s",
+        "1",
+        "--set",
+        "physics.solver_iterations=2.5",
+    ]);
+    assert_clean_failure(&o, 1, "physics.solver_iterations = 2.5");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "# a robot\n[body]\nmass_kg = = 1\n").expect("write");
+    let o = quadgait(&["run", "--robot", bad.to_str().expect("utf-8")]);
+    assert_clean_failure(&o, 1, "line 3 (in [body])");
+}
