@@ -49,6 +49,10 @@ pub struct TriMesh {
 /// close enough to convex for that to be honest). The shipped parts are ≥ 0.7.
 pub const MIN_VOLUME_FRACTION_OF_HULL: f64 = 0.5;
 
+/// Largest extent of a part, metres: a part of a small legged robot is well under this, and a
+/// mesh in the wrong unit (metres read as millimetres the other way round) is caught here.
+pub const MAX_PART_SIZE_M: f32 = 10.0;
+
 /// Most points a convex hull is built from ([`TriMesh::hull_points`]).
 pub const MAX_HULL_POINTS: usize = 1024;
 
@@ -115,6 +119,13 @@ impl TriMesh {
         }
         if self.vertices.iter().any(|v| !v.is_finite()) {
             return Err(bad("a vertex is NaN or infinite".into()));
+        }
+        let across_m = self.aabb_size().max_element();
+        if across_m > MAX_PART_SIZE_M {
+            return Err(bad(format!(
+                "it is {across_m:.3e} m across, more than a part of a small robot can be \
+                 ({MAX_PART_SIZE_M} m; STL units are millimetres)"
+            )));
         }
         let hull_volume = self.hull_volume_m3().ok_or_else(|| {
             bad("its points are coplanar or collinear: no convex hull with volume".into())

@@ -17,6 +17,9 @@ pub enum GpuError {
          WGPU_ADAPTER_NAME"
     )]
     NoAdapter(String),
+    /// `WGPU_BACKEND` names no backend wgpu knows.
+    #[error("WGPU_BACKEND={0:?} names no backend; use vulkan, gl, metal or dx12 (or unset it)")]
+    NoSuchBackend(String),
     /// `WGPU_ADAPTER_NAME` names no adapter.
     #[error("WGPU_ADAPTER_NAME={0:?} matches none of the adapters: {1}")]
     NoSuchAdapter(String, String),
@@ -87,6 +90,11 @@ async fn choose_adapter(
     instance: &wgpu::Instance,
     surface: Option<&wgpu::Surface<'_>>,
 ) -> Result<wgpu::Adapter, GpuError> {
+    if let Ok(backend) = std::env::var("WGPU_BACKEND")
+        && default_backends().is_empty()
+    {
+        return Err(GpuError::NoSuchBackend(backend));
+    }
     if let Ok(wanted) = std::env::var("WGPU_ADAPTER_NAME") {
         let adapters = instance.enumerate_adapters(wgpu::Backends::all()).await;
         let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();

@@ -598,3 +598,137 @@ fn config_errors_name_the_key_the_type_and_the_line() {
     let o = quadgait(&["run", "--robot", bad.to_str().expect("utf-8")]);
     assert_clean_failure(&o, 1, "line 3 (in [body])");
 }
+
+/// A sweep killed (SIGTERM or SIGKILL) at random points and resumed each time until it is done
+/// gives the table an uninterrupted sweep gives, byte for byte.
+#[test]
+fn sweeps_killed_at_random_points_resume_to_the_uninterrupted_table() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let sweep_args = |out: &Path| -> Vec<String> {
+        [
+            "sweep",
+            "--from-deg",
+            "0.4",
+            "--to-deg",
+            "0.9",
+            "--step-deg",
+            "0.1",
+            "--duration-s",
+            "2",
+            "--jobs",
+            "2",
+            "--quiet",
+            "--out",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([out.display().to_string()])
+        .collect()
+    };
+    let reference = dir.path().join("reference");
+    let o = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(sweep_args(&reference))
+        .output()
+        .expect("sweep");
+    assert!(o.status.success());
+    let want = std::fs::read(reference.join("sweep.csv")).expect("table");
+    let mut seed: u64 = 0x2545_F491_4F6C_DD1D;
+    for trial in 0..20 {
+        let out = dir.path().join(format!("t{trial}"));
+        let table = out.join("sweep.csv");
+        // Kill once, after a random number (0-4) of the 6 rows are in, then finish.
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        let rows_before_kill = (seed % 5) as usize;
+        let mut child = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+            .args(sweep_args(&out))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("spawn");
+        let rows =
+            || std::fs::read_to_string(&table).map_or(0, |t| t.lines().count().saturating_sub(1));
+        while rows() < rows_before_kill && child.try_wait().expect("wait").is_none() {
+            std::thread::yield_now();
+        }
+        let signal = if trial % 2 == 0 { "-TERM" } else { "-KILL" };
+        let _ = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status();
+        let _ = child.wait();
+        let o = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+            .args(sweep_args(&out))
+            .output()
+            .expect("resume");
+        assert!(
+            o.status.success(),
+            "trial {trial}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert_eq!(
+            std::fs::read(&table).expect("table"),
+            want,
+            "trial {trial} ({signal} after {rows_before_kill} rows)"
+        );
+    }
+}
+
+#[test]
+fn a_huge_mesh_is_named_for_its_size_and_a_bogus_backend_for_itself() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let stl = dir.path().join("huge.stl");
+    // A cube 1e9 mm across (twelve triangles).
+    let s = 5e8f32;
+    let c = |i: u8| {
+        [
+            if i & 1 != 0 { s } else { -s },
+            if i & 2 != 0 { s } else { -s },
+            if i & 4 != 0 { s } else { -s },
+        ]
+    };
+    let faces: [[u8; 3]; 12] = [
+        [0, 2, 1],
+        [1, 2, 3],
+        [4, 5, 6],
+        [5, 7, 6],
+        [0, 1, 4],
+        [1, 5, 4],
+        [2, 6, 3],
+        [3, 6, 7],
+        [0, 4, 2],
+        [2, 4, 6],
+        [1, 3, 5],
+        [3, 7, 5],
+    ];
+    let mut bytes = vec![0u8; 80];
+    bytes.extend(12u32.to_le_bytes());
+    for f in faces {
+        bytes.extend([0u8; 12]);
+        for i in f {
+            for x in c(i) {
+                bytes.extend(x.to_le_bytes());
+            }
+        }
+        bytes.extend([0u8; 2]);
+    }
+    std::fs::write(&stl, bytes).expect("write");
+    let o = quadgait(&[
+        "run",
+        "--duration-s",
+        "1",
+        "--set",
+        &format!("weight.mesh=\"{}\"", stl.display()),
+    ]);
+    assert_clean_failure(&o, 1, "m across");
+    #[cfg(feature = "gui")]
+    {
+        let o = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+            .args(["capture", "--no-ui", "--out"])
+            .arg(dir.path().join("x.png"))
+            .env("WGPU_BACKEND", "bogus")
+            .output()
+            .expect("capture");
+        assert_clean_failure(&o, 1, "WGPU_BACKEND=\"bogus\" names no backend");
+    }
+}

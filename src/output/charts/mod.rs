@@ -294,7 +294,11 @@ where
             why: e.to_string(),
         });
     }
-    root.present().map_err(|e| write_err(e.to_string()))
+    root.present().map_err(|e| {
+        // A full disk leaves a truncated PNG: remove it rather than leave a broken chart.
+        let _ = std::fs::remove_file(path);
+        write_err(e.to_string())
+    })
 }
 
 /// `[lo, hi]` widened by `pad` of its span on each side (at least `min_pad`).
