@@ -76,9 +76,9 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
         #[cfg(feature = "gui")]
         return app(cli.app);
         #[cfg(not(feature = "gui"))]
-        anyhow::bail!(
+        return usage_error(
             "this quadgait was built without the `gui` feature (no window): use a subcommand, \
-             e.g. `quadgait run` or `quadgait sweep` (`quadgait --help` lists them)"
+             e.g. `quadgait run` or `quadgait sweep` (`quadgait --help` lists them)",
         );
     };
     match command {
@@ -172,9 +172,28 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     }
     let robot = args.params.load_robot()?;
     if !args.changes.is_empty() && robot.config.controller.kind != ControllerKind::Paper {
-        anyhow::bail!("--change sets the paper rule's theta', T1, sigma'; this robot runs tegotae");
+        return usage_error(
+            "--change sets the paper rule's theta', T1, sigma'; this robot runs tegotae",
+        );
     }
     let params = args.params.params();
+    // A change acts at each leg's next actuation, at most one longest period T' = T1 + N·σ'
+    // later (N: the whole robot's weight on one toe); a change later than that never acts.
+    let weight_n = robot.config.total_mass_kg() * robot.config.physics.gravity_m_s2;
+    for c in &args.changes {
+        let longest_s = params
+            .period_s(weight_n)
+            .max(c.apply(params).period_s(weight_n));
+        if c.at_s + longest_s > args.duration_s {
+            return usage_error(&format!(
+                "--change at {} s may never act: a leg steps only every T' (up to {:.0} ms \
+                 here), so a change must come at least that long before the end ({} s)",
+                c.at_s,
+                longest_s * 1e3,
+                args.duration_s
+            ));
+        }
+    }
     let mut writer = match &args.out {
         Some(path) => {
             let robot_path = args.params.robot_path();
@@ -235,8 +254,8 @@ fn bench(args: BenchArgs) -> Result<ExitCode> {
         #[cfg(feature = "gui")]
         return bench_render(&robot, params, args.size, args.frames);
         #[cfg(not(feature = "gui"))]
-        anyhow::bail!(
-            "bench --render needs the renderer: this quadgait was built without the `gui` feature"
+        return usage_error(
+            "bench --render needs the renderer: this quadgait was built without the `gui` feature",
         );
     }
     let stop = AtomicBool::new(false);
@@ -337,12 +356,13 @@ fn app(args: AppArgs) -> Result<ExitCode> {
 #[cfg(feature = "gui")]
 fn capture(args: CaptureArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
+    refuse_overwriting_inputs(&args.out, &args.params.robot_path(), &robot.config)?;
     let params = args.params.params();
     params.validate().map_err(anyhow::Error::msg)?;
     if let Some(until) = args.until_s
         && until < args.at_s
     {
-        anyhow::bail!("--until-s {until} is before --at-s {}", args.at_s);
+        return usage_error(&format!("--until-s {until} is before --at-s {}", args.at_s));
     }
     if let (Some(every_s), Some(until_s)) = (args.every_s, args.until_s) {
         let frames = (until_s - args.at_s) / every_s;
@@ -681,6 +701,12 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
 fn plot(args: PlotArgs) -> Result<ExitCode> {
     use crate::output::charts::run_chart;
     use crate::output::run_csv::read_run_csv;
+    if crate::output::same_file(&args.out, &args.run_csv) {
+        anyhow::bail!(
+            "--out {} is the run CSV being plotted; write the chart to a new file",
+            args.out.display()
+        );
+    }
     let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;
     trace.marks = args.marks.clone();
     if let Some(w) = &args.window_s {
@@ -760,11 +786,11 @@ fn export(args: ExportArgs) -> Result<ExitCode> {
 fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
     use crate::run::sweep::{SweepRow, header, summary_lines};
     if args.theta_deg.len() != args.runs.len() {
-        anyhow::bail!(
+        return usage_error(&format!(
             "{} runs but {} --theta-deg values: give one per run, in order",
             args.runs.len(),
             args.theta_deg.len()
-        );
+        ));
     }
     let mut rows = Vec::new();
     for (path, &theta_deg) in args.runs.iter().zip(&args.theta_deg) {

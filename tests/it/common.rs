@@ -45,3 +45,31 @@ pub fn assert_clean_failure(o: &Output, code: i32, mentions: &str) {
         assert_eq!(lines.len(), 1, "more than one line: {err}");
     }
 }
+
+/// What a run printed.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A 3-condition sweep (θ' 0.5–0.7°) of `duration` seconds into `out`, plus `extra` flags.
+pub fn small_sweep(out: &std::path::Path, duration: &str, extra: &[&str]) -> Output {
+    let out = out.to_str().expect("utf-8 path");
+    let mut args = vec![
+        "sweep",
+        "--from-deg",
+        "0.5",
+        "--to-deg",
+        "0.7",
+        "--step-deg",
+        "0.1",
+        "--duration-s",
+        duration,
+        "--jobs",
+        "1",
+        "--quiet",
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    quadgait(&args)
+}

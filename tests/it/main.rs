@@ -13,6 +13,7 @@ mod emergence;
 mod export;
 mod features;
 mod fuzz;
+mod inputs;
 mod kinematics;
 mod mass;
 mod mujoco;
