@@ -143,7 +143,7 @@ fn summarize_classifies_a_run_like_run_does() {
     );
 
     let o = quadgait(&["summarize", "--theta-deg", "0.4,0.8", &run]);
-    assert_clean_failure(&o, 1, "one per run");
+    assert_clean_failure(&o, 2, "one per run");
     let missing = dir.path().join("none.csv").to_string_lossy().into_owned();
     let o = quadgait(&["summarize", "--theta-deg", "0.4", &missing]);
     assert_clean_failure(&o, 1, "none.csv");
