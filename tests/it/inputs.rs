@@ -391,3 +391,34 @@ fn plot_refuses_to_write_over_the_csv_it_plots() {
     assert_clean_failure(&quadgait(&["plot", c, "--out", c]), 1, "being plotted");
     assert_eq!(std::fs::read(&csv).expect("csv"), before);
 }
+
+#[test]
+fn a_chart_is_never_written_over_a_link_or_a_device_and_leaves_no_temp_file() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = dir.path().join("run.csv");
+    let c = csv.to_str().expect("utf-8");
+    assert!(
+        quadgait(&["run", "--duration-s", "2", "--out", c])
+            .status
+            .success()
+    );
+    let link = dir.path().join("full.png");
+    std::os::unix::fs::symlink("/dev/full", &link).expect("symlink");
+    let o = quadgait(&["plot", c, "--out", link.to_str().expect("utf-8")]);
+    assert_clean_failure(&o, 1, "not a regular file");
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .expect("link")
+            .file_type()
+            .is_symlink()
+    );
+    let good = dir.path().join("fig.png");
+    let o = quadgait(&["plot", c, "--out", good.to_str().expect("utf-8")]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.contains(".tmp")), "{names:?}");
+}

@@ -260,8 +260,10 @@ fn draw_title<DB: DrawingBackend>(
     ))
 }
 
-/// Draws with `draw` into a new bitmap of `size` and writes it to `path` as PNG. The file is
-/// created first, so an unwritable path fails before any drawing; a failed drawing leaves no file.
+/// Draws with `draw` into a new bitmap of `size` and writes it to `path` as PNG: to a temp file
+/// in the same folder, renamed over `path` only when the whole image is written and only over a
+/// regular file or a new path, so a failed drawing or a full disk leaves no broken chart and never
+/// replaces a link or a device. The temp file is removed on every failure.
 fn render<F>(path: &Path, size: (u32, u32), draw: F) -> Result<(), ChartError>
 where
     F: FnOnce(
@@ -281,24 +283,39 @@ where
     if !is_png {
         return Err(write_err("a chart's file name must end in .png".into()));
     }
+    if let Ok(meta) = std::fs::symlink_metadata(path)
+        && !meta.file_type().is_file()
+    {
+        return Err(write_err(
+            "exists and is not a regular file; not replacing it".into(),
+        ));
+    }
     ensure_font(path)?;
-    std::fs::File::create(path).map_err(|e| write_err(e.to_string()))?;
-    let root = BitMapBackend::new(path, size).into_drawing_area();
+    // The temp name ends in .png too: plotters picks the encoder by extension.
+    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+    let tmp = path.with_file_name(format!(".{stem}.tmp-{}.png", std::process::id()));
+    std::fs::File::create(&tmp).map_err(|e| write_err(e.to_string()))?;
+    let fail = |e: ChartError| {
+        let _ = std::fs::remove_file(&tmp);
+        Err(e)
+    };
+    let root = BitMapBackend::new(&tmp, size).into_drawing_area();
     let drawn = root.fill(&rgb(BACKGROUND_RGB)).and_then(|()| draw(&root));
     if let Err(e) = drawn {
-        // Dropping the backend saves what it has; remove that partial image.
         drop(root);
-        let _ = std::fs::remove_file(path);
-        return Err(ChartError::Draw {
+        return fail(ChartError::Draw {
             path: path.to_owned(),
             why: e.to_string(),
         });
     }
-    root.present().map_err(|e| {
-        // A full disk leaves a truncated PNG: remove it rather than leave a broken chart.
-        let _ = std::fs::remove_file(path);
-        write_err(e.to_string())
-    })
+    if let Err(e) = root.present() {
+        return fail(write_err(e.to_string()));
+    }
+    drop(root);
+    if let Err(e) = std::fs::rename(&tmp, path) {
+        return fail(write_err(e.to_string()));
+    }
+    Ok(())
 }
 
 /// `[lo, hi]` widened by `pad` of its span on each side (at least `min_pad`).
