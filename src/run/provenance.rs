@@ -68,9 +68,8 @@ impl Provenance {
     }
 
     /// Records the robot: the config at `path` resolved with `overrides` (every value the run
-    /// reads, the shipped defaults included) as `[settings.robot]`, the path it came from (in
-    /// `[origin]`), and a
-    /// SHA-256 of each mesh file as `[settings.meshes]`.
+    /// reads, the shipped defaults included) as `[settings.robot]`, a SHA-256 of each mesh file
+    /// as `[settings.meshes]`, and the path it came from in `[origin]`.
     pub fn set_robot(
         &mut self,
         path: &Path,

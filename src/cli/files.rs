@@ -1,0 +1,156 @@
+//! The commands that read or write files of a finished run: `plot` (a run CSV as Figs. 10–11),
+//! `export` (the robot for MuJoCo) and `summarize` (run CSVs classified like `sweep`).
+
+use super::*;
+
+pub(super) fn plot(args: PlotArgs) -> Result<ExitCode> {
+    use crate::output::charts::run_chart;
+    use crate::output::run_csv::read_run_csv;
+    if crate::output::same_file(&args.out, &args.run_csv) {
+        anyhow::bail!(
+            "--out {} is the run CSV being plotted; write the chart to a new file",
+            args.out.display()
+        );
+    }
+    let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;
+    trace.marks = args.marks.clone();
+    if let Some(w) = &args.window_s {
+        let (a, b) = w
+            .split_once(':')
+            .and_then(|(a, b)| Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?)))
+            .filter(|(a, b)| a < b)
+            .ok_or_else(|| anyhow::anyhow!("--window-s '{w}' is not FROM:TO with FROM < TO"))?;
+        let keep: Vec<usize> = (0..trace.t_s.len())
+            .filter(|&i| (a..=b).contains(&trace.t_s[i]))
+            .collect();
+        if keep.is_empty() {
+            anyhow::bail!("--window-s {w}: the run has no samples in that window");
+        }
+        trace.dphi = keep.iter().map(|&i| trace.dphi[i]).collect();
+        trace.stance = keep.iter().map(|&i| trace.stance[i]).collect();
+        trace.t_s = keep.iter().map(|&i| trace.t_s[i]).collect();
+        trace
+            .episodes
+            .retain(|e| e.start_s + e.duration_s >= a && e.start_s <= b);
+    }
+    // The file's name, not the directory it happens to be in.
+    let title = args.run_csv.file_name().map_or_else(
+        || args.run_csv.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    run_chart(&args.out, &trace, &title)?;
+    sayln!("wrote {}", args.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    let params = args.params.params();
+    params.validate().map_err(anyhow::Error::msg)?;
+    let config_path = args
+        .params
+        .robot
+        .clone()
+        .unwrap_or_else(RobotConfig::default_path);
+    let dir = config_path.parent().unwrap_or(std::path::Path::new("."));
+    let mut inputs = vec![config_path.clone()];
+    inputs.extend(crate::model::PartKind::ALL.map(|k| dir.join(robot.config.mesh_path(k))));
+    if let Some(urdf) = &args.urdf {
+        let meshes = crate::output::urdf::write_urdf(&robot, params, urdf, &inputs)?;
+        sayln!("wrote {} and {} hull meshes", urdf.display(), meshes.len());
+    }
+    let Some(mjcf) = &args.mjcf else {
+        return Ok(ExitCode::SUCCESS);
+    };
+    let e = crate::output::mjcf::write_mjcf(&robot, params, mjcf, &inputs)?;
+    let dt_s = robot.config.physics.dt_ms * 1e-3;
+    let s = e.solref;
+    sayln!(
+        "wrote {} and {} hull meshes in {}: total mass {:.4} kg (rapier's)",
+        e.mjcf_path.display(),
+        e.mesh_paths.len(),
+        crate::output::mjcf::mesh_dir_of(mjcf).display(),
+        e.total_mass_kg
+    );
+    sayln!(
+        "contact: rapier {} Hz, zeta {} -> solref ({:.6} s, {}); MuJoCo clamps timeconst to >= 2 \
+         timesteps: {:.4} s at {} ms, {:.4} s at {} ms (substeps 5)",
+        s.natural_frequency_hz,
+        s.damping_ratio,
+        s.timeconst_s,
+        s.dampratio,
+        s.effective_timeconst_s(dt_s),
+        dt_s * 1e3,
+        s.effective_timeconst_s(dt_s / 5.0),
+        dt_s * 1e3 / 5.0
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Each run CSV through the analysis `quadgait run` and `sweep` use, as a sweep row.
+pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
+    use crate::run::sweep::{SweepRow, header, summary_lines};
+    if args.theta_deg.len() != args.runs.len() {
+        return usage_error(&format!(
+            "{} runs but {} --theta-deg values: give one per run, in order",
+            args.runs.len(),
+            args.theta_deg.len()
+        ));
+    }
+    let mut rows = Vec::new();
+    for (path, &theta_deg) in args.runs.iter().zip(&args.theta_deg) {
+        let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, args.contact_threshold_n);
+        let mut last_t_s = 0.0;
+        let has_pose = crate::output::run_csv::for_each_run_sample(path, |s, _| {
+            analyzer.push(s);
+            last_t_s = s.t_s;
+        })?;
+        let params = GaitParams {
+            theta_deg,
+            t1_ms: args.t1_ms,
+            sigma_ms_per_n: f64::NAN,
+        };
+        let steps = analyzer.samples();
+        let result = ConditionResult {
+            params,
+            changes: Vec::new(),
+            analyzer,
+            steps,
+            dt_s: last_t_s / steps.saturating_sub(1).max(1) as f64,
+            ending: Ending::Completed,
+        };
+        let row = SweepRow::from_result(theta_deg, Vec::new(), params.omega0_deg_s(), &result);
+        sayln!(
+            "{}: theta' {:.2}, {:.0} s, {} LF cycles, gaits {}, speed {}, fell {}",
+            path.display(),
+            theta_deg,
+            result.simulated_s(),
+            row.lf_cycles,
+            gait_list(&row.gaits),
+            if has_pose {
+                format!("{:.4} m/s", row.mean_speed_m_s)
+            } else {
+                "n/a (no pose columns)".into()
+            },
+            if has_pose {
+                if row.fell { "yes" } else { "no" }
+            } else {
+                "n/a"
+            }
+        );
+        rows.push(row);
+    }
+    let head = header(&[]);
+    sayln!("{}", head.join(","));
+    for r in &rows {
+        sayln!("{}", r.to_record().join(","));
+    }
+    for line in summary_lines(&rows) {
+        sayln!("  {line}");
+    }
+    if let Some(out) = &args.out {
+        crate::run::sweep::write_table(out, &head, &rows).map_err(anyhow::Error::msg)?;
+        sayln!("wrote {}", out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,238 @@
+//! The sweep commands: `sweep`, `convergence` (the same sweep at refined numerics) and `merge`
+//! (shards into one table), and the charts drawn from a finished table.
+
+use super::*;
+
+pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
+    use crate::run::sweep_run::{SweepPlan, append_log, run_sweep};
+    if args.params.theta_deg.is_some() {
+        return usage_error(
+            "sweep takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg",
+        );
+    }
+    if args.axes.len() > 2 {
+        return usage_error(&format!(
+            "at most two --param axes (a 2-D map), got {}",
+            args.axes.len()
+        ));
+    }
+    let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
+        .map_err(anyhow::Error::msg)?;
+    let shard = match args.shard {
+        Some(s) => s,
+        None => match Shard::from_slurm_env() {
+            Some(s) => s.map_err(anyhow::Error::msg)?,
+            None => Shard::ALL,
+        },
+    };
+    let jobs = jobs_or_all_cores(args.jobs);
+    let plan = SweepPlan {
+        theta,
+        axes: args.axes.clone(),
+        base: args.params.params(),
+        robot_path: args
+            .params
+            .robot
+            .clone()
+            .unwrap_or_else(RobotConfig::default_path),
+        overrides: args.params.config_overrides(),
+        duration_s: args.duration_s,
+        jobs,
+        shard,
+        out_dir: args.out.clone(),
+    };
+    let stop = stop_flag();
+    let bar = if args.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(0)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} conditions, ETA {eta} {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let wall = Instant::now();
+    let dir = args.out.clone();
+    let outcome = run_sweep(&plan, &stop, &|done, total, row| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        let line = format!(
+            "theta {:.2} {:?}: {} speed {:.4} m/s{}",
+            row.theta_deg,
+            row.params,
+            gait_list(&row.gaits),
+            row.mean_speed_m_s,
+            if row.fell { " FELL" } else { "" }
+        );
+        bar.set_message(line.clone());
+        append_log(&dir, &line);
+    })
+    .map_err(anyhow::Error::msg)?;
+    bar.finish_and_clear();
+    sayln!(
+        "{}: {} conditions ({} already there, {} run now) in {:.1} s on {} threads",
+        outcome.table.display(),
+        outcome.planned,
+        outcome.skipped,
+        outcome.ran,
+        wall.elapsed().as_secs_f64(),
+        jobs
+    );
+    for line in crate::run::sweep::summary_lines(&outcome.rows) {
+        sayln!("  {line}");
+    }
+    if shard.count > 1 {
+        // Shards share the directory on a cluster: one chart per shard would race and show a
+        // part of the sweep. `merge --chart` draws the whole.
+        sayln!(
+            "shard {}/{}: merge the shard tables to draw fig12.png",
+            shard.index,
+            shard.count
+        );
+    } else {
+        draw_sweep_charts(&args.out, &plan.param_keys(), &outcome.rows)?;
+    }
+    if outcome.interrupted {
+        eprintln!("interrupted: rerun the same command to resume");
+        return Ok(ExitCode::from(130));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
+    use crate::run::convergence::{compare, refinements, report_lines, sweep_dir};
+    use crate::run::sweep_run::{SweepPlan, append_log, run_sweep};
+    let robot_path = args
+        .params
+        .robot
+        .clone()
+        .unwrap_or_else(RobotConfig::default_path);
+    let user_overrides = args.params.config_overrides();
+    let config = RobotConfig::load_with(&robot_path, &user_overrides)?;
+    let settings = refinements(&config);
+    let jobs = jobs_or_all_cores(args.jobs);
+    let stop = stop_flag();
+    let mut tables = Vec::new();
+    for r in &settings {
+        let plan = SweepPlan {
+            theta: SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
+                .map_err(anyhow::Error::msg)?,
+            axes: Vec::new(),
+            base: args.params.params(),
+            robot_path: robot_path.clone(),
+            overrides: [user_overrides.clone(), r.overrides.clone()].concat(),
+            duration_s: args.duration_s,
+            jobs,
+            shard: Shard::ALL,
+            out_dir: sweep_dir(&args.out, r),
+        };
+        let wall = Instant::now();
+        let dir = plan.out_dir.clone();
+        let outcome = run_sweep(&plan, &stop, &|done, total, row| {
+            append_log(
+                &dir,
+                &format!("{done}/{total} theta {:.2}: {:?}", row.theta_deg, row.gaits),
+            );
+        })
+        .map_err(anyhow::Error::msg)?;
+        sayln!(
+            "{} ({}): {} conditions ({} already there) in {:.1} s",
+            r.name,
+            r.describe,
+            outcome.planned,
+            outcome.skipped,
+            wall.elapsed().as_secs_f64()
+        );
+        if outcome.interrupted {
+            eprintln!("interrupted: rerun the same command to resume");
+            return Ok(ExitCode::from(130));
+        }
+        tables.push(outcome.rows);
+    }
+    let lines = report_lines(&settings, &compare(&tables));
+    let text = format!(
+        "# quadgait convergence, robot {}{}, {} s per condition\n{}\n",
+        robot_path.display(),
+        user_overrides
+            .iter()
+            .map(|o| format!(" --set {}={}", o.key, o.value))
+            .collect::<String>(),
+        args.duration_s,
+        lines.join("\n")
+    );
+    let report = args.out.join("convergence.txt");
+    std::fs::write(&report, &text).with_context(|| format!("cannot write {}", report.display()))?;
+    say(&text);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `fig12.png` always (ω0 on x, as the paper); `heatmap.png` over the swept keys when there are
+/// any (θ' on x unless it is fixed, then the first key).
+fn draw_sweep_charts(
+    dir: &std::path::Path,
+    keys: &[String],
+    rows: &[crate::run::sweep::SweepRow],
+) -> Result<()> {
+    use crate::output::charts::{fig12_chart, heatmap_chart};
+    if rows.is_empty() {
+        return Ok(());
+    }
+    let fig12 = dir.join("fig12.png");
+    fig12_chart(
+        &fig12,
+        rows,
+        "Gaits maintained (> 5 LF cycles) vs unloaded angular velocity",
+    )?;
+    sayln!("wrote {}", fig12.display());
+    if !keys.is_empty() {
+        let thetas: std::collections::BTreeSet<u64> =
+            rows.iter().map(|r| r.theta_deg.to_bits()).collect();
+        let (x, y) = if thetas.len() > 1 {
+            ("theta_deg", keys.first().map(String::as_str))
+        } else if keys.len() == 2 {
+            (keys[0].as_str(), Some(keys[1].as_str()))
+        } else {
+            (keys[0].as_str(), None)
+        };
+        let heat = dir.join("heatmap.png");
+        heatmap_chart(&heat, rows, x, y, "Gait held longest, and its cycles")?;
+        sayln!("wrote {}", heat.display());
+    }
+    Ok(())
+}
+
+pub(super) fn merge(args: MergeArgs) -> Result<ExitCode> {
+    let outcome =
+        crate::run::merge::merge_shards(&args.inputs, &args.out).map_err(anyhow::Error::msg)?;
+    for note in &outcome.notes {
+        eprintln!("note: {note}");
+    }
+    let rows = outcome.rows;
+    sayln!(
+        "{}: {} conditions from {} tables",
+        args.out.display(),
+        rows.len(),
+        args.inputs.len()
+    );
+    if !outcome.missing.is_empty() {
+        sayln!(
+            "  missing {} of the plan's conditions (a shard not run or not finished), e.g. {}",
+            outcome.missing.len(),
+            outcome.missing[0]
+        );
+    }
+    for line in crate::run::sweep::summary_lines(&rows) {
+        sayln!("  {line}");
+    }
+    if let Some(chart) = &args.chart {
+        crate::output::charts::fig12_chart(
+            chart,
+            &rows,
+            "Gaits maintained (> 5 LF cycles) vs unloaded angular velocity",
+        )?;
+        sayln!("wrote {}", chart.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
