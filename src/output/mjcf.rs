@@ -107,17 +107,6 @@ pub fn mesh_dir_of(mjcf_path: &Path) -> PathBuf {
     mjcf_path.with_file_name(format!("{stem}_meshes"))
 }
 
-pub(crate) fn part_name(kind: PartKind) -> &'static str {
-    match kind {
-        PartKind::Body => "body",
-        PartKind::Weight => "weight",
-        PartKind::Thigh => "thigh",
-        PartKind::Shank => "shank",
-        PartKind::Sensor => "sensor",
-        PartKind::Toe => "toe",
-    }
-}
-
 /// `w x y z`, MuJoCo's quaternion order.
 pub(crate) fn quat(q: Quat) -> String {
     format!("{} {} {} {}", q.w, q.x, q.y, q.z)
@@ -202,7 +191,7 @@ pub fn write_mjcf(
     );
     let _ = writeln!(x, "  <asset>");
     for kind in &written {
-        let n = part_name(*kind);
+        let n = kind.name();
         let _ = writeln!(x, "    <mesh name=\"{n}\" file=\"{n}.stl\"/>");
     }
     let _ = writeln!(x, "  </asset>");
@@ -226,13 +215,13 @@ pub fn write_mjcf(
             let collides = col.collision_groups().test(floor_groups);
             let (ct, ca) = if collides { (2, 1) } else { (0, 0) };
             let name = match part_leg.or(leg) {
-                Some(l) => format!("{}_{}", part_name(*kind), l.name()),
-                None => part_name(*kind).to_owned(),
+                Some(l) => format!("{}_{}", kind.name(), l.name()),
+                None => kind.name().to_owned(),
             };
             let shape = if let Some(ball) = col.shape().as_ball() {
                 format!("type=\"sphere\" size=\"{}\"", ball.radius)
             } else {
-                format!("type=\"mesh\" mesh=\"{}\"", part_name(*kind))
+                format!("type=\"mesh\" mesh=\"{}\"", kind.name())
             };
             let _ = writeln!(
                 g,
@@ -464,7 +453,7 @@ pub(crate) fn write_hulls(
         if written.contains(kind) {
             continue;
         }
-        let path = mesh_dir.join(format!("{}.stl", part_name(*kind)));
+        let path = mesh_dir.join(format!("{}.stl", kind.name()));
         if is_input(&path, inputs) {
             return Err(ExportError::WouldOverwrite(path));
         }

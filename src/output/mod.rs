@@ -50,16 +50,8 @@ pub fn write_text_atomic(path: &Path, text: &str) -> Result<(), OutputError> {
         path: path.to_owned(),
         source,
     };
-    if let Ok(meta) = std::fs::symlink_metadata(path)
-        && !meta.file_type().is_file()
-    {
-        return Err(io(std::io::Error::other(
-            "exists and is not a regular file; not replacing it",
-        )));
-    }
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(format!(".tmp-{}", std::process::id()));
-    let tmp = path.with_file_name(name);
+    ensure_replaceable(path).map_err(io)?;
+    let tmp = temp_beside(path, "");
     let written = std::fs::File::create(&tmp)
         .and_then(|mut f| f.write_all(text.as_bytes()).and_then(|()| f.sync_all()))
         .and_then(|()| std::fs::rename(&tmp, path));
@@ -68,6 +60,24 @@ pub fn write_text_atomic(path: &Path, text: &str) -> Result<(), OutputError> {
         return Err(io(e));
     }
     Ok(())
+}
+
+/// An error unless `path` is absent or a regular file: what an output may be renamed over (never
+/// a link, a device such as `/dev/full`, or a folder).
+pub fn ensure_replaceable(path: &Path) -> std::io::Result<()> {
+    match std::fs::symlink_metadata(path) {
+        Ok(meta) if !meta.file_type().is_file() => Err(std::io::Error::other(
+            "exists and is not a regular file; not replacing it",
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The temp file an output of `path` is written to before it is renamed over it: hidden, in the
+/// same folder (so the rename is atomic), unique to this process, ending in `suffix`.
+pub fn temp_beside(path: &Path, suffix: &str) -> PathBuf {
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    path.with_file_name(format!(".{name}.tmp-{}{suffix}", std::process::id()))
 }
 
 /// Whether `a` and `b` name the same file (after resolving links), or the same path where

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use glam::{Mat3, Quat, Vec3};
 use rapier3d::prelude::*;
 
-use super::mjcf::{ExportError, is_input, mesh_dir_of, part_name, vec3, write_hulls};
+use super::mjcf::{ExportError, is_input, mesh_dir_of, vec3, write_hulls};
 use crate::controller::GaitParams;
 use crate::model::{Leg, Robot};
 use crate::sim::Simulation;
@@ -91,7 +91,7 @@ pub fn write_urdf(
             let pose = col.position_wrt_parent().copied().unwrap_or_default();
             let geometry = match col.shape().as_ball() {
                 Some(ball) => format!("<sphere radius=\"{}\"/>", ball.radius),
-                None => format!("<mesh filename=\"{mesh_rel}/{}.stl\"/>", part_name(*kind)),
+                None => format!("<mesh filename=\"{mesh_rel}/{}.stl\"/>", kind.name()),
             };
             let origin = format!(
                 "<origin xyz=\"{}\" rpy=\"{}\"/>",

@@ -73,3 +73,13 @@ pub fn small_sweep(out: &std::path::Path, duration: &str, extra: &[&str]) -> Out
     args.extend_from_slice(extra);
     quadgait(&args)
 }
+
+/// The temp files (`*.tmp*`) left in `dir`: an output written atomically leaves none.
+pub fn temp_files(dir: &std::path::Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .expect("dir")
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp"))
+        .collect()
+}

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use crate::common::{assert_clean_failure, quadgait, small_sweep, stdout};
+use crate::common::{assert_clean_failure, quadgait, small_sweep, stdout, temp_files};
 
 #[test]
 fn run_refuses_to_write_over_its_robot_config() {
@@ -415,10 +415,6 @@ fn a_chart_is_never_written_over_a_link_or_a_device_and_leaves_no_temp_file() {
     let good = dir.path().join("fig.png");
     let o = quadgait(&["plot", c, "--out", good.to_str().expect("utf-8")]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let names: Vec<String> = std::fs::read_dir(dir.path())
-        .expect("dir")
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    assert!(names.iter().all(|n| !n.contains(".tmp")), "{names:?}");
+    let leftovers = temp_files(dir.path());
+    assert!(leftovers.is_empty(), "{leftovers:?}");
 }

@@ -7,7 +7,7 @@ use std::process::{Command, Stdio};
 use quadgait::run::provenance::Provenance;
 use quadgait::run::sweep::Shard;
 
-use crate::common::{assert_clean_failure, quadgait, small_sweep, stdout};
+use crate::common::{assert_clean_failure, quadgait, small_sweep, stdout, temp_files};
 
 /// The table without its last row (an interrupted sweep).
 fn drop_last_row(table: &Path) {
@@ -221,11 +221,7 @@ fn a_table_is_never_renamed_over_a_link_or_a_device() {
             .file_type()
             .is_symlink()
     );
-    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
-        .expect("dir")
-        .filter_map(|e| e.ok())
-        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
-        .collect();
+    let leftovers = temp_files(dir.path());
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
 

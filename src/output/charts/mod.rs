@@ -283,17 +283,10 @@ where
     if !is_png {
         return Err(write_err("a chart's file name must end in .png".into()));
     }
-    if let Ok(meta) = std::fs::symlink_metadata(path)
-        && !meta.file_type().is_file()
-    {
-        return Err(write_err(
-            "exists and is not a regular file; not replacing it".into(),
-        ));
-    }
+    crate::output::ensure_replaceable(path).map_err(|e| write_err(e.to_string()))?;
     ensure_font(path)?;
     // The temp name ends in .png too: plotters picks the encoder by extension.
-    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
-    let tmp = path.with_file_name(format!(".{stem}.tmp-{}.png", std::process::id()));
+    let tmp = crate::output::temp_beside(path, ".png");
     std::fs::File::create(&tmp).map_err(|e| write_err(e.to_string()))?;
     let fail = |e: ChartError| {
         let _ = std::fs::remove_file(&tmp);
