@@ -6,7 +6,7 @@
 //! touch the system's fonts and look the same on every machine, and the panels can write θ′, σ′,
 //! ω0 and Δφ with any egui build.
 
-use crate::analysis::Gait;
+use crate::analysis::{Cycle, Gait};
 
 /// The embedded DejaVu Sans.
 pub static DEJAVU_SANS: &[u8] = include_bytes!(concat!(
@@ -24,6 +24,12 @@ pub const NO_GAIT_RGB: [u8; 3] = [222, 222, 222];
 /// A warning that is not an error (a caveat, a paused run).
 pub const CAUTION_RGB: [u8; 3] = [230, 160, 40];
 
+/// Outside forces — the push and pull arrows, the push marks — in a colour no gait uses.
+pub const FORCE_RGB: [u8; 3] = [200, 30, 160];
+
+/// The marks of parameter changes.
+pub const CHANGE_MARK_RGB: [u8; 3] = [90, 90, 90];
+
 /// The fixed colour of a gait in every chart and panel (`None`: no gait maintained).
 pub fn gait_rgb(gait: Option<Gait>) -> [u8; 3] {
     match gait {
@@ -40,4 +46,42 @@ pub fn gait_rgb(gait: Option<Gait>) -> [u8; 3] {
 /// A gait's name for labels ("diagonal walk" rather than the CSV's "diagonal_walk").
 pub fn gait_label(gait: Gait) -> String {
     gait.name().replace('_', " ")
+}
+
+/// A stretch of the gait band drawn under the Δφ plots: LF cycles back to back with one
+/// classification (each cycle's own gait, not only maintained ones), in [`gait_rgb`]'s colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BandSegment {
+    /// Start of its first cycle, s.
+    pub start_s: f64,
+    /// End of its last cycle, s.
+    pub end_s: f64,
+    /// The cycles' gait (`None`: matched none).
+    pub gait: Option<Gait>,
+}
+
+impl BandSegment {
+    /// Its colour.
+    pub fn rgb(&self) -> [u8; 3] {
+        gait_rgb(self.gait)
+    }
+}
+
+/// The gait band of `cycles` (in time order): one segment per cycle, merged with the previous
+/// one where it continues it with the same gait, so a long run draws a few shapes, not thousands.
+pub fn gait_band(cycles: &[Cycle]) -> Vec<BandSegment> {
+    let mut band: Vec<BandSegment> = Vec::new();
+    for c in cycles {
+        match band.last_mut() {
+            Some(last) if last.gait == c.gait && (c.start_s - last.end_s).abs() < 1e-9 => {
+                last.end_s = c.end_s;
+            }
+            _ => band.push(BandSegment {
+                start_s: c.start_s,
+                end_s: c.end_s,
+                gait: c.gait,
+            }),
+        }
+    }
+    band
 }

@@ -4,6 +4,8 @@
 //!
 //! Pure functions of the samples; it never touches the simulation, and the robot never sees it.
 
+pub mod recovery;
+
 use std::f64::consts::{PI, TAU};
 
 use crate::controller::Phase;

@@ -14,8 +14,10 @@ use crate::app::ui::UiState;
 use crate::app::ui::compose::{Compositor, draw_ui_offscreen};
 use crate::controller::GaitParams;
 use crate::model::Robot;
+use crate::output::clip::{ClipFormat, ClipWriter};
 use crate::render::offscreen::{Gpu, Image, OFFSCREEN_FORMAT, OffscreenTarget};
 use crate::render::{Camera, CameraPreset, Frame, Renderer};
+use crate::run::script::{RunEvent, Script};
 use crate::sim::{Simulation, Snapshot, StepSample};
 
 /// The scene renderer on a headless device, with its offscreen target.
@@ -87,63 +89,135 @@ pub fn simulate_to_times(
     times_s: &[f64],
     on_frame: impl FnMut(usize, &Snapshot) -> Result<()>,
 ) -> Result<()> {
-    simulate_with_samples(robot, params, times_s, |_| {}, on_frame)
+    simulate_with_samples(
+        robot,
+        params,
+        &Script::default(),
+        times_s,
+        |_, _| {},
+        on_frame,
+    )
 }
 
-/// [`simulate_to_times`], also handing every step's sample to `on_sample`.
+/// [`simulate_to_times`] with `script`'s events applied at their times, handing every step's
+/// sample (and the events applied before it) to `on_sample`. Frame times are on the
+/// simulation's clock.
 pub fn simulate_with_samples(
     robot: &Robot,
     params: GaitParams,
+    script: &Script,
     times_s: &[f64],
-    mut on_sample: impl FnMut(&StepSample),
+    mut on_sample: impl FnMut(&StepSample, Vec<RunEvent>),
     mut on_frame: impl FnMut(usize, &Snapshot) -> Result<()>,
 ) -> Result<()> {
     let mut sim = Simulation::new(robot, params)?;
+    let mut cursor = script.cursor(sim.dt_s());
     for (i, &t) in times_s.iter().enumerate() {
         let steps = (t / sim.dt_s()).round() as u64;
         while sim.step_index() < steps {
+            let events = cursor.apply_due(&mut sim);
             let s = sim
                 .step()
                 .with_context(|| format!("simulating to {t} s for frame {i}"))?;
-            on_sample(&s);
+            on_sample(&s, events);
         }
         on_frame(i, &sim.snapshot())?;
     }
     Ok(())
 }
 
-/// `quadgait capture`: the frames at `times_s`, to `out` (one time) or a numbered sequence;
-/// the 3D view alone, or (`with_ui`) the whole app frame with its panels and plots.
+/// What `quadgait capture` draws and where it writes it.
+#[derive(Clone, Debug)]
+pub struct CaptureSpec {
+    /// Frame times, seconds on the simulation's clock, ascending.
+    pub times_s: Vec<f64>,
+    /// Frame size, pixels.
+    pub size: (u32, u32),
+    /// The camera, following the robot.
+    pub preset: CameraPreset,
+    /// The whole app frame (panels, plots, gait band) rather than the 3D view alone.
+    pub with_ui: bool,
+    /// A PNG (a numbered sequence for several times), or a `.gif`/`.mp4` clip.
+    pub out: PathBuf,
+    /// A clip's frames per second.
+    pub fps: f64,
+}
+
+/// Where captured frames go: PNG files, or one clip.
+enum Frames {
+    Png { out: PathBuf, sequence: bool },
+    Clip(ClipWriter),
+}
+
+impl Frames {
+    fn of(spec: &CaptureSpec) -> Result<Self> {
+        Ok(match ClipFormat::of(&spec.out) {
+            Some(_) => Frames::Clip(ClipWriter::create(&spec.out, spec.size, spec.fps)?),
+            None => Frames::Png {
+                out: spec.out.clone(),
+                sequence: spec.times_s.len() > 1,
+            },
+        })
+    }
+
+    /// Writes frame `i`; returns the PNG it wrote, if it wrote one.
+    fn write(&mut self, i: usize, image: &Image) -> Result<Option<PathBuf>> {
+        match self {
+            Frames::Png { out, sequence } => {
+                let path = if *sequence {
+                    sequence_path(out, i)
+                } else {
+                    out.clone()
+                };
+                image.save_png(&path)?;
+                Ok(Some(path))
+            }
+            Frames::Clip(clip) => {
+                clip.write_frame(&image.rgba)?;
+                Ok(None)
+            }
+        }
+    }
+
+    /// Finishes a clip; returns the files written.
+    fn finish(self, mut pngs: Vec<PathBuf>, spec: &CaptureSpec) -> Result<Vec<PathBuf>> {
+        if let Frames::Clip(clip) = self {
+            clip.finish()?;
+            pngs.push(spec.out.clone());
+        }
+        Ok(pngs)
+    }
+}
+
+/// `quadgait capture`: the frames of `spec`, the 3D view alone or (`with_ui`) the whole app frame
+/// with its panels, plots, gait band and force arrows, of `params` on `robot` run by `script`.
+/// Returns the files written.
 pub fn capture(
     robot: &Robot,
     params: GaitParams,
-    times_s: &[f64],
-    size: (u32, u32),
-    preset: CameraPreset,
-    with_ui: bool,
-    out: &Path,
+    script: &Script,
+    spec: &CaptureSpec,
 ) -> Result<Vec<PathBuf>> {
-    if times_s.is_empty() {
+    if spec.times_s.is_empty() {
         bail!("no frame times");
     }
+    let mut frames = Frames::of(spec)?;
     let mut written = Vec::new();
-    let sequence = times_s.len() > 1;
-    let path_of = |i| {
-        if sequence {
-            sequence_path(out, i)
-        } else {
-            out.to_owned()
-        }
-    };
-    if !with_ui {
-        let mut scene = OffscreenScene::new(robot, size)?;
-        simulate_to_times(robot, params, times_s, |i, snap| {
-            let path = path_of(i);
-            scene.draw(snap, camera_for(preset, snap)).save_png(&path)?;
-            written.push(path);
-            Ok(())
-        })?;
-        return Ok(written);
+    if !spec.with_ui {
+        let mut scene = OffscreenScene::new(robot, spec.size)?;
+        simulate_with_samples(
+            robot,
+            params,
+            script,
+            &spec.times_s,
+            |_, _| {},
+            |i, snap| {
+                let image = scene.draw(snap, camera_for(spec.preset, snap));
+                written.extend(frames.write(i, &image)?);
+                Ok(())
+            },
+        )?;
+        return frames.finish(written, spec);
     }
     let gpu = Gpu::headless()?;
     let mut compositor = Compositor::new(&gpu.device, OFFSCREEN_FORMAT, robot);
@@ -153,33 +227,42 @@ pub fn capture(
     let mut state = UiState::new(params, threshold_n);
     state.offscreen = true;
     state.set_robot(&robot.config);
-    state.camera = Camera::preset(preset, glam::Vec3::ZERO);
-    // The samples since the last frame, and the gait analysis of all of them.
+    state.camera = Camera::preset(spec.preset, glam::Vec3::ZERO);
+    // The samples since the last frame, the events, and the gait analysis of all of them.
     let seen = std::cell::RefCell::new((
         GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, threshold_n),
+        Vec::new(),
         Vec::new(),
     ));
     simulate_with_samples(
         robot,
         params,
-        times_s,
-        |s| {
+        script,
+        &spec.times_s,
+        |s, events| {
             let mut seen = seen.borrow_mut();
             seen.0.push(s);
             seen.1.push(*s);
+            seen.2.extend(events);
         },
         |i, snap| {
             let mut seen = seen.borrow_mut();
             state.absorb_samples(&seen.1, snap.clone());
             seen.1.clear();
             state.gait = CurrentGait::of(&seen.0);
-            let path = path_of(i);
-            draw_ui_offscreen(&gpu, &mut compositor, &ctx, &mut state, size).save_png(&path)?;
-            written.push(path);
+            state.cycles = seen.0.cycles().to_vec();
+            state.events = seen.2.clone();
+            // The sliders show the parameters the changes so far have set.
+            state.params = state.events.iter().fold(params, |p, e| match e {
+                RunEvent::Change(c) => c.apply(p),
+                RunEvent::Push(_) => p,
+            });
+            let image = draw_ui_offscreen(&gpu, &mut compositor, &ctx, &mut state, spec.size);
+            written.extend(frames.write(i, &image)?);
             Ok(())
         },
     )?;
-    Ok(written)
+    frames.finish(written, spec)
 }
 
 /// What `bench --render` measured.

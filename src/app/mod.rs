@@ -4,6 +4,7 @@
 //! surface), turning UI actions into worker commands — and never steps the physics itself.
 
 pub mod capture;
+pub mod record;
 pub mod ui;
 pub mod worker;
 
@@ -19,7 +20,7 @@ use winit::window::{Window, WindowId};
 
 use crate::app::ui::compose::{Compositor, EguiFrame};
 use crate::app::ui::{Action, UiState};
-use crate::app::worker::{Command, Speed, Worker};
+use crate::app::worker::{Command, Worker, WorkerStart};
 use crate::controller::GaitParams;
 use crate::model::Robot;
 use crate::render::offscreen::{Gpu, OffscreenTarget};
@@ -29,12 +30,14 @@ use crate::render::offscreen::{Gpu, OffscreenTarget};
 pub struct AppOptions {
     /// The sliders' start values.
     pub params: GaitParams,
-    /// Start paused.
-    pub paused: bool,
-    /// Start speed.
-    pub speed: Speed,
+    /// Paused or not, the speed, the warm start and script, the export's robot record.
+    pub start: WorkerStart,
     /// Window size in logical pixels.
     pub size: (u32, u32),
+    /// Open fullscreen (F11 toggles).
+    pub fullscreen: bool,
+    /// The panels' zoom factor (egui's `zoom_factor`): 1.25–1.5 reads from the back of a room.
+    pub ui_scale: f32,
     /// Quit after this many frames (tests, demos).
     pub exit_after_frames: Option<u64>,
     /// Write the last composited frame here on exit.
@@ -70,6 +73,8 @@ struct App {
     error: Option<anyhow::Error>,
     /// Every frame's wall time, ms, for the summary printed on exit.
     frame_times_ms: Vec<f64>,
+    /// The clip being recorded.
+    recorder: Option<record::Recorder>,
 }
 
 /// Runs the app until the window closes (or `exit_after_frames`). No display → an error that
@@ -107,12 +112,17 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<()> {
         screenshot_requested: false,
         error: None,
         frame_times_ms: Vec::new(),
+        recorder: None,
     };
+    app.ui.ui_scale = app.options.ui_scale;
     event_loop
         .run_app(&mut app)
         .context("the window's event loop failed")?;
-    // Joins the simulation thread before returning.
+    // Joins the simulation thread before returning; a clip being recorded is finished.
     drop(app.worker.take());
+    if let Some(r) = app.recorder.take() {
+        println!("{}", r.finish());
+    }
     if app.options.exit_after_frames.is_some() {
         println!("{}", app.summary());
     }
@@ -148,7 +158,12 @@ impl App {
                 .create_window(
                     Window::default_attributes()
                         .with_title("quadgait — gaits from T′ = T1 + N·σ′")
-                        .with_inner_size(winit::dpi::LogicalSize::new(w, h)),
+                        .with_inner_size(winit::dpi::LogicalSize::new(w, h))
+                        .with_fullscreen(
+                            self.options
+                                .fullscreen
+                                .then_some(winit::window::Fullscreen::Borderless(None)),
+                        ),
                 )
                 .context("cannot create the window")?,
         );
@@ -203,14 +218,13 @@ impl App {
         let worker = Worker::spawn(
             self.robot.clone(),
             self.options.params,
-            self.options.paused,
-            self.options.speed,
+            self.options.start.clone(),
             move || {
                 let _ = proxy.send_event(UserEvent::Telemetry);
             },
         )?;
-        self.ui.paused = self.options.paused;
-        self.ui.speed = self.options.speed;
+        self.ui.paused = self.options.start.paused;
+        self.ui.speed = self.options.start.speed;
         self.worker = Some(worker);
         self.gfx = Some(Gfx {
             window,
@@ -241,11 +255,34 @@ impl App {
                 ))));
             }
             Action::Screenshot => self.screenshot_requested = true,
+            Action::Push(p) => worker.send(Command::Push(p)),
+            Action::Grab(ray) => worker.send(Command::Grab(ray)),
+            Action::DragTo(ray) => worker.send(Command::DragTo(ray)),
+            Action::Release => worker.send(Command::Release),
+            Action::FastForward => worker.send(Command::FastForward),
+            Action::ToggleFullscreen => {
+                if let Some(gfx) = &self.gfx {
+                    let full = gfx.window.fullscreen().is_some();
+                    gfx.window.set_fullscreen(
+                        (!full).then_some(winit::window::Fullscreen::Borderless(None)),
+                    );
+                }
+            }
+            Action::ToggleRecord => self.toggle_record(),
             Action::LoadRobot(path) => match crate::model::Robot::load(&path) {
                 Ok(robot) => {
                     self.ui.set_robot(&robot.config);
                     self.ui.notices.push(format!("robot {}", path.display()));
-                    worker.send(Command::LoadRobot(Box::new(robot.clone())));
+                    let mut record = crate::run::provenance::Provenance::new("app run");
+                    if let Err(e) = record.set_robot(&path, &[]) {
+                        self.ui
+                            .notices
+                            .push(format!("the export will not record the robot: {e}"));
+                    }
+                    worker.send(Command::LoadRobot(
+                        Box::new(robot.clone()),
+                        Box::new(record),
+                    ));
                     self.robot = robot;
                 }
                 Err(e) => self.ui.notices.push(format!("cannot load robot: {e}")),
@@ -276,6 +313,7 @@ impl App {
                 .prepare_frame(&gfx.gpu, &self.ctx, raw, &mut self.ui, size_px);
         gfx.egui_state.handle_platform_output(&gfx.window, platform);
         self.present(&frame);
+        self.record_frame(&frame);
         for a in actions {
             self.apply(a);
         }
@@ -309,6 +347,50 @@ impl App {
             if let Some(gfx) = &self.gfx {
                 gfx.window.request_redraw();
             }
+        }
+    }
+
+    /// Starts recording the window to `quadgait-clip-N.gif`, or stops and writes it.
+    fn toggle_record(&mut self) {
+        if let Some(r) = self.recorder.take() {
+            self.ui.notices.push(r.finish());
+        } else if let Some(gfx) = &self.gfx {
+            let path = PathBuf::from(format!("quadgait-clip-{}.gif", self.frames));
+            let size = (gfx.config.width, gfx.config.height);
+            match record::Recorder::start(&path, size) {
+                Ok(r) => {
+                    self.ui
+                        .notices
+                        .push(format!("recording {}", path.display()));
+                    self.recorder = Some(r);
+                }
+                Err(e) => self.ui.notices.push(format!("cannot record: {e}")),
+            }
+        }
+        self.ui.recording = self.recorder.is_some();
+    }
+
+    /// Hands this frame to the recorder when one is due; a resized window ends the clip.
+    fn record_frame(&mut self, frame: &EguiFrame) {
+        let Some(r) = &self.recorder else { return };
+        if !r.due() {
+            return;
+        }
+        if r.size() != frame.size_px {
+            let msg = self.recorder.take().map(|r| r.finish()).unwrap_or_default();
+            self.ui
+                .notices
+                .push(format!("the window changed size; {msg}"));
+            self.ui.recording = false;
+            return;
+        }
+        match self.read_frame(frame) {
+            Ok(image) => {
+                if let Some(r) = &mut self.recorder {
+                    r.push(image.rgba);
+                }
+            }
+            Err(e) => self.ui.notices.push(format!("recording: {e:#}")),
         }
     }
 
@@ -352,14 +434,17 @@ impl App {
     /// Paints the same frame into an offscreen twin of the surface (same format, same egui
     /// renderer) and writes it as PNG: exactly what the window shows.
     fn screenshot(&mut self, frame: &EguiFrame, path: &std::path::Path) -> Result<()> {
+        self.read_frame(frame)?.save_png(path)?;
+        Ok(())
+    }
+
+    /// The frame as the window shows it, read back through an offscreen twin of the surface.
+    fn read_frame(&mut self, frame: &EguiFrame) -> Result<crate::render::offscreen::Image> {
         let gfx = self.gfx.as_mut().context("no window")?;
         let target =
             OffscreenTarget::with_format(&gfx.gpu.device, frame.size_px, gfx.config.format)
                 .with_context(|| format!("screenshots of a {:?} surface", gfx.config.format))?;
-        gfx.compositor
-            .paint_and_read(&gfx.gpu, &target, frame)
-            .save_png(path)?;
-        Ok(())
+        Ok(gfx.compositor.paint_and_read(&gfx.gpu, &target, frame))
     }
 }
 

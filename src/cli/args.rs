@@ -12,7 +12,6 @@ use crate::model::{ConfigOverride, Robot, RobotConfig};
 use crate::output::run_csv::TimeMark;
 #[cfg(feature = "gui")]
 use crate::render::CameraPreset;
-use crate::run::experiment::ParamChange;
 use crate::run::sweep::{Shard, SweepAxis};
 
 /// quadgait: gaits that emerge from T' = T1 + N·σ' (Takei et al.), simulated and analysed.
@@ -36,9 +35,18 @@ pub struct AppArgs {
     /// Parameters (preset the sliders) and robot.
     #[command(flatten)]
     pub params: ParamArgs,
-    /// Start paused.
+    /// Start paused (after the warm start).
     #[arg(long)]
     pub paused: bool,
+    /// Warm start and scripted changes and pushes, as for `run`.
+    #[command(flatten)]
+    pub script: super::script_args::ScriptArgs,
+    /// Open fullscreen (F11 toggles).
+    #[arg(long)]
+    pub fullscreen: bool,
+    /// Scale of the panels' text and controls (1 = egui's default; 1.25-1.5 for a projector).
+    #[arg(long, default_value_t = 1.0, value_parser = parse_ui_scale)]
+    pub ui_scale: f32,
     /// Start speed: a real-time factor (0.25, 1, 4, …) or `max`.
     #[arg(long, default_value = "1", value_parser = parse_speed)]
     pub speed: crate::app::worker::Speed,
@@ -52,6 +60,11 @@ pub struct AppArgs {
     /// needs `--exit-after-frames`.
     #[arg(long, requires = "exit_after_frames")]
     pub screenshot: Option<PathBuf>,
+}
+
+#[cfg(feature = "gui")]
+fn parse_ui_scale(s: &str) -> Result<f32, String> {
+    parse_checked(s, |v| (0.5..=3.0).contains(&v), "UI scale must be 0.5 to 3").map(|v| v as f32)
 }
 
 #[cfg(feature = "gui")]
@@ -241,16 +254,15 @@ pub struct RunArgs {
     /// Parameters and robot.
     #[command(flatten)]
     pub params: ParamArgs,
-    /// Simulated time, seconds.
+    /// Simulated time, seconds (after the warm start).
     #[arg(long, default_value_t = 600.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
     pub duration_s: f64,
-    /// Per-step CSV output (t_s, phases, phase differences, toe forces, gait).
+    /// Per-step CSV output (t_s, phases, phase differences, toe forces, gait, outside force).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
-    /// Change parameters during the run, as the app's sliders do: AT_S:KEY=VALUE[,KEY=VALUE...],
-    /// keys theta_deg, t1_ms, sigma (e.g. `--change 300:theta_deg=1.5`); repeatable.
-    #[arg(long = "change", value_name = "AT_S:KEY=VALUE", value_parser = ParamChange::parse)]
-    pub changes: Vec<ParamChange>,
+    /// Changes, pushes, warm start.
+    #[command(flatten)]
+    pub script: super::script_args::ScriptArgs,
 }
 
 /// `quadgait sweep`.
@@ -405,9 +417,21 @@ pub struct CaptureArgs {
     /// Draw the 3D view alone, without the app's panels and plots.
     #[arg(long)]
     pub no_ui: bool,
-    /// The PNG to write.
+    /// The PNG to write (a sequence: OUT_0000.png, …), or a clip: `run.gif`, or `run.mp4` with
+    /// ffmpeg on PATH.
     #[arg(long, default_value = "frame.png")]
     pub out: PathBuf,
+    /// A clip's frames per second [default: real time, 1 / --every-s, within 1-50].
+    #[arg(long, value_parser = parse_fps)]
+    pub fps: Option<f64>,
+    /// Warm start, changes and pushes, as for `run`; frame times count from the warm start's end.
+    #[command(flatten)]
+    pub script: super::script_args::ScriptArgs,
+}
+
+#[cfg(feature = "gui")]
+fn parse_fps(s: &str) -> Result<f64, String> {
+    parse_checked(s, |v| v > 0.0 && v <= 100.0, "fps must be in (0, 100]")
 }
 
 /// Largest frame side accepted: wgpu's guaranteed 2D texture limit.

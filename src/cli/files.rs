@@ -14,6 +14,7 @@ pub(super) fn plot(args: PlotArgs) -> Result<ExitCode> {
     }
     let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;
     trace.marks = args.marks.clone();
+    trace.marks.extend(recorded_marks(&args.run_csv, &trace)?);
     if let Some(w) = &args.window_s {
         let (a, b) = w
             .split_once(':')
@@ -32,6 +33,7 @@ pub(super) fn plot(args: PlotArgs) -> Result<ExitCode> {
         trace
             .episodes
             .retain(|e| e.start_s + e.duration_s >= a && e.start_s <= b);
+        trace.cycles.retain(|c| c.end_s >= a && c.start_s <= b);
     }
     // The file's name, not the directory it happens to be in.
     let title = args.run_csv.file_name().map_or_else(
@@ -41,6 +43,48 @@ pub(super) fn plot(args: PlotArgs) -> Result<ExitCode> {
     run_chart(&args.out, &trace, &title)?;
     sayln!("wrote {}", args.out.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// The marks a run's sidecar implies: each recorded slider move and push, and after each push
+/// where the gait broke and where a gait was maintained again.
+fn recorded_marks(
+    run_csv: &std::path::Path,
+    trace: &crate::output::run_csv::RunTrace,
+) -> Result<Vec<crate::output::run_csv::TimeMark>> {
+    use crate::analysis::recovery::Recovery;
+    use crate::output::run_csv::TimeMark;
+    use crate::run::script::{RunEvent, Script};
+    let Some(p) = crate::run::provenance::Provenance::read_for(run_csv)? else {
+        return Ok(Vec::new());
+    };
+    let mut marks = Vec::new();
+    for e in Script::events_of(&p.settings) {
+        marks.push(TimeMark {
+            t_s: e.at_s(),
+            label: e.label(),
+        });
+        let RunEvent::Push(push) = e else { continue };
+        let r = Recovery::of(&trace.cycles, push.at_s, None);
+        let name = |g: Option<Gait>| g.map_or("no gait", Gait::name);
+        if let (Some(t), Some(_)) = (r.broke_at_s, r.before) {
+            marks.push(TimeMark {
+                t_s: t,
+                label: format!("{} broke", name(r.before)),
+            });
+        }
+        if let Some(t) = r.maintained_again_at_s {
+            let again = trace
+                .cycles
+                .iter()
+                .find(|c| c.start_s == t)
+                .and_then(|c| c.gait);
+            marks.push(TimeMark {
+                t_s: t,
+                label: format!("{} maintained", name(again)),
+            });
+        }
+    }
+    Ok(marks)
 }
 
 pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
@@ -104,7 +148,8 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
         let has_pose = crate::output::run_csv::for_each_run_sample(path, |s, _| {
             analyzer.push(s);
             last_t_s = s.t_s;
-        })?;
+        })?
+        .pose;
         let params = GaitParams {
             theta_deg,
             t1_ms: args.t1_ms,
@@ -113,9 +158,10 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
         let steps = analyzer.samples();
         let result = ConditionResult {
             params,
-            changes: Vec::new(),
+            events: Vec::new(),
             analyzer,
             steps,
+            warm_start_steps: 0,
             dt_s: last_t_s / steps.saturating_sub(1).max(1) as f64,
             ending: Ending::Completed,
         };

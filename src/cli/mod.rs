@@ -14,7 +14,6 @@ use clap::Parser;
 
 use crate::analysis::{DEFAULT_TOLERANCE_RAD, Gait, GaitAnalyzer};
 use crate::controller::GaitParams;
-use crate::model::config::ControllerKind;
 use crate::model::{Leg, Robot, RobotConfig};
 use crate::output::RunCsvWriter;
 use crate::run::experiment::{ConditionResult, Ending, run_condition, run_condition_scheduled};
@@ -22,9 +21,11 @@ use crate::run::sweep::{Shard, SweepAxis};
 
 mod args;
 mod report;
+mod script_args;
 
 pub use args::*;
 pub use report::{run_summary, summary, summary_body};
+pub use script_args::ScriptArgs;
 
 /// Prints a line to stdout; a closed pipe (`quadgait run | head`) is not an error worth a panic.
 macro_rules! sayln {
@@ -34,9 +35,13 @@ macro_rules! sayln {
 }
 
 mod files;
+#[cfg(feature = "gui")]
+mod gui;
 mod sweeps;
 
 use files::{export, plot, summarize};
+#[cfg(feature = "gui")]
+use gui::{app, capture};
 use sweeps::{convergence, merge, sweep};
 
 fn say(text: &str) {
@@ -150,10 +155,6 @@ fn refuse_overwriting_inputs(
     Ok(())
 }
 
-/// Most frames one `capture` writes (20 minutes at 30 frames per second).
-#[cfg(feature = "gui")]
-const MAX_CAPTURE_FRAMES: usize = 36_000;
-
 /// A usage error found after parsing: one `error:` line and exit 2, like clap's own.
 fn usage_error(why: &str) -> Result<ExitCode> {
     eprintln!("error: {why}");
@@ -171,35 +172,12 @@ fn stop_flag() -> Arc<AtomicBool> {
 }
 
 fn run(args: RunArgs) -> Result<ExitCode> {
-    if let Some(late) = args.changes.iter().find(|c| c.at_s >= args.duration_s) {
-        return usage_error(&format!(
-            "--change at {} s is not before the end of the run ({} s)",
-            late.at_s, args.duration_s
-        ));
-    }
     let robot = args.params.load_robot()?;
-    if !args.changes.is_empty() && robot.config.controller.kind != ControllerKind::Paper {
-        return usage_error(
-            "--change sets the paper rule's theta', T1, sigma'; this robot runs tegotae",
-        );
-    }
     let params = args.params.params();
-    // A change acts at each leg's next actuation, at most one longest period T' = T1 + N·σ'
-    // later (N: the whole robot's weight on one toe); a change later than that never acts.
-    let weight_n = robot.config.total_mass_kg() * robot.config.physics.gravity_m_s2;
-    for c in &args.changes {
-        let longest_s = params
-            .period_s(weight_n)
-            .max(c.apply(params).period_s(weight_n));
-        if c.at_s + longest_s > args.duration_s {
-            return usage_error(&format!(
-                "--change at {} s may never act: a leg steps only every T' (up to {:.0} ms \
-                 here), so a change must come at least that long before the end ({} s)",
-                c.at_s,
-                longest_s * 1e3,
-                args.duration_s
-            ));
-        }
+    let script = args.script.script();
+    let end_s = script.warm_start_s + args.duration_s;
+    if let Some(why) = args.script.problem(&robot, params, end_s) {
+        return usage_error(&why);
     }
     let mut writer = match &args.out {
         Some(path) => {
@@ -211,8 +189,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
             p.set("t1_ms", params.t1_ms);
             p.set("sigma_ms_per_n", params.sigma_ms_per_n);
             p.set("duration_s", args.duration_s);
-            let changes: Vec<String> = args.changes.iter().map(|c| c.describe()).collect();
-            p.set("changes", changes);
+            script.record(&mut p);
             let w = RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD)?;
             p.write_for(path)?;
             Some(w)
@@ -221,14 +198,13 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     };
     let stop = stop_flag();
     let wall = Instant::now();
-    let result =
-        run_condition_scheduled(&robot, params, &args.changes, args.duration_s, &stop, |s| {
-            match &mut writer {
-                Some(w) => w.write(s).map_err(|e| e.to_string()),
-                None => Ok(()),
-            }
-        })
-        .context("cannot build the robot")?;
+    let result = run_condition_scheduled(&robot, params, &script, args.duration_s, &stop, |s| {
+        match &mut writer {
+            Some(w) => w.write(s).map_err(|e| e.to_string()),
+            None => Ok(()),
+        }
+    })
+    .context("cannot build the robot")?;
     if let Some(w) = &mut writer {
         w.flush()?;
     }
@@ -337,75 +313,6 @@ fn gait_list(gaits: &[Gait]) -> String {
         return "none".to_owned();
     }
     gaits.iter().map(|g| g.name()).collect::<Vec<_>>().join("+")
-}
-
-#[cfg(feature = "gui")]
-fn app(args: AppArgs) -> Result<ExitCode> {
-    let robot = args.params.load_robot()?;
-    // The app opens at the condition `run` and `capture` use, the paper's walk condition 0.99°:
-    // on the default robot a trot forms there at ≈ 117 s (docs/reproduction.md).
-    let params = args.params.params();
-    params.validate().map_err(anyhow::Error::msg)?;
-    crate::app::run(
-        robot,
-        crate::app::AppOptions {
-            params,
-            paused: args.paused,
-            speed: args.speed,
-            size: args.size,
-            exit_after_frames: args.exit_after_frames,
-            screenshot: args.screenshot,
-        },
-    )?;
-    Ok(ExitCode::SUCCESS)
-}
-
-#[cfg(feature = "gui")]
-fn capture(args: CaptureArgs) -> Result<ExitCode> {
-    let robot = args.params.load_robot()?;
-    refuse_overwriting_inputs(&args.out, &args.params.robot_path(), &robot.config)?;
-    let params = args.params.params();
-    params.validate().map_err(anyhow::Error::msg)?;
-    if let Some(until) = args.until_s
-        && until < args.at_s
-    {
-        return usage_error(&format!("--until-s {until} is before --at-s {}", args.at_s));
-    }
-    if let (Some(every_s), Some(until_s)) = (args.every_s, args.until_s) {
-        let frames = (until_s - args.at_s) / every_s;
-        if frames.is_nan() || frames > MAX_CAPTURE_FRAMES as f64 {
-            return usage_error(&format!(
-                "--every-s {every_s} to --until-s {until_s} asks for {frames:.0} frames, at most \
-                 {MAX_CAPTURE_FRAMES}"
-            ));
-        }
-    }
-    let times = crate::app::capture::capture_times(args.at_s, args.every_s.zip(args.until_s));
-    let written = crate::app::capture::capture(
-        &robot,
-        params,
-        &times,
-        args.size,
-        args.camera,
-        !args.no_ui,
-        &args.out,
-    )?;
-    match written.as_slice() {
-        [one] => sayln!(
-            "wrote {} ({}x{}, t = {} s)",
-            one.display(),
-            args.size.0,
-            args.size.1,
-            args.at_s
-        ),
-        many => sayln!(
-            "wrote {} frames {} … {}",
-            many.len(),
-            many[0].display(),
-            many[many.len() - 1].display()
-        ),
-    }
-    Ok(ExitCode::SUCCESS)
 }
 
 fn describe_robot(args: RobotArgs) -> Result<ExitCode> {

@@ -1,6 +1,7 @@
 //! The end-of-run report `quadgait run` prints: the parameters, the maintained gaits, duty
 //! factors, speed and wall time.
 
+use crate::analysis::recovery::Recovery;
 use crate::analysis::{Gait, GaitAnalyzer, gait_name};
 use crate::model::config::ControllerKind;
 use crate::model::{Leg, RobotConfig};
@@ -18,15 +19,37 @@ pub fn summary(result: &ConditionResult, wall_s: f64) -> String {
         p.omega0_deg_s(),
         sim_s
     );
-    head + &changes_lines(result) + &summary_body(result, wall_s)
+    head + &event_lines(result) + &summary_body(result, wall_s)
 }
 
-/// One "then at T s: ..." line per scheduled change that was applied.
-fn changes_lines(result: &ConditionResult) -> String {
+/// The warm start, then one "then at T s: ..." line per scripted change or push that was
+/// applied.
+fn event_lines(result: &ConditionResult) -> String {
+    let warm = (result.warm_start_steps > 0).then(|| {
+        format!(
+            "warm start: the first {:.1} s simulated, not recorded\n",
+            result.warm_start_steps as f64 * result.dt_s
+        )
+    });
+    warm.into_iter()
+        .chain(
+            result
+                .events
+                .iter()
+                .map(|e| format!("then {}\n", e.describe())),
+        )
+        .collect()
+}
+
+/// One line per push: what the gait did after it ([`Recovery`]).
+fn recovery_lines(result: &ConditionResult) -> String {
+    let a = &result.analyzer;
     result
-        .changes
-        .iter()
-        .map(|c| format!("then {}\n", c.describe()))
+        .pushes()
+        .map(|p| {
+            let r = Recovery::of(a.cycles(), p.at_s, a.fell_at_s());
+            format!("after the push at {:.1} s: {}\n", p.at_s, r.describe())
+        })
         .collect()
 }
 
@@ -49,7 +72,7 @@ pub fn run_summary(result: &ConditionResult, config: &RobotConfig, wall_s: f64) 
                 g.half_stroke_mm,
                 sim_s
             );
-            head + &summary_body(result, wall_s)
+            head + &event_lines(result) + &summary_body(result, wall_s)
         }
     }
 }
@@ -76,6 +99,7 @@ pub fn summary_body(result: &ConditionResult, wall_s: f64) -> String {
             );
         }
     }
+    out += &recovery_lines(result);
     let cycles = a.cycles();
     let mut counts: Vec<String> = Gait::ALL
         .iter()

@@ -1,7 +1,9 @@
 //! Files: the per-step run CSV (`run_csv`, its writer and reader), the charts (`charts`), and the
-//! robot for MuJoCo (`mjcf`, `urdf`).
+//! robot for MuJoCo (`mjcf`, `urdf`), and with the `gui` feature animated clips (`clip`).
 
 pub mod charts;
+#[cfg(feature = "gui")]
+pub mod clip;
 pub mod mjcf;
 pub mod run_csv;
 pub mod urdf;
@@ -9,7 +11,9 @@ pub mod urdf;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-pub use run_csv::{RUN_CSV_HEADER, RUN_CSV_POSE_COLUMNS, RunCsvWriter};
+pub use run_csv::{
+    RUN_CSV_FORCE_COLUMNS, RUN_CSV_HEADER, RUN_CSV_POSE_COLUMNS, RunCsvWriter, run_csv_columns,
+};
 
 /// Errors writing or reading a file; each names it.
 #[derive(Debug, thiserror::Error)]

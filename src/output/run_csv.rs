@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use super::OutputError;
 use crate::analysis::{
-    DEFAULT_TOLERANCE_RAD, Episode, GaitAnalyzer, classify, gait_name, phase_differences,
+    Cycle, DEFAULT_TOLERANCE_RAD, Episode, GaitAnalyzer, classify, gait_name, phase_differences,
 };
 use crate::controller::Phase;
 use crate::sim::StepSample;
@@ -30,6 +30,20 @@ pub const RUN_CSV_POSE_COLUMNS: [&str; 5] = [
     "body_up_z",
     "heading_rad",
 ];
+
+/// The outside force on the robot during each step (a push, the app's drag spring; zero
+/// otherwise), newtons, world axes: written by `quadgait run` and the app's export after
+/// [`RUN_CSV_HEADER`], and read back by `plot` to mark pushes.
+pub const RUN_CSV_FORCE_COLUMNS: [&str; 3] = ["ext_fx_n", "ext_fy_n", "ext_fz_n"];
+
+/// The header [`RunCsvWriter`] writes: [`RUN_CSV_HEADER`] then [`RUN_CSV_FORCE_COLUMNS`].
+pub fn run_csv_columns() -> Vec<&'static str> {
+    RUN_CSV_HEADER
+        .iter()
+        .chain(&RUN_CSV_FORCE_COLUMNS)
+        .copied()
+        .collect()
+}
 
 /// Flush at least this often (rows), so a killed run loses at most this many steps (1 s).
 pub const FLUSH_EVERY_ROWS: u64 = 100;
@@ -54,7 +68,7 @@ impl RunCsvWriter {
         };
         let file = File::create(path).map_err(io)?;
         let mut out = BufWriter::new(file);
-        writeln!(out, "{}", RUN_CSV_HEADER.join(",")).map_err(io)?;
+        writeln!(out, "{}", run_csv_columns().join(",")).map_err(io)?;
         Ok(RunCsvWriter {
             path: path.to_owned(),
             out,
@@ -66,12 +80,13 @@ impl RunCsvWriter {
     /// Appends one sample's row.
     pub fn write(&mut self, s: &StepSample) -> Result<(), OutputError> {
         let dphi = phase_differences(s.phases);
-        let mut row: Vec<String> = Vec::with_capacity(13);
+        let mut row: Vec<String> = Vec::with_capacity(16);
         row.push(format!("{:.2}", s.t_s));
         row.extend(s.phases.iter().map(|p| format!("{:.6}", p.rad())));
         row.extend(dphi.iter().map(|d| format!("{d:.6}")));
         row.extend(s.normal_forces_n.iter().map(|n| format!("{n:.4}")));
         row.push(gait_name(classify(dphi, self.tolerance_rad)).to_owned());
+        row.extend(s.external_force_n.to_array().map(|f| format!("{f:.4}")));
         let mut line = row.join(",");
         line.push('\n');
         self.out
@@ -121,6 +136,8 @@ pub struct RunTrace {
     pub stance: Vec<[bool; 4]>,
     /// Maintained episodes (more than five LF cycles), in time order.
     pub episodes: Vec<Episode>,
+    /// Every LF cycle, classified: the chart's gait band.
+    pub cycles: Vec<Cycle>,
     /// Moments to mark with a vertical line and a label, e.g. where `run --change` moved θ'
     /// (the run CSV does not record the parameters, so the plot is told).
     pub marks: Vec<TimeMark>,
@@ -151,18 +168,82 @@ pub fn read_run_csv(path: &Path, contact_threshold_n: f64) -> Result<RunTrace, O
             .push(sample.normal_forces_n.map(|n| n > contact_threshold_n));
     })?;
     trace.episodes = analyzer.maintained();
+    trace.cycles = analyzer.cycles().to_vec();
     Ok(trace)
+}
+
+/// Which optional column groups a run CSV has after [`RUN_CSV_HEADER`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunCsvColumns {
+    /// [`RUN_CSV_FORCE_COLUMNS`] (quadgait's own runs).
+    pub force: bool,
+    /// [`RUN_CSV_POSE_COLUMNS`] (`tools/mujoco_check.py`).
+    pub pose: bool,
+}
+
+impl RunCsvColumns {
+    /// Recognises a header: the base columns, then the force columns, then the pose columns,
+    /// each group optional.
+    fn of(header: &csv::StringRecord) -> Option<Self> {
+        let mut rest: Vec<&str> = header.iter().collect();
+        if rest.len() < RUN_CSV_HEADER.len() || rest[..RUN_CSV_HEADER.len()] != RUN_CSV_HEADER {
+            return None;
+        }
+        rest.drain(..RUN_CSV_HEADER.len());
+        let mut take = |group: &[&str]| {
+            let found = rest.len() >= group.len() && rest[..group.len()] == *group;
+            if found {
+                rest.drain(..group.len());
+            }
+            found
+        };
+        let columns = RunCsvColumns {
+            force: take(&RUN_CSV_FORCE_COLUMNS),
+            pose: take(&RUN_CSV_POSE_COLUMNS),
+        };
+        rest.is_empty().then_some(columns)
+    }
+
+    fn count(self) -> usize {
+        RUN_CSV_HEADER.len()
+            + if self.force {
+                RUN_CSV_FORCE_COLUMNS.len()
+            } else {
+                0
+            }
+            + if self.pose {
+                RUN_CSV_POSE_COLUMNS.len()
+            } else {
+                0
+            }
+    }
+
+    fn name(self, i: usize) -> &'static str {
+        let force: &[&'static str] = if self.force {
+            &RUN_CSV_FORCE_COLUMNS
+        } else {
+            &[]
+        };
+        RUN_CSV_HEADER
+            .iter()
+            .chain(force)
+            .chain(RUN_CSV_POSE_COLUMNS.iter())
+            .nth(i)
+            .copied()
+            .unwrap_or("?")
+    }
 }
 
 /// Streams a run CSV's rows as [`StepSample`]s (with the row's Δφ) to `each`; the one reader
 /// behind `plot` and `summarize`. The header is [`RUN_CSV_HEADER`], optionally followed by
-/// [`RUN_CSV_POSE_COLUMNS`] (written by `tools/mujoco_check.py`); without them the samples'
-/// body stays at the origin, level, heading +x. Returns whether the pose columns were there.
+/// [`RUN_CSV_FORCE_COLUMNS`] (quadgait's runs) and [`RUN_CSV_POSE_COLUMNS`] (written by
+/// `tools/mujoco_check.py`); without the pose the samples' body stays at the origin, level,
+/// heading +x. Returns which optional columns were there.
 /// A malformed last line (a run killed mid-write) is skipped; one anywhere else is an error.
 pub fn for_each_run_sample(
     path: &Path,
     mut each: impl FnMut(&StepSample, [f64; 3]),
-) -> Result<bool, OutputError> {
+) -> Result<RunCsvColumns, OutputError> {
     let err = |why: String| OutputError::Read {
         path: path.to_owned(),
         why,
@@ -172,17 +253,14 @@ pub fn for_each_run_sample(
         .from_path(path)
         .map_err(|e| err(e.to_string()))?;
     let header = rdr.headers().map_err(|e| err(e.to_string()))?;
-    let base = RUN_CSV_HEADER.len();
-    let has_pose = header.len() == base + RUN_CSV_POSE_COLUMNS.len()
-        && header.iter().skip(base).eq(RUN_CSV_POSE_COLUMNS);
-    if !header.iter().take(base).eq(RUN_CSV_HEADER) || !(header.len() == base || has_pose) {
+    let Some(columns) = RunCsvColumns::of(header) else {
         return Err(err(format!(
-            "header is not the run CSV's ({}, optionally then {})",
+            "header is not the run CSV's ({}, optionally then {}, then {})",
             RUN_CSV_HEADER.join(","),
+            RUN_CSV_FORCE_COLUMNS.join(","),
             RUN_CSV_POSE_COLUMNS.join(",")
         )));
-    }
-    let columns = header.len();
+    };
     let mut pending: Option<String> = None;
     let mut rec = csv::StringRecord::new();
     loop {
@@ -208,41 +286,46 @@ pub fn for_each_run_sample(
             }
         }
     }
-    Ok(has_pose)
+    Ok(columns)
 }
 
 fn parse_run_record(
     rec: &csv::StringRecord,
-    columns: usize,
+    columns: RunCsvColumns,
 ) -> Result<(StepSample, [f64; 3]), String> {
-    if rec.len() != columns {
-        return Err(format!("{} columns, expected {columns}", rec.len()));
+    let count = columns.count();
+    if rec.len() != count {
+        return Err(format!("{} columns, expected {count}", rec.len()));
     }
-    let name = |i: usize| {
-        RUN_CSV_HEADER
-            .iter()
-            .chain(RUN_CSV_POSE_COLUMNS.iter())
-            .nth(i)
-            .copied()
-            .unwrap_or("?")
-    };
-    let mut v = [0.0; 12 + RUN_CSV_POSE_COLUMNS.len()];
     // Every column but `gait` (the 13th) is a number.
-    for (slot, i) in v.iter_mut().zip((0..columns).filter(|&i| i != 12)) {
+    let mut v = Vec::with_capacity(count - 1);
+    for i in (0..count).filter(|&i| i != 12) {
         let cell = rec.get(i).unwrap_or("");
-        *slot = cell
+        let x = cell
             .trim()
             .parse::<f64>()
             .ok()
             .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("{} '{cell}' is not a finite number", name(i)))?;
+            .ok_or_else(|| format!("{} '{cell}' is not a finite number", columns.name(i)))?;
+        v.push(x);
     }
-    let (position, up_z, heading) = if columns > RUN_CSV_HEADER.len() {
-        let [x, y, z, up, heading] = [v[12], v[13], v[14], v[15], v[16]];
+    let mut next = 12;
+    let mut group = |n: usize| {
+        next += n;
+        &v[next - n..next]
+    };
+    let external_force_n = if columns.force {
+        let f = group(3);
+        glam::DVec3::new(f[0], f[1], f[2])
+    } else {
+        glam::DVec3::ZERO
+    };
+    let (position, up_z, heading) = if columns.pose {
+        let p = group(5);
         (
-            glam::DVec3::new(x, y, z),
-            up,
-            glam::DVec2::new(heading.cos(), heading.sin()),
+            glam::DVec3::new(p[0], p[1], p[2]),
+            p[3],
+            glam::DVec2::new(p[4].cos(), p[4].sin()),
         )
     } else {
         (glam::DVec3::ZERO, 1.0, glam::DVec2::X)
@@ -254,6 +337,7 @@ fn parse_run_record(
         body_position_m: position,
         body_up_z: up_z,
         body_heading_xy: heading,
+        external_force_n,
     };
     Ok((sample, [v[5], v[6], v[7]]))
 }

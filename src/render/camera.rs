@@ -123,6 +123,15 @@ impl Camera {
         proj * view
     }
 
+    /// The line of sight through a point of the viewport, `ndc` in −1…1 (x right, y up): its
+    /// origin (on the near plane) and unit direction, for picking what the mouse is over.
+    pub fn ray_through(&self, ndc: glam::Vec2, aspect: f32) -> (Vec3, Vec3) {
+        let inverse = self.view_proj(aspect).inverse();
+        let near = inverse.project_point3(ndc.extend(0.0));
+        let far = inverse.project_point3(ndc.extend(1.0));
+        (near, (far - near).normalize_or_zero())
+    }
+
     /// Rotates the orbit by a drag (degrees), keeping the pitch off the poles.
     pub fn orbit(&mut self, d_yaw_deg: f32, d_pitch_deg: f32) {
         self.yaw_deg = (self.yaw_deg + d_yaw_deg).rem_euclid(360.0);
@@ -159,6 +168,17 @@ mod tests {
             assert!(p.x.abs() < 1e-4 && p.y.abs() < 1e-4, "{preset:?}: {p}");
             assert!(p.z > 0.0 && p.z < 1.0, "{preset:?}: depth {p}");
         }
+    }
+
+    #[test]
+    fn the_ray_through_a_pixel_passes_through_what_projects_there() {
+        let cam = Camera::preset(CameraPreset::ThreeQuarter, Vec3::new(0.3, -0.1, 0.1));
+        let vp = cam.view_proj(1.5);
+        let point = Vec3::new(0.35, -0.05, 0.02);
+        let ndc = vp.project_point3(point).truncate();
+        let (origin, dir) = cam.ray_through(ndc, 1.5);
+        let closest = origin + dir * (point - origin).dot(dir);
+        assert!((closest - point).length() < 1e-4, "{closest} vs {point}");
     }
 
     #[test]

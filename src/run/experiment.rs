@@ -10,6 +10,7 @@ use crate::analysis::{DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
 use crate::controller::GaitParams;
 use crate::model::{ConfigError, Robot};
 
+use crate::run::script::{RunEvent, Script};
 use crate::sim::{SimError, Simulation, StepSample};
 
 /// How a condition ended.
@@ -102,6 +103,36 @@ impl ParamChange {
         Ok(change)
     }
 
+    /// The change in `--change`'s syntax, read back exactly by [`ParamChange::parse`].
+    pub fn to_arg(&self) -> String {
+        let mut parts = Vec::new();
+        for (key, v) in [
+            ("theta_deg", self.theta_deg),
+            ("t1_ms", self.t1_ms),
+            ("sigma", self.sigma_ms_per_n),
+        ] {
+            if let Some(v) = v {
+                parts.push(format!("{key}={v}"));
+            }
+        }
+        format!("{}:{}", self.at_s, parts.join(","))
+    }
+
+    /// A plot mark's label: "θ′ 1.50°", "T1 25 ms", "σ′ 10".
+    pub fn short_label(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(v) = self.theta_deg {
+            parts.push(format!("θ′ {v:.2}°"));
+        }
+        if let Some(v) = self.t1_ms {
+            parts.push(format!("T1 {v} ms"));
+        }
+        if let Some(v) = self.sigma_ms_per_n {
+            parts.push(format!("σ′ {v}"));
+        }
+        parts.join(", ")
+    }
+
     /// "at 300.0 s: theta' = 1.50 deg" (only what changes).
     pub fn describe(&self) -> String {
         let mut parts = Vec::new();
@@ -123,12 +154,14 @@ impl ParamChange {
 pub struct ConditionResult {
     /// The parameters it started with.
     pub params: GaitParams,
-    /// The scheduled changes that were applied, in order (empty for a plain condition).
-    pub changes: Vec<ParamChange>,
-    /// The analysis of every step that ran.
+    /// The scripted events that were applied, in order (empty for a plain condition).
+    pub events: Vec<RunEvent>,
+    /// The analysis of every step that ran (the warm start's included).
     pub analyzer: GaitAnalyzer,
-    /// Steps taken.
+    /// Steps taken (the warm start's included).
     pub steps: u64,
+    /// Of them, the warm start's: not handed to the sink.
+    pub warm_start_steps: u64,
     /// The time step they were taken with.
     pub dt_s: f64,
     /// How it ended.
@@ -139,6 +172,22 @@ impl ConditionResult {
     /// Simulated time covered by the steps taken.
     pub fn simulated_s(&self) -> f64 {
         self.steps as f64 * self.dt_s
+    }
+
+    /// The parameter changes that were applied.
+    pub fn changes(&self) -> impl Iterator<Item = &ParamChange> {
+        self.events.iter().filter_map(|e| match e {
+            RunEvent::Change(c) => Some(c),
+            RunEvent::Push(_) => None,
+        })
+    }
+
+    /// The pushes that were applied.
+    pub fn pushes(&self) -> impl Iterator<Item = &crate::sim::Push> {
+        self.events.iter().filter_map(|e| match e {
+            RunEvent::Push(p) => Some(p),
+            RunEvent::Change(_) => None,
+        })
     }
 }
 
@@ -151,15 +200,16 @@ pub fn run_condition(
     stop: &AtomicBool,
     sink: impl FnMut(&StepSample) -> Result<(), String>,
 ) -> Result<ConditionResult, ConfigError> {
-    run_condition_scheduled(robot, params, &[], duration_s, stop, sink)
+    run_condition_scheduled(robot, params, &Script::default(), duration_s, stop, sink)
 }
 
-/// [`run_condition`] with `changes` applied at their times (in any order; a change at or after
-/// the end never applies).
+/// [`run_condition`] with a script: its warm start first (analysed, not sunk), then
+/// `duration_s` more, its events applied at their times (a change at or after the end never
+/// applies).
 pub fn run_condition_scheduled(
     robot: &Robot,
     params: GaitParams,
-    changes: &[ParamChange],
+    script: &Script,
     duration_s: f64,
     stop: &AtomicBool,
     sink: impl FnMut(&StepSample) -> Result<(), String>,
@@ -167,7 +217,7 @@ pub fn run_condition_scheduled(
     let sim = Simulation::new(robot, params)?;
     Ok(step_and_analyse(
         sim,
-        changes,
+        script,
         duration_s,
         robot.config.controller.contact_threshold_n,
         stop,
@@ -183,13 +233,15 @@ pub fn run_simulation(
     stop: &AtomicBool,
     sink: impl FnMut(&StepSample) -> Result<(), String>,
 ) -> ConditionResult {
-    step_and_analyse(sim, &[], duration_s, contact_threshold_n, stop, sink)
+    let script = Script::default();
+    step_and_analyse(sim, &script, duration_s, contact_threshold_n, stop, sink)
 }
 
-/// The one stepping loop behind every headless run.
+/// The one stepping loop behind every headless run. Event times and the warm start are on the
+/// simulation's own clock.
 fn step_and_analyse(
     mut sim: Simulation,
-    changes: &[ParamChange],
+    script: &Script,
     duration_s: f64,
     contact_threshold_n: f64,
     stop: &AtomicBool,
@@ -197,17 +249,11 @@ fn step_and_analyse(
 ) -> ConditionResult {
     let params = sim.params();
     let dt_s = sim.dt_s();
-    // Each change applies before the first step that starts at or after its time; steps are
-    // counted from this call (a fresh simulation starts at 0 s).
-    let mut pending: Vec<(u64, ParamChange)> = changes
-        .iter()
-        .map(|c| (((c.at_s / dt_s) - 1e-9).ceil().max(0.0) as u64, *c))
-        .collect();
-    pending.sort_by_key(|(step, _)| *step);
-    let mut pending = pending.into_iter().peekable();
-    let mut applied = Vec::new();
+    let mut cursor = script.cursor(dt_s);
+    let mut events = Vec::new();
     let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, contact_threshold_n);
-    let steps_total = (duration_s / sim.dt_s()).round() as u64;
+    let warm_start_steps = (script.warm_start_s / dt_s).round() as u64;
+    let steps_total = warm_start_steps + (duration_s / dt_s).round() as u64;
     let mut steps = 0;
     let mut ending = Ending::Completed;
     while steps < steps_total {
@@ -215,14 +261,13 @@ fn step_and_analyse(
             ending = Ending::Interrupted;
             break;
         }
-        while let Some((_, change)) = pending.next_if(|(at_step, _)| *at_step <= steps) {
-            sim.set_params(change.apply(sim.params()));
-            applied.push(change);
-        }
+        events.extend(cursor.apply_due(&mut sim));
         match sim.step() {
             Ok(sample) => {
                 analyzer.push(&sample);
-                if let Err(e) = sink(&sample) {
+                if steps >= warm_start_steps
+                    && let Err(e) = sink(&sample)
+                {
                     ending = Ending::SinkFailed(e);
                     break;
                 }
@@ -236,9 +281,10 @@ fn step_and_analyse(
     }
     ConditionResult {
         params,
-        changes: applied,
+        events,
         analyzer,
         steps,
+        warm_start_steps: warm_start_steps.min(steps),
         dt_s,
         ending,
     }

@@ -13,7 +13,12 @@ use crate::model::build::{RobotHandles, SERVO_DOF_AXIS, build_world};
 use crate::model::config::ServoModel;
 use crate::model::{ConfigError, Leg, Robot};
 
+mod perturb;
 mod snapshot;
+pub use perturb::{
+    AppliedForce, DRAG_DAMPING_N_S_PER_M, DRAG_STIFFNESS_N_PER_M, MAX_DRAG_N, MAX_PUSH_N,
+    MAX_PUSH_S, Push,
+};
 pub use snapshot::{PartPose, Snapshot};
 
 /// Below this height the body has gone through the floor: the simulation has blown up.
@@ -50,6 +55,9 @@ pub struct StepSample {
     pub body_up_z: f64,
     /// The body's forward (x) axis projected on the floor, normalised: its heading.
     pub body_heading_xy: glam::DVec2,
+    /// The outside force (push and drag, [`Push`]) applied during the step that starts here,
+    /// newtons, mean over its physics steps; zero when nothing pushes.
+    pub external_force_n: DVec3,
 }
 
 impl StepSample {
@@ -79,6 +87,8 @@ pub struct Simulation {
     mean_contact_forces_n: [f64; 4],
     /// The toe forces as the rule's sensor reads them (`controller.force_filter_ms`).
     sensor: ForceSensor,
+    /// Pushes and the drag spring.
+    perturbation: perturb::Perturbation,
 }
 
 /// The toe-force sensor the rule reads: a first-order low-pass of the contact force, one update
@@ -167,6 +177,7 @@ impl Simulation {
                 config.controller.force_filter_ms * 1e-3,
                 config.physics.dt_ms * 1e-3,
             ),
+            perturbation: perturb::Perturbation::default(),
         })
     }
 
@@ -244,15 +255,16 @@ impl Simulation {
         let sensed = self.sensor.read(forces);
         self.controller.actuate(t_s, sensed);
         let targets = self.controller.joint_targets();
-        let sample = self.sample_with(t_s, forces);
+        let mut sample = self.sample_with(t_s, forces);
         self.check(&sample)?;
         // rapier panics on some non-finite states instead of returning them; a blow-up must stop
         // the run with a message, not abort it.
-        self.advance_physics(Some(targets))
-            .map_err(|_| SimError::Diverged {
-                t_s,
-                why: "the physics engine failed on a non-finite state".into(),
-            })?;
+        sample.external_force_n =
+            self.advance_physics(Some(targets))
+                .map_err(|_| SimError::Diverged {
+                    t_s,
+                    why: "the physics engine failed on a non-finite state".into(),
+                })?;
         self.step_index += 1;
         Ok(sample)
     }
@@ -319,12 +331,15 @@ impl Simulation {
     /// The physics steps of one control step (`physics.substeps`): before each, the servos
     /// re-apply `targets` (their torque limit follows the joint within the control step); after
     /// each, the toe forces add to the control step's mean, which is what the rule senses.
-    fn advance_physics(&mut self, targets: Option<[JointAngles; 4]>) -> std::thread::Result<()> {
+    /// Returns the mean outside force applied (pushes, the drag spring).
+    fn advance_physics(&mut self, targets: Option<[JointAngles; 4]>) -> std::thread::Result<DVec3> {
         let mut sum_n = [0.0; 4];
+        let mut external_n = DVec3::ZERO;
         for _ in 0..self.substeps {
             if let Some(targets) = targets {
                 self.command_servos(targets);
             }
+            external_n += self.apply_perturbation();
             let world = &mut self.world;
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| world.step()))?;
             for (sum, f) in sum_n.iter_mut().zip(self.contact_forces_n()) {
@@ -332,7 +347,8 @@ impl Simulation {
             }
         }
         self.mean_contact_forces_n = sum_n.map(|f| f / self.substeps as f64);
-        Ok(())
+        self.end_perturbation_step();
+        Ok(external_n / self.substeps as f64)
     }
 
     /// Joint speeds (hip, knee) of every leg, from the multibody's generalised velocity.
@@ -368,6 +384,7 @@ impl Simulation {
             body_position_m: DVec3::new(p.x.into(), p.y.into(), p.z.into()),
             body_up_z: up.z.into(),
             body_heading_xy: heading,
+            external_force_n: DVec3::ZERO,
         }
     }
 

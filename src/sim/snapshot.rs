@@ -37,6 +37,8 @@ pub struct Snapshot {
     pub phases: [Phase; 4],
     /// The body frame's origin.
     pub body_position_m: Vec3,
+    /// The outside forces acting now (a push, the drag spring), to draw as arrows.
+    pub applied_forces: Vec<super::AppliedForce>,
 }
 
 impl Snapshot {
@@ -75,6 +77,7 @@ impl Simulation {
             normal_forces_n: sample.normal_forces_n,
             phases: sample.phases,
             body_position_m: sample.body_position_m.as_vec3(),
+            applied_forces: self.applied_forces(),
         }
     }
 }

@@ -9,7 +9,7 @@ use std::sync::mpsc::{Receiver, channel};
 use std::time::Duration;
 
 use quadgait::app::ui::{Action, UiState};
-use quadgait::app::worker::{Command, Speed, Status, Telemetry, Worker};
+use quadgait::app::worker::{Command, Speed, Status, Telemetry, Worker, WorkerStart};
 use quadgait::controller::Controller;
 use quadgait::controller::GaitParams;
 use quadgait::controller::tegotae::TegotaeParams;
@@ -21,7 +21,12 @@ use quadgait::sim::Simulation;
 fn worker(paused: bool, speed: Speed) -> (Worker, Receiver<()>) {
     let (tx, rx) = channel();
     let robot = Robot::load_default().expect("robot");
-    let w = Worker::spawn(robot, GaitParams::PAPER_WALK, paused, speed, move || {
+    let start = WorkerStart {
+        paused,
+        speed,
+        ..WorkerStart::default()
+    };
+    let w = Worker::spawn(robot, GaitParams::PAPER_WALK, start, move || {
         let _ = tx.send(());
     })
     .expect("spawns");
@@ -289,7 +294,10 @@ fn the_robot_buttons_load_the_one_iteration_variant_which_says_it_is_not_converg
     // The worker restarts on the robot it is given: a new run from t = 0 on one iteration.
     let (w, rx) = worker(false, Speed::Max);
     let before = wait_for(&w, &rx, |t| t.snapshot.t_s > 0.5);
-    w.send(Command::LoadRobot(Box::new(variant)));
+    w.send(Command::LoadRobot(
+        Box::new(variant),
+        Box::new(quadgait::run::provenance::Provenance::new("app run")),
+    ));
     let after = wait_for(&w, &rx, |t| t.run_id > before.run_id);
     w.send(Command::Probe(Box::new(|sim: &mut Simulation| {
         assert_eq!(sim.world().integration_parameters.num_solver_iterations, 1);
@@ -323,8 +331,10 @@ fn with_the_tegotae_rule_the_panel_shows_omega_and_sigma_and_the_worker_applies_
     let w = Worker::spawn(
         robot,
         GaitParams::PAPER_WALK,
-        true,
-        Speed::RealTime(1.0),
+        WorkerStart {
+            paused: true,
+            ..WorkerStart::default()
+        },
         move || {
             let _ = tx.send(());
         },
@@ -442,6 +452,9 @@ fn a_failed_simulation_shows_in_the_status_bar() {
             cycles: 0,
         },
         notices: Vec::new(),
+        cycles: Vec::new(),
+        events: Vec::new(),
+        fast_forward: false,
     });
     h.run();
     h.get_by_label_contains("simulation failed");

@@ -41,6 +41,7 @@ fn synthetic(gait: Gait, cycles: usize, period_s: f64, noise_rad: f64) -> Vec<St
                 body_position_m: DVec3::new(0.03 * t, 0.0, 0.12),
                 body_up_z: 1.0,
                 body_heading_xy: DVec2::X,
+                external_force_n: DVec3::ZERO,
             }
         })
         .collect()

@@ -7,12 +7,13 @@ use std::process::Command;
 
 use glam::Vec3;
 use quadgait::app::capture::{
-    OffscreenScene, camera_for, capture, capture_times, simulate_to_times,
+    CaptureSpec, OffscreenScene, camera_for, capture, capture_times, simulate_to_times,
 };
 use quadgait::controller::GaitParams;
 use quadgait::model::Robot;
 use quadgait::render::offscreen::Image;
 use quadgait::render::{Camera, CameraPreset};
+use quadgait::run::script::Script;
 use quadgait::sim::Snapshot;
 
 fn paper_walk() -> GaitParams {
@@ -96,16 +97,15 @@ fn a_captured_frame_has_the_requested_size() {
     let robot = Robot::load_default().expect("robot");
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("f.png");
-    let written = capture(
-        &robot,
-        paper_walk(),
-        &[0.5],
-        (203, 117),
-        CameraPreset::Side,
-        false,
-        &out,
-    )
-    .expect("captures");
+    let spec = CaptureSpec {
+        times_s: vec![0.5],
+        size: (203, 117),
+        preset: CameraPreset::Side,
+        with_ui: false,
+        out: out.clone(),
+        fps: 10.0,
+    };
+    let written = capture(&robot, paper_walk(), &Script::default(), &spec).expect("captures");
     assert_eq!(written, vec![out.clone()]);
     let img = Image::load_png(&out).expect("a PNG");
     // 203 px rows are 812 bytes, not a multiple of 256: the readback must unpad them.
@@ -305,16 +305,15 @@ fn capture_without_no_ui_includes_the_panels() {
     let dir = tempfile::tempdir().expect("tempdir");
     let (ui_png, bare_png) = (dir.path().join("ui.png"), dir.path().join("bare.png"));
     for (path, with_ui) in [(&ui_png, true), (&bare_png, false)] {
-        capture(
-            &robot,
-            paper_walk(),
-            &[3.0],
-            (1024, 640),
-            CameraPreset::ThreeQuarter,
+        let spec = CaptureSpec {
+            times_s: vec![3.0],
+            size: (1024, 640),
+            preset: CameraPreset::ThreeQuarter,
             with_ui,
-            path,
-        )
-        .expect("captures");
+            out: path.clone(),
+            fps: 10.0,
+        };
+        capture(&robot, paper_walk(), &Script::default(), &spec).expect("captures");
     }
     let (ui, bare) = (
         Image::load_png(&ui_png).expect("png"),

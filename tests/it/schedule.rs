@@ -6,18 +6,19 @@ use std::sync::atomic::AtomicBool;
 use quadgait::controller::GaitParams;
 use quadgait::model::Robot;
 use quadgait::run::experiment::{ParamChange, run_condition, run_condition_scheduled};
+use quadgait::run::script::Script;
 use quadgait::sim::StepSample;
 
 fn samples(robot: &Robot, params: GaitParams, changes: &[ParamChange], s: f64) -> Vec<StepSample> {
     let stop = AtomicBool::new(false);
     let mut out = Vec::new();
-    let r = run_condition_scheduled(robot, params, changes, s, &stop, |x| {
+    let r = run_condition_scheduled(robot, params, &Script::changes(changes), s, &stop, |x| {
         out.push(*x);
         Ok(())
     })
     .expect("runs");
     assert_eq!(
-        r.changes.len(),
+        r.changes().count(),
         changes.iter().filter(|c| c.at_s < s).count()
     );
     out
@@ -104,19 +105,19 @@ fn changes_apply_in_time_order_and_only_before_the_end() {
     let r = run_condition_scheduled(
         &robot,
         with_theta(0.4),
-        &[late, early, theta(50.0, 1.7)],
+        &Script::changes(&[late, early, theta(50.0, 1.7)]),
         10.0,
         &stop,
         |_| Ok(()),
     )
     .expect("runs");
-    assert_eq!(r.changes, vec![early, late]);
+    assert_eq!(r.changes().copied().collect::<Vec<_>>(), vec![early, late]);
     assert_eq!(
         r.params,
         with_theta(0.4),
         "the result keeps the starting parameters"
     );
-    let end = r.changes.iter().fold(r.params, |p, c| c.apply(p));
+    let end = r.changes().fold(r.params, |p, c| c.apply(p));
     assert_eq!(
         end,
         GaitParams {

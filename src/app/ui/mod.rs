@@ -5,18 +5,23 @@
 //! the app renders the scene into.
 
 pub mod compose;
+mod perturb;
 mod plots;
 mod rule;
+
+pub use perturb::{ARROW_M_PER_N, PUSH_IMPULSE_RANGE_NS};
 
 pub use plots::{History, LEG_COLOURS, MAX_HISTORY, MAX_PLOT_POINTS, SPANS_S};
 
 use egui::{Color32, RichText};
 
 use crate::analysis::CurrentGait;
+use crate::analysis::Cycle;
 use crate::analysis::{MAINTAINED_MIN_CYCLES, gait_name};
-use crate::app::worker::{SPEEDS, Speed, Status, Telemetry};
+use crate::app::worker::{Ray, SPEEDS, Speed, Status, Telemetry};
 use crate::controller::GaitParams;
 use crate::render::{Camera, CameraPreset};
+use crate::run::script::RunEvent;
 use crate::sim::{Snapshot, StepSample};
 
 /// Adds the shipped DejaVu Sans as the fallback of egui's fonts: the panels write θ′, σ′, ω0,
@@ -58,6 +63,20 @@ pub enum Action {
     LoadRobot(std::path::PathBuf),
     /// The Tegotae sliders changed (`controller.kind = "tegotae"`).
     SetTegotae(crate::controller::tegotae::TegotaeParams),
+    /// A push button (the push's `at_s` is the worker's to set).
+    Push(crate::sim::Push),
+    /// Ctrl+drag or right-drag began on the 3D view: grab what is under the pointer.
+    Grab(Ray),
+    /// The pull's pointer moved.
+    DragTo(Ray),
+    /// The pull ended.
+    Release,
+    /// Run flat out until the gait is maintained.
+    FastForward,
+    /// F11.
+    ToggleFullscreen,
+    /// Start or stop recording a clip of the window.
+    ToggleRecord,
 }
 
 /// Everything the panels show and edit.
@@ -101,6 +120,20 @@ pub struct UiState {
     /// The size in physical pixels the 3D view had in the last frame: the app renders the scene
     /// at this size.
     pub view_px: (u32, u32),
+    /// The run's classified LF cycles: the gait band under the Δφ plot.
+    pub cycles: Vec<Cycle>,
+    /// What happened to the run (slider moves, pushes): the plots' marks.
+    pub events: Vec<RunEvent>,
+    /// The push buttons' impulse, N·s.
+    pub push_impulse_ns: f64,
+    /// A pull (Ctrl+drag) is under way.
+    pub pulling: bool,
+    /// The worker is fast-forwarding to a maintained gait.
+    pub fast_forward: bool,
+    /// The app is recording a clip.
+    pub recording: bool,
+    /// The panels' zoom factor.
+    pub ui_scale: f32,
     run_id: u64,
     contact_threshold_n: f64,
 }
@@ -127,6 +160,13 @@ impl UiState {
             notices: Vec::new(),
             offscreen: false,
             view_px: (640, 480),
+            cycles: Vec::new(),
+            events: Vec::new(),
+            push_impulse_ns: 0.3,
+            pulling: false,
+            fast_forward: false,
+            recording: false,
+            ui_scale: 1.0,
             run_id: 0,
             contact_threshold_n,
             numerics_caveat: None,
@@ -148,8 +188,13 @@ impl UiState {
     pub fn absorb(&mut self, t: Telemetry) {
         if t.run_id != self.run_id {
             self.history = History::default();
+            self.cycles.clear();
+            self.events.clear();
             self.run_id = t.run_id;
         }
+        self.cycles.extend(t.cycles);
+        self.events.extend(t.events);
+        self.fast_forward = t.fast_forward;
         self.history.extend(&t.samples, self.contact_threshold_n);
         self.camera.track(t.snapshot.body_position_m);
         self.snapshot = Some(t.snapshot);
@@ -173,12 +218,17 @@ impl UiState {
     /// size asked for in [`UiState::view_px`]). Returns what the user did.
     pub fn show(&mut self, ui: &mut egui::Ui, scene: Option<egui::TextureId>) -> Vec<Action> {
         let mut actions = Vec::new();
+        if ui.ctx().zoom_factor() != self.ui_scale {
+            ui.ctx().set_zoom_factor(self.ui_scale);
+        }
         self.shortcuts(ui.ctx(), &mut actions);
         egui::Panel::top("status").show(ui, |ui| self.status_bar(ui));
         egui::Panel::right("controls")
             .resizable(false)
             .exact_size(300.0)
-            .show(ui, |ui| self.controls(ui, &mut actions));
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui, &mut actions))
+            });
         egui::Panel::bottom("plots")
             .resizable(true)
             .default_size(330.0)
@@ -186,7 +236,7 @@ impl UiState {
             .show(ui, |ui| self.plots(ui));
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
-            .show(ui, |ui| self.view(ui, scene));
+            .show(ui, |ui| self.view(ui, scene, &mut actions));
         actions
     }
 
@@ -194,13 +244,17 @@ impl UiState {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
-        let (space, right, back) = ctx.input(|i| {
+        let (space, right, back, f11) = ctx.input(|i| {
             (
                 i.key_pressed(egui::Key::Space),
                 i.key_pressed(egui::Key::ArrowRight),
                 i.key_pressed(egui::Key::Backspace),
+                i.key_pressed(egui::Key::F11),
             )
         });
+        if f11 {
+            actions.push(Action::ToggleFullscreen);
+        }
         if space {
             actions.push(self.toggle_pause());
         }
@@ -294,6 +348,18 @@ impl UiState {
                 actions.push(Action::Reset);
             }
         });
+        let ff = if self.fast_forward {
+            "fast-forwarding…"
+        } else {
+            "▶▶ to a maintained gait"
+        };
+        if ui
+            .add_enabled(!self.fast_forward, egui::Button::new(ff))
+            .on_hover_text("run at max speed until the gait label says maintained, then return")
+            .clicked()
+        {
+            actions.push(Action::FastForward);
+        }
         egui::ComboBox::from_label("speed")
             .selected_text(self.speed.label())
             .show_ui(ui, |ui| {
@@ -304,6 +370,8 @@ impl UiState {
                     }
                 }
             });
+        ui.separator();
+        self.push_controls(ui, actions);
         ui.separator();
         ui.heading("View");
         ui.checkbox(&mut self.camera.follow, "camera follows the robot");
@@ -322,6 +390,16 @@ impl UiState {
             }
         });
         ui.label(RichText::new("drag: orbit · scroll: zoom").weak());
+        ui.horizontal(|ui| {
+            ui.add(egui::Slider::new(&mut self.ui_scale, 0.75..=2.0).text("UI scale"));
+            if ui
+                .button("fullscreen")
+                .on_hover_text("fullscreen (F11)")
+                .clicked()
+            {
+                actions.push(Action::ToggleFullscreen);
+            }
+        });
         ui.separator();
         ui.horizontal(|ui| {
             if ui.button("screenshot").clicked() {
@@ -330,19 +408,36 @@ impl UiState {
             if ui.button("export CSV").clicked() {
                 actions.push(Action::ExportCsv);
             }
+            let record = if self.recording {
+                "■ stop recording"
+            } else {
+                "● record"
+            };
+            if ui
+                .button(record)
+                .on_hover_text("write the window as an animated GIF")
+                .clicked()
+            {
+                actions.push(Action::ToggleRecord);
+            }
         });
         for n in self.notices.iter().rev().take(3) {
             ui.label(RichText::new(n).small());
         }
         ui.separator();
         ui.label(
-            RichText::new("Space pause/resume · → step · Backspace reset")
+            RichText::new("Space pause/resume · → step · Backspace reset · F11 fullscreen")
                 .small()
                 .weak(),
         );
     }
 
-    fn view(&mut self, ui: &mut egui::Ui, scene: Option<egui::TextureId>) {
+    fn view(
+        &mut self,
+        ui: &mut egui::Ui,
+        scene: Option<egui::TextureId>,
+        actions: &mut Vec<Action>,
+    ) {
         let rect = ui.available_rect_before_wrap();
         let ppp = ui.ctx().pixels_per_point();
         self.view_px = (
@@ -357,6 +452,13 @@ impl UiState {
                 egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
                 Color32::WHITE,
             );
+        }
+        if let Some(snapshot) = &self.snapshot {
+            let view_proj = self.camera.view_proj(rect.aspect_ratio());
+            perturb::draw_force_arrows(ui.painter(), rect, view_proj, snapshot);
+        }
+        if self.pull(ui, &response, rect, actions) {
+            return;
         }
         if response.dragged() {
             let d = response.drag_delta();

@@ -5,13 +5,14 @@
 use std::f64::consts::TAU;
 
 use egui::{Color32, RichText};
-use egui_plot::{Legend, Line, Plot, PlotPoints, PlotUi, Points};
+use egui_plot::{Legend, Line, Plot, PlotPoint, PlotPoints, PlotUi, Points, Text, VLine};
 
 use super::UiState;
-use crate::analysis::{footfalls, phase_differences, stance_intervals};
+use crate::analysis::{Cycle, footfalls, phase_differences, stance_intervals};
 use crate::model::Leg;
+use crate::run::script::RunEvent;
 use crate::sim::StepSample;
-use crate::style::LEG_RGB;
+use crate::style::{CHANGE_MARK_RGB, FORCE_RGB, LEG_RGB, gait_band, gait_label};
 
 /// Plot time spans on offer, seconds; `None` is the whole run.
 pub const SPANS_S: [Option<f64>; 5] = [Some(5.0), Some(20.0), Some(60.0), Some(300.0), None];
@@ -147,7 +148,8 @@ impl UiState {
         });
         let w = self.plot_window();
         let avail = ui.available_height();
-        dphi_plot(ui, &w, avail * 0.5);
+        dphi_plot(ui, &w, avail * 0.5 - BAND_HEIGHT, &self.events);
+        gait_band_plot(ui, &w, &self.cycles, &self.events);
         let avail = ui.available_height();
         ui.columns(2, |cols| {
             forces_plot(&mut cols[0], &w, avail);
@@ -192,7 +194,68 @@ fn set_bounds(p: &mut PlotUi, w: &Window, y: std::ops::RangeInclusive<f64>) {
     p.set_plot_bounds_y(y);
 }
 
-fn dphi_plot(ui: &mut egui::Ui, w: &Window, height: f32) {
+/// The gait band's height, points.
+const BAND_HEIGHT: f32 = 34.0;
+
+fn rgb(c: [u8; 3]) -> Color32 {
+    Color32::from_rgb(c[0], c[1], c[2])
+}
+
+/// A vertical line at each event in view: grey for a slider move, the force colour for a push.
+fn event_marks(p: &mut PlotUi, w: &Window, events: &[RunEvent]) {
+    for (k, e) in events.iter().enumerate() {
+        let t = e.at_s();
+        if t < w.x0_s || t > w.x1_s {
+            continue;
+        }
+        let colour = match e {
+            RunEvent::Change(_) => rgb(CHANGE_MARK_RGB),
+            RunEvent::Push(_) => rgb(FORCE_RGB),
+        };
+        p.vline(
+            VLine::new(e.label(), t)
+                .id(("event", k))
+                .color(colour)
+                .width(1.5),
+        );
+    }
+}
+
+/// One coloured segment per LF cycle, in the charts' gait colours, with the events' marks and
+/// their labels: which gait each cycle was, and what was done when.
+fn gait_band_plot(ui: &mut egui::Ui, w: &Window, cycles: &[Cycle], events: &[RunEvent]) {
+    let first = cycles.partition_point(|c| c.end_s < w.x0_s);
+    fixed_plot("gait band", w, BAND_HEIGHT)
+        .show_axes([false, false])
+        .show_grid([false, false])
+        .show_x(false)
+        .show_y(false)
+        .show(ui, |p| {
+            set_bounds(p, w, -1.0..=1.0);
+            for (k, seg) in gait_band(&cycles[first..]).into_iter().enumerate() {
+                let name = seg.gait.map_or("no gait".into(), gait_label);
+                p.line(
+                    Line::new(name, vec![[seg.start_s.max(w.x0_s), 0.0], [seg.end_s, 0.0]])
+                        .id(("band", k))
+                        .width(BAND_HEIGHT * 0.45)
+                        .color(rgb(seg.rgb())),
+                );
+            }
+            event_marks(p, w, events);
+            for (k, e) in events.iter().enumerate() {
+                if (w.x0_s..=w.x1_s).contains(&e.at_s()) {
+                    p.text(
+                        Text::new(e.label(), PlotPoint::new(e.at_s(), 0.0), e.label())
+                            .id(("event label", k))
+                            .anchor(egui::Align2::LEFT_CENTER)
+                            .color(Color32::BLACK),
+                    );
+                }
+            }
+        });
+}
+
+fn dphi_plot(ui: &mut egui::Ui, w: &Window, height: f32, events: &[RunEvent]) {
     fixed_plot("dphi", w, height)
         .legend(Legend::default())
         .include_y(0.0)
@@ -201,6 +264,7 @@ fn dphi_plot(ui: &mut egui::Ui, w: &Window, height: f32) {
         .y_axis_label("Δφ vs LF (rad)")
         .show(ui, |p| {
             set_bounds(p, w, 0.0..=TAU);
+            event_marks(p, w, events);
             for (k, dphi) in w.h.dphi.iter().enumerate() {
                 p.points(
                     Points::new(Leg::ALL[k + 1].label(), w.series(dphi))
@@ -268,6 +332,7 @@ mod tests {
             body_position_m: glam::DVec3::ZERO,
             body_up_z: 1.0,
             body_heading_xy: glam::DVec2::X,
+            external_force_n: glam::DVec3::ZERO,
         }
     }
 

@@ -15,7 +15,7 @@ mod run;
 use crate::style::{LEG_RGB, NO_GAIT_RGB, gait_rgb};
 pub use fig12::{FIG12_SIZE, fig12_chart, fig12_marker_px};
 pub use heatmap::{HEATMAP_SIZE_1D, HEATMAP_SIZE_2D, heatmap_cell_px, heatmap_chart};
-pub use run::{RUN_CHART_MAX_POINTS, RUN_CHART_SIZE, run_chart};
+pub use run::{RUN_CHART_MAX_POINTS, RUN_CHART_SIZE, gait_band_pixel, run_chart};
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};

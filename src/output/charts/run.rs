@@ -8,6 +8,7 @@ use plotters::prelude::*;
 use super::*;
 use crate::analysis::stance_intervals;
 use crate::output::run_csv::{RunTrace, TimeMark};
+use crate::style::gait_band;
 
 /// Size of [`run_chart`]'s image, pixels.
 pub const RUN_CHART_SIZE: (u32, u32) = (1400, 800);
@@ -31,6 +32,37 @@ const RUN_SPLIT_Y: u32 = 560;
 /// Legs of the footfall rows, top to bottom.
 const FOOTFALL_LEGS: [(&str, usize); 4] = [("LF", 0), ("LH", 1), ("RF", 2), ("RH", 3)];
 
+/// The lower panel's row of the gait band, above the footfall rows (LF at 3 … RH at 0).
+const BAND_ROW: f64 = 4.3;
+
+/// The lower panel's vertical range: the footfall rows and the gait band.
+const LOWER_Y: std::ops::Range<f64> = -0.5..4.9;
+
+/// The time axis `run_chart` draws `trace` over.
+fn time_range(t: &[f64]) -> std::ops::Range<f64> {
+    let (t_lo, t_hi) = t
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+            (lo.min(x), hi.max(x))
+        });
+    if t_hi > t_lo {
+        t_lo..t_hi
+    } else {
+        (t_lo - 0.5)..(t_hi + 0.5)
+    }
+}
+
+/// The pixel of [`run_chart`]'s image where the gait band shows time `t_s` of `trace` (for
+/// checking the band's colours against the cycles).
+pub fn gait_band_pixel(trace: &RunTrace, t_s: f64) -> (i32, i32) {
+    let bottom = RUN_LAYOUT.frame(
+        RUN_SPLIT_Y..RUN_LAYOUT.size.1,
+        time_range(&trace.t_s),
+        LOWER_Y,
+    );
+    bottom.px(t_s, BAND_ROW)
+}
+
 /// Draws one run like the paper's Figs. 10–11 as a 1400×800 PNG: on top the phase differences
 /// Δφ of LH, RF and RH behind LF against time (0 to 2π), over a background shaded with the colour
 /// and name of each maintained gait episode; below, the footfall diagram (rows LF, LH, RF, RH, a
@@ -49,21 +81,12 @@ pub fn run_chart(path: &Path, trace: &RunTrace, title: &str) -> Result<(), Chart
         });
     }
     let t = &trace.t_s[..n];
-    let (t_lo, t_hi) = t
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
-            (lo.min(x), hi.max(x))
-        });
-    let x_range = if t_hi > t_lo {
-        t_lo..t_hi
-    } else {
-        (t_lo - 0.5)..(t_hi + 0.5)
-    };
+    let x_range = time_range(t);
     let l = RUN_LAYOUT;
     let quarter = std::f64::consts::FRAC_PI_2;
     // Δφ is plotted in quarter cycles, so that the axis' integer ticks are 0, π/2, π, 3π/2, 2π.
     let top = l.frame(l.title_h..RUN_SPLIT_Y, x_range.clone(), -0.06..4.06);
-    let bottom = l.frame(RUN_SPLIT_Y..l.size.1, x_range.clone(), -0.5..3.5);
+    let bottom = l.frame(RUN_SPLIT_Y..l.size.1, x_range.clone(), LOWER_Y);
     let px_s = (x_range.end - x_range.start) / f64::from((top.right - top.left).max(1));
     let stride = n.div_ceil(RUN_CHART_MAX_POINTS).max(1);
     render(path, l.size, |root| {
@@ -119,11 +142,14 @@ pub fn run_chart(path: &Path, trace: &RunTrace, title: &str) -> Result<(), Chart
             )?;
         }
         // Marks on top of the points, so a change of θ' is visible where the phases are dense.
-        let marks: Vec<&TimeMark> = trace
+        let mut marks: Vec<&TimeMark> = trace
             .marks
             .iter()
             .filter(|m| top.x.contains(&m.t_s))
             .collect();
+        marks.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+        // Labels of marks close together go on rows above one another, not over one another.
+        let mut row_ends: Vec<i32> = Vec::new();
         for m in &marks {
             chart.draw_series(std::iter::once(plotters::element::DashedPathElement::new(
                 vec![(m.t_s, top.y.start), (m.t_s, top.y.end)],
@@ -132,9 +158,18 @@ pub fn run_chart(path: &Path, trace: &RunTrace, title: &str) -> Result<(), Chart
                 BLACK.stroke_width(2),
             )))?;
             let (x, y) = top.px(m.t_s, top.y.start);
+            let width = 7 * m.label.chars().count() as i32 + 12;
+            let row = row_ends
+                .iter()
+                .position(|&end| x + 7 > end)
+                .unwrap_or(row_ends.len());
+            if row == row_ends.len() {
+                row_ends.push(0);
+            }
+            row_ends[row] = x + 7 + width;
             root.draw(&Text::new(
                 m.label.clone(),
-                (x + 7, y - 18),
+                (x + 7, y - 18 - 16 * row as i32),
                 font(13).pos(Pos::new(HPos::Left, VPos::Top)),
             ))?;
         }
@@ -187,7 +222,7 @@ pub fn run_chart(path: &Path, trace: &RunTrace, title: &str) -> Result<(), Chart
         feet.configure_mesh()
             .disable_x_mesh()
             .disable_y_mesh()
-            .y_labels(4)
+            .y_labels(6)
             .y_label_formatter(&leg_label)
             .x_labels(14)
             .x_desc("time (s)")
@@ -204,12 +239,47 @@ pub fn run_chart(path: &Path, trace: &RunTrace, title: &str) -> Result<(), Chart
                     }),
             )?;
         }
-        draw_legend(
-            &lower_legend,
-            20,
-            "",
-            &[(Swatch::Block(STANCE_DARK), "stance".into())],
-        )?;
+        draw_gait_band(&mut feet, trace, &bottom.x)?;
+        let (x, y) = bottom.px(bottom.x.start, BAND_ROW);
+        root.draw(&Text::new(
+            "gait",
+            (x - 8, y),
+            font(14).pos(Pos::new(HPos::Right, VPos::Center)),
+        ))?;
+        let mut entries = vec![(Swatch::Block(STANCE_DARK), "stance".into())];
+        let mut band_gaits: Vec<Option<Gait>> = trace.cycles.iter().map(|c| c.gait).collect();
+        band_gaits.sort();
+        band_gaits.dedup();
+        entries.extend(band_gaits.into_iter().map(|g| {
+            let name = g.map_or("cycle: no gait".into(), |g| format!("cycle: {}", label(g)));
+            (Swatch::Block(rgb(gait_rgb(g))), name)
+        }));
+        draw_legend(&lower_legend, 20, "", &entries)?;
         Ok(())
     })
+}
+
+/// One bar per LF cycle in its gait's colour (merged where neighbours match), and a tick at
+/// each mark, on the lower panel's band row.
+fn draw_gait_band<DB: DrawingBackend>(
+    feet: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    trace: &RunTrace,
+    x: &std::ops::Range<f64>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    feet.draw_series(gait_band(&trace.cycles).into_iter().map(|seg| {
+        Rectangle::new(
+            [
+                (seg.start_s.max(x.start), BAND_ROW - 0.3),
+                (seg.end_s.min(x.end), BAND_ROW + 0.3),
+            ],
+            rgb(seg.rgb()).filled(),
+        )
+    }))?;
+    feet.draw_series(trace.marks.iter().filter(|m| x.contains(&m.t_s)).map(|m| {
+        PathElement::new(
+            vec![(m.t_s, BAND_ROW - 0.45), (m.t_s, BAND_ROW + 0.45)],
+            BLACK.stroke_width(2),
+        )
+    }))?;
+    Ok(())
 }

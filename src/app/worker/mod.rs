@@ -8,121 +8,29 @@
 //! The worker owns the whole run's samples, so "export CSV" writes exactly what `quadgait run`
 //! would have written for the same steps.
 
-use std::path::PathBuf;
+mod protocol;
+
+pub use protocol::{
+    Command, HISTORY_CAP, MAX_PENDING_SAMPLES, Probe, Ray, SPEEDS, Speed, Status, Telemetry,
+    WorkerStart,
+};
+
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, TryRecvError};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crate::analysis::{CurrentGait, DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
+use crate::analysis::{CurrentGait, DEFAULT_TOLERANCE_RAD, GaitAnalyzer, MAINTAINED_MIN_CYCLES};
 use crate::controller::Controller;
 use crate::controller::GaitParams;
 use crate::controller::tegotae::TegotaeParams;
 use crate::model::Robot;
 use crate::output::RunCsvWriter;
-use crate::sim::{Simulation, Snapshot, StepSample};
-
-/// How fast simulated time runs against the wall clock.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Speed {
-    /// This many simulated seconds per wall second.
-    RealTime(f64),
-    /// As fast as the CPU allows.
-    Max,
-}
-
-/// The speeds offered in the UI.
-pub const SPEEDS: [Speed; 7] = [
-    Speed::RealTime(0.25),
-    Speed::RealTime(0.5),
-    Speed::RealTime(1.0),
-    Speed::RealTime(2.0),
-    Speed::RealTime(4.0),
-    Speed::RealTime(16.0),
-    Speed::Max,
-];
-
-impl Speed {
-    /// "0.25×", "max".
-    pub fn label(self) -> String {
-        match self {
-            Speed::RealTime(f) => format!("{f}×"),
-            Speed::Max => "max".into(),
-        }
-    }
-}
-
-/// A test hook: runs on the worker's simulation (fault injection).
-pub type Probe = Box<dyn FnOnce(&mut Simulation) + Send>;
-
-/// What the UI asks of the worker.
-pub enum Command {
-    /// New θ', T1, σ' for the running simulation (takes effect at the next actuation).
-    SetParams(GaitParams),
-    /// Stop advancing simulated time.
-    Pause,
-    /// Go on.
-    Resume,
-    /// One 10 ms step (while paused).
-    Step,
-    /// Back to the start state with the current parameters.
-    Reset,
-    /// Back to the start state on another robot, with the current parameters.
-    LoadRobot(Box<Robot>),
-    /// New ω, σ for a running Tegotae rule (ignored by the paper's rule); kept across resets.
-    SetTegotae(TegotaeParams),
-    /// Change the speed.
-    SetSpeed(Speed),
-    /// Write the run so far as CSV (the `quadgait run` schema); the result comes back as a notice.
-    ExportCsv(PathBuf),
-    /// Run a closure on the simulation (tests inject faults this way).
-    Probe(Probe),
-}
-
-/// The worker's state as the UI sees it.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Status {
-    /// Advancing.
-    Running,
-    /// Paused.
-    Paused,
-    /// The simulation failed (diverged, NaN, a panic); reset recovers.
-    Faulted(String),
-}
-
-/// Most samples of a run the worker keeps for "export CSV": 10 000 s at 10 ms, 120 MB. Longer
-/// runs (hours at `Speed::Max`) export their last 10 000 s; `quadgait run` streams any length.
-pub const HISTORY_CAP: usize = 1_000_000;
-
-/// Most samples kept waiting for the UI; older ones are dropped from the UI's plots (never from
-/// the worker's run, which the CSV export writes).
-pub const MAX_PENDING_SAMPLES: usize = 200_000;
-
-/// What the worker publishes.
-#[derive(Clone, Debug)]
-pub struct Telemetry {
-    /// Incremented by every reset: the UI clears its plots when it changes.
-    pub run_id: u64,
-    /// The latest state.
-    pub snapshot: Snapshot,
-    /// Samples since the UI last took them.
-    pub samples: Vec<StepSample>,
-    /// The parameters the simulation runs with.
-    pub params: GaitParams,
-    /// Running, paused or failed.
-    pub status: Status,
-    /// The speed asked for.
-    pub speed: Speed,
-    /// Simulated seconds per wall second over the last half second.
-    pub real_time_factor: f64,
-    /// Steps per wall second over the last half second.
-    pub steps_per_s: f64,
-    /// The gait now.
-    pub gait: CurrentGait,
-    /// One-off messages (an export written or failed).
-    pub notices: Vec<String>,
-}
+use crate::run::experiment::ParamChange;
+use crate::run::provenance::Provenance;
+use crate::run::script::{RunEvent, Script, ScriptCursor};
+use crate::sim::{Push, Simulation, StepSample};
 
 type Waker = Box<dyn Fn() + Send>;
 
@@ -135,13 +43,13 @@ pub struct Worker {
 }
 
 impl Worker {
-    /// Starts a worker running `params` on `robot`, paused or not; `wake` is called (from the
-    /// worker thread) whenever new telemetry is waiting.
+    /// Starts a worker running `params` on `robot` as `start` says; `wake` is called (from the
+    /// worker thread) whenever new telemetry is waiting. The warm start runs on the worker's
+    /// thread before its first telemetry, so the first frame already shows the gait it formed.
     pub fn spawn(
         robot: Robot,
         params: GaitParams,
-        paused: bool,
-        speed: Speed,
+        start: WorkerStart,
         wake: impl Fn() + Send + 'static,
     ) -> Result<Worker, crate::model::ConfigError> {
         let sim = Simulation::new(&robot, params)?;
@@ -149,12 +57,17 @@ impl Worker {
         let slot = Arc::new(Mutex::new(None));
         let alive = Arc::new(AtomicBool::new(true));
         let mut state = WorkerState::new(robot, sim, rx, slot.clone(), Box::new(wake));
-        state.paused = paused;
-        state.speed = speed;
+        state.paused = start.paused;
+        state.speed = start.speed;
+        state.cursor = start.script.cursor(state.sim.dt_s());
+        state.script = start.script;
+        state.record = start.record;
+        state.start_params = params;
         let alive_t = alive.clone();
         let thread = std::thread::Builder::new()
             .name("quadgait-sim".into())
             .spawn(move || {
+                state.warm_start();
                 state.run();
                 alive_t.store(false, Ordering::SeqCst);
             })
@@ -220,6 +133,23 @@ struct WorkerState {
     rates: (f64, f64),
     /// The Tegotae sliders' ω, σ once moved (re-applied after a reset).
     tegotae: Option<TegotaeParams>,
+    /// The start's script (replayed by a reset) and where the run is in it.
+    script: Script,
+    cursor: ScriptCursor,
+    /// Everything that happened to this run, for the export's sidecar.
+    events: Vec<RunEvent>,
+    /// What happened since the last publish.
+    new_events: Vec<RunEvent>,
+    /// The analyzer's cycles already published.
+    cycles_published: usize,
+    /// The speed to return to once fast-forwarding has reached a maintained gait.
+    fast_forward_from: Option<Speed>,
+    /// How far along the camera ray the grabbed point was, metres.
+    grab_depth_m: Option<f64>,
+    /// The export sidecar's robot record.
+    record: Provenance,
+    /// The parameters the run started with (a reset starts again from the current ones).
+    start_params: GaitParams,
 }
 
 /// How long the worker steps flat out before it looks at its channel and publishes.
@@ -256,6 +186,23 @@ impl WorkerState {
             rate_window: (now, 0),
             rates: (0.0, 0.0),
             tegotae: None,
+            script: Script::default(),
+            cursor: Script::default().cursor(1.0),
+            events: Vec::new(),
+            new_events: Vec::new(),
+            cycles_published: 0,
+            fast_forward_from: None,
+            grab_depth_m: None,
+            record: Provenance::new("app run"),
+            start_params: GaitParams::PAPER_WALK,
+        }
+    }
+
+    /// Steps through the start's warm start (no publishing, no waiting).
+    fn warm_start(&mut self) {
+        let steps = (self.script.warm_start_s / self.sim.dt_s()).round() as u64;
+        while self.sim.step_index() < steps && self.fault.is_none() {
+            self.step_once();
         }
     }
 
@@ -327,6 +274,8 @@ impl WorkerState {
     }
 
     fn step_once(&mut self) {
+        let due = self.cursor.apply_due(&mut self.sim);
+        self.log(due);
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.sim.step()));
         match result {
             Ok(Ok(s)) => {
@@ -335,6 +284,10 @@ impl WorkerState {
                     self.history.pop_front();
                 }
                 self.history.push_back(s);
+                if self.pending.len() >= MAX_PENDING_SAMPLES {
+                    // A long warm start: the UI's plots get the newest samples.
+                    self.pending.drain(..MAX_PENDING_SAMPLES / 2);
+                }
                 self.pending.push(s);
             }
             Ok(Err(e)) => self.fault = Some(e.to_string()),
@@ -351,6 +304,7 @@ impl WorkerState {
 
     fn reset(&mut self) {
         let params = self.sim.params();
+        self.start_params = params;
         match Simulation::new(&self.robot, params) {
             Ok(sim) => {
                 self.sim = sim;
@@ -366,14 +320,60 @@ impl WorkerState {
         );
         self.history.clear();
         self.pending.clear();
+        self.events.clear();
+        self.new_events.clear();
+        self.cycles_published = 0;
+        self.grab_depth_m = None;
+        self.cursor = self.script.cursor(self.sim.dt_s());
+        self.warm_start();
         self.restart_schedule();
+    }
+
+    /// Records events that happened to the run.
+    fn log(&mut self, events: Vec<RunEvent>) {
+        self.events.extend(&events);
+        self.new_events.extend(events);
     }
 
     fn handle(&mut self, c: Command) {
         match c {
             Command::SetParams(p) => {
                 if p.validate().is_ok() {
+                    let change = change_between(self.sim.time_s(), self.sim.params(), p);
                     self.sim.set_params(p);
+                    self.log(change.map(RunEvent::Change).into_iter().collect());
+                }
+            }
+            Command::Push(p) => {
+                let push = Push {
+                    at_s: self.sim.time_s(),
+                    ..p
+                };
+                self.sim.start_push(&push);
+                self.log(vec![RunEvent::Push(push)]);
+            }
+            Command::Grab(ray) => {
+                self.grab_depth_m = self
+                    .sim
+                    .grab(ray.origin_m, ray.direction)
+                    .map(|hit| (hit - ray.origin_m).length());
+            }
+            Command::DragTo(ray) => {
+                if let Some(depth) = self.grab_depth_m {
+                    let target = ray.origin_m + ray.direction.normalize_or_zero() * depth;
+                    self.sim.drag_to(target);
+                }
+            }
+            Command::Release => {
+                self.sim.release();
+                self.grab_depth_m = None;
+            }
+            Command::FastForward => {
+                if self.fast_forward_from.is_none() && !self.gait_maintained() {
+                    self.fast_forward_from = Some(self.speed);
+                    self.speed = Speed::Max;
+                    self.paused = false;
+                    self.restart_schedule();
                 }
             }
             Command::Pause => self.paused = true,
@@ -387,8 +387,9 @@ impl WorkerState {
                 }
             }
             Command::Reset => self.reset(),
-            Command::LoadRobot(robot) => {
+            Command::LoadRobot(robot, record) => {
                 self.robot = *robot;
+                self.record = *record;
                 self.tegotae = None;
                 self.reset();
             }
@@ -400,6 +401,7 @@ impl WorkerState {
             }
             Command::SetSpeed(s) => {
                 self.speed = s;
+                self.fast_forward_from = None;
                 self.restart_schedule();
             }
             Command::ExportCsv(path) => {
@@ -425,17 +427,47 @@ impl WorkerState {
         self.publish();
     }
 
-    fn export(&self, path: &std::path::Path) -> Result<u64, crate::output::OutputError> {
-        let mut w = RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD)?;
+    /// The run so far in `quadgait run`'s CSV, with a sidecar recording the robot, the start's
+    /// parameters and warm start, and every slider move and push at its time.
+    fn export(&self, path: &std::path::Path) -> Result<u64, String> {
+        let mut w = RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD).map_err(|e| e.to_string())?;
         for s in &self.history {
-            w.write(s)?;
+            w.write(s).map_err(|e| e.to_string())?;
         }
-        w.flush()?;
+        w.flush().map_err(|e| e.to_string())?;
+        let mut p = self.record.clone();
+        let start = self.start_params;
+        p.set("theta_deg", start.theta_deg);
+        p.set("t1_ms", start.t1_ms);
+        p.set("sigma_ms_per_n", start.sigma_ms_per_n);
+        p.set("duration_s", self.sim.time_s());
+        let script = Script {
+            events: self.events.clone(),
+            warm_start_s: self.script.warm_start_s,
+        };
+        script.record(&mut p);
+        p.write_for(path).map_err(|e| e.to_string())?;
         Ok(w.rows())
     }
 
     fn current_gait(&self) -> CurrentGait {
         CurrentGait::of(&self.analyzer)
+    }
+
+    fn gait_maintained(&self) -> bool {
+        let g = self.current_gait();
+        g.gait.is_some() && g.cycles >= MAINTAINED_MIN_CYCLES
+    }
+
+    /// Ends a fast-forward once the gait is maintained.
+    fn check_fast_forward(&mut self) {
+        if self.fast_forward_from.is_some() && (self.gait_maintained() || !self.running()) {
+            self.speed = self
+                .fast_forward_from
+                .take()
+                .unwrap_or(Speed::RealTime(1.0));
+            self.restart_schedule();
+        }
     }
 
     fn publish(&mut self) {
@@ -452,11 +484,15 @@ impl WorkerState {
             (None, true) => Status::Paused,
             (None, false) => Status::Running,
         };
+        self.check_fast_forward();
         let Ok(mut slot) = self.slot.lock() else {
             return;
         };
         let mut samples = std::mem::take(&mut self.pending);
         let mut notices = std::mem::take(&mut self.notices);
+        let mut events = std::mem::take(&mut self.new_events);
+        let mut cycles = self.analyzer.cycles()[self.cycles_published..].to_vec();
+        self.cycles_published = self.analyzer.cycles().len();
         if let Some(old) = slot.take()
             && old.run_id == self.run_id
         {
@@ -469,6 +505,12 @@ impl WorkerState {
             let mut n = old.notices;
             n.append(&mut notices);
             notices = n;
+            let mut e = old.events;
+            e.append(&mut events);
+            events = e;
+            let mut c = old.cycles;
+            c.append(&mut cycles);
+            cycles = c;
         }
         *slot = Some(Telemetry {
             run_id: self.run_id,
@@ -481,6 +523,9 @@ impl WorkerState {
             steps_per_s: if self.running() { self.rates.1 } else { 0.0 },
             gait: self.current_gait(),
             notices,
+            cycles,
+            events,
+            fast_forward: self.fast_forward_from.is_some(),
         });
         drop(slot);
         (self.wake)();
@@ -492,4 +537,17 @@ fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
         .map(|s| s.to_string())
         .or_else(|| p.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// The slider move from `old` to `new` at `at_s`, naming only what changed (none if nothing did).
+fn change_between(at_s: f64, old: GaitParams, new: GaitParams) -> Option<ParamChange> {
+    let moved = |a: f64, b: f64| (a != b).then_some(b);
+    let change = ParamChange {
+        at_s,
+        theta_deg: moved(old.theta_deg, new.theta_deg),
+        t1_ms: moved(old.t1_ms, new.t1_ms),
+        sigma_ms_per_n: moved(old.sigma_ms_per_n, new.sigma_ms_per_n),
+    };
+    (change.theta_deg.is_some() || change.t1_ms.is_some() || change.sigma_ms_per_n.is_some())
+        .then_some(change)
 }

@@ -1,0 +1,115 @@
+//! The commands that draw: the app (`quadgait` with no subcommand) and `capture`, both run by
+//! the same script flags as `run` (`--warm-start-s`, `--change`, `--push`).
+
+use std::process::ExitCode;
+
+use anyhow::Result;
+
+use super::{AppArgs, CaptureArgs, refuse_overwriting_inputs, usage_error};
+use crate::app::capture::{CaptureSpec, capture_times};
+use crate::run::provenance::Provenance;
+
+/// Most frames one `capture` writes (20 minutes at 30 frames per second).
+const MAX_CAPTURE_FRAMES: usize = 36_000;
+
+/// The app, opening at the condition `run` and `capture` use (the paper's walk condition 0.99°,
+/// where the default robot forms a trot, docs/reproduction.md), after the warm start.
+pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    let params = args.params.params();
+    params.validate().map_err(anyhow::Error::msg)?;
+    if let Some(why) = args.script.problem(&robot, params, f64::INFINITY) {
+        return usage_error(&why);
+    }
+    let mut record = Provenance::new("app run");
+    record.set_robot(&args.params.robot_path(), &args.params.config_overrides())?;
+    crate::app::run(
+        robot,
+        crate::app::AppOptions {
+            params,
+            start: crate::app::worker::WorkerStart {
+                paused: args.paused,
+                speed: args.speed,
+                script: args.script.script(),
+                record,
+            },
+            size: args.size,
+            fullscreen: args.fullscreen,
+            ui_scale: args.ui_scale,
+            exit_after_frames: args.exit_after_frames,
+            screenshot: args.screenshot,
+        },
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Frames drawn offscreen: a PNG, a numbered PNG sequence, or a GIF/MP4 clip. `--at-s` and
+/// `--until-s` count from the end of the warm start.
+pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
+    let robot = args.params.load_robot()?;
+    refuse_overwriting_inputs(&args.out, &args.params.robot_path(), &robot.config)?;
+    let params = args.params.params();
+    params.validate().map_err(anyhow::Error::msg)?;
+    if let Some(until) = args.until_s
+        && until < args.at_s
+    {
+        return usage_error(&format!("--until-s {until} is before --at-s {}", args.at_s));
+    }
+    if let (Some(every_s), Some(until_s)) = (args.every_s, args.until_s) {
+        let frames = (until_s - args.at_s) / every_s;
+        if frames.is_nan() || frames > MAX_CAPTURE_FRAMES as f64 {
+            return usage_error(&format!(
+                "--every-s {every_s} to --until-s {until_s} asks for {frames:.0} frames, at most \
+                 {MAX_CAPTURE_FRAMES}"
+            ));
+        }
+    }
+    let script = args.script.script();
+    let warm_s = script.warm_start_s;
+    let end_s = warm_s + args.until_s.unwrap_or(args.at_s);
+    if let Some(why) = args.script.problem(&robot, params, end_s + 1e-9) {
+        return usage_error(&why);
+    }
+    let times: Vec<f64> = capture_times(args.at_s, args.every_s.zip(args.until_s))
+        .into_iter()
+        .map(|t| warm_s + t)
+        .collect();
+    // A clip plays in real time unless --fps says otherwise (e.g. a time-lapse).
+    let fps = args
+        .fps
+        .unwrap_or_else(|| args.every_s.map_or(10.0, |dt| (1.0 / dt).clamp(1.0, 50.0)));
+    let spec = CaptureSpec {
+        times_s: times,
+        size: args.size,
+        preset: args.camera,
+        with_ui: !args.no_ui,
+        out: args.out.clone(),
+        fps,
+    };
+    let written = crate::app::capture::capture(&robot, params, &script, &spec)?;
+    let frames = spec.times_s.len();
+    match written.as_slice() {
+        [one] if frames > 1 => super::say(&format!(
+            "wrote {} ({frames} frames of {}x{} at {fps} fps, t = {:.2} … {:.2} s)\n",
+            one.display(),
+            args.size.0,
+            args.size.1,
+            spec.times_s[0],
+            spec.times_s[frames - 1]
+        )),
+        [one] => super::say(&format!(
+            "wrote {} ({}x{}, t = {} s)\n",
+            one.display(),
+            args.size.0,
+            args.size.1,
+            spec.times_s[0]
+        )),
+        many => super::say(&format!(
+            "wrote {} frames {} … {}\n",
+            many.len(),
+            many[0].display(),
+            many[many.len() - 1].display()
+        )),
+    }
+    Ok(ExitCode::SUCCESS)
+}

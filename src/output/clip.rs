@@ -1,0 +1,203 @@
+//! Clips for slides and supplements: frames (RGBA, one size) written as an animated GIF by the
+//! `gif` crate, or as an H.264 MP4 by piping raw frames to `ffmpeg` when it is on PATH. The clip
+//! goes to a temp file beside the output and is renamed into place when finished, so a failed or
+//! interrupted capture never leaves a broken clip under the asked-for name.
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, Command, Stdio};
+
+/// What a clip's file name asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ClipFormat {
+    /// `.gif`.
+    Gif,
+    /// `.mp4`, through ffmpeg.
+    Mp4,
+}
+
+impl ClipFormat {
+    /// The format `path`'s extension names, if it is a clip's.
+    pub fn of(path: &Path) -> Option<Self> {
+        let ext = path.extension()?.to_string_lossy().to_ascii_lowercase();
+        match ext.as_str() {
+            "gif" => Some(ClipFormat::Gif),
+            "mp4" => Some(ClipFormat::Mp4),
+            _ => None,
+        }
+    }
+}
+
+/// Errors writing a clip; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum ClipError {
+    /// `ffmpeg` could not be started.
+    #[error(
+        "writing {path} needs ffmpeg on PATH ({why}); install it (apt install ffmpeg) or write a .gif"
+    )]
+    NoFfmpeg {
+        /// The clip.
+        path: PathBuf,
+        /// Why it could not start.
+        why: String,
+    },
+    /// Writing or finishing the clip failed.
+    #[error("cannot write {path}: {why}")]
+    Write {
+        /// The clip.
+        path: PathBuf,
+        /// Why.
+        why: String,
+    },
+}
+
+enum Sink {
+    Gif(gif::Encoder<BufWriter<std::fs::File>>),
+    Ffmpeg(Child, BufWriter<ChildStdin>),
+}
+
+/// A clip being written, frame by frame.
+pub struct ClipWriter {
+    path: PathBuf,
+    tmp: PathBuf,
+    size: (u32, u32),
+    fps: f64,
+    frames: u64,
+    /// `None` once finished.
+    sink: Option<Sink>,
+}
+
+impl ClipWriter {
+    /// Starts a clip of `size` frames at `fps` frames per second, in the format `path` names.
+    pub fn create(path: &Path, size: (u32, u32), fps: f64) -> Result<Self, ClipError> {
+        let fail = |why: String| ClipError::Write {
+            path: path.to_owned(),
+            why,
+        };
+        let format = ClipFormat::of(path).ok_or_else(|| fail("not a .gif or .mp4".into()))?;
+        crate::output::ensure_replaceable(path).map_err(|e| fail(e.to_string()))?;
+        let tmp = crate::output::temp_beside(path, &format!(".{}", extension(format)));
+        let sink = match format {
+            ClipFormat::Gif => {
+                let file = std::fs::File::create(&tmp).map_err(|e| fail(e.to_string()))?;
+                let (w, h) = (size.0 as u16, size.1 as u16);
+                let mut enc = gif::Encoder::new(BufWriter::new(file), w, h, &[])
+                    .map_err(|e| fail(e.to_string()))?;
+                enc.set_repeat(gif::Repeat::Infinite)
+                    .map_err(|e| fail(e.to_string()))?;
+                Sink::Gif(enc)
+            }
+            ClipFormat::Mp4 => ffmpeg(path, &tmp, size, fps)?,
+        };
+        Ok(ClipWriter {
+            path: path.to_owned(),
+            tmp,
+            size,
+            fps,
+            frames: 0,
+            sink: Some(sink),
+        })
+    }
+
+    /// Appends one frame: `width × height × 4` RGBA bytes of the clip's size.
+    pub fn write_frame(&mut self, rgba: &[u8]) -> Result<(), ClipError> {
+        let (w, h) = self.size;
+        if rgba.len() != (w * h * 4) as usize {
+            return Err(self.fail(format!(
+                "a frame of {} bytes is not {w}x{h} RGBA",
+                rgba.len()
+            )));
+        }
+        let written = match &mut self.sink {
+            None => Err("the clip is finished".to_owned()),
+            Some(Sink::Gif(enc)) => {
+                let mut pixels = rgba.to_vec();
+                // Speed 10 of 1..30: NeuQuant's palette at a fraction of its slowest cost.
+                let mut frame = gif::Frame::from_rgba_speed(w as u16, h as u16, &mut pixels, 10);
+                frame.delay = (100.0 / self.fps).round().max(1.0) as u16;
+                enc.write_frame(&frame).map_err(|e| e.to_string())
+            }
+            Some(Sink::Ffmpeg(_, stdin)) => stdin.write_all(rgba).map_err(|e| e.to_string()),
+        };
+        written.map_err(|why| self.fail(why))?;
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// Finishes the clip and moves it into place; returns the number of frames.
+    pub fn finish(mut self) -> Result<u64, ClipError> {
+        let (path, tmp) = (self.path.clone(), self.tmp.clone());
+        let fail = |why: String| ClipError::Write {
+            path: path.clone(),
+            why,
+        };
+        match self.sink.take() {
+            None => return Err(fail("the clip is finished".into())),
+            Some(Sink::Gif(enc)) => {
+                let mut out = enc.into_inner().map_err(|e| fail(e.to_string()))?;
+                out.flush().map_err(|e| fail(e.to_string()))?;
+            }
+            Some(Sink::Ffmpeg(child, stdin)) => {
+                drop(stdin.into_inner().map_err(|e| fail(e.to_string()))?);
+                let out = child.wait_with_output().map_err(|e| fail(e.to_string()))?;
+                if !out.status.success() {
+                    let err = String::from_utf8_lossy(&out.stderr);
+                    let last = err.lines().last().unwrap_or("no message").to_owned();
+                    return Err(fail(format!("ffmpeg failed ({}): {last}", out.status)));
+                }
+            }
+        }
+        std::fs::rename(&tmp, &path).map_err(|e| fail(e.to_string()))?;
+        Ok(self.frames)
+    }
+
+    fn fail(&self, why: String) -> ClipError {
+        ClipError::Write {
+            path: self.path.clone(),
+            why,
+        }
+    }
+}
+
+impl Drop for ClipWriter {
+    fn drop(&mut self) {
+        // Finished clips were renamed away; an abandoned one leaves nothing behind.
+        if let Some(Sink::Ffmpeg(child, _)) = &mut self.sink {
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+        let _ = std::fs::remove_file(&self.tmp);
+    }
+}
+
+fn extension(format: ClipFormat) -> &'static str {
+    match format {
+        ClipFormat::Gif => "gif",
+        ClipFormat::Mp4 => "mp4",
+    }
+}
+
+/// ffmpeg reading raw RGBA frames on stdin, writing H.264 (yuv420p, even sides) to `tmp`.
+fn ffmpeg(path: &Path, tmp: &Path, size: (u32, u32), fps: f64) -> Result<Sink, ClipError> {
+    let mut child = Command::new("ffmpeg")
+        .args(["-hide_banner", "-loglevel", "error", "-y"])
+        .args(["-f", "rawvideo", "-pix_fmt", "rgba"])
+        .args(["-s", &format!("{}x{}", size.0, size.1)])
+        .args(["-r", &format!("{fps}"), "-i", "-"])
+        .args(["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"])
+        .args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-f", "mp4"])
+        .arg(tmp)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| ClipError::NoFfmpeg {
+            path: path.to_owned(),
+            why: e.to_string(),
+        })?;
+    let stdin = child.stdin.take().ok_or_else(|| ClipError::Write {
+        path: path.to_owned(),
+        why: "ffmpeg's input could not be opened".into(),
+    })?;
+    Ok(Sink::Ffmpeg(child, BufWriter::new(stdin)))
+}
