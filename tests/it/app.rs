@@ -18,7 +18,7 @@ use quadgait::render::offscreen::Image;
 use quadgait::sim::Simulation;
 
 /// A worker whose waker signals a channel: tests wait on that, never on a sleep.
-fn worker(paused: bool, speed: Speed) -> (Worker, Receiver<()>) {
+pub(crate) fn worker(paused: bool, speed: Speed) -> (Worker, Receiver<()>) {
     let (tx, rx) = channel();
     let robot = Robot::load_default().expect("robot");
     let start = WorkerStart {
@@ -34,7 +34,11 @@ fn worker(paused: bool, speed: Speed) -> (Worker, Receiver<()>) {
 }
 
 /// Waits (on the waker) for telemetry satisfying `done`; gives up after 60 s of silence.
-fn wait_for(w: &Worker, rx: &Receiver<()>, mut done: impl FnMut(&Telemetry) -> bool) -> Telemetry {
+pub(crate) fn wait_for(
+    w: &Worker,
+    rx: &Receiver<()>,
+    mut done: impl FnMut(&Telemetry) -> bool,
+) -> Telemetry {
     loop {
         if let Some(t) = w.take()
             && done(&t)
@@ -186,12 +190,12 @@ fn export_writes_the_run_so_far_in_the_run_schema() {
 use egui_kittest::Harness;
 use egui_kittest::kittest::{Queryable, by};
 
-struct Panels {
-    ui: UiState,
-    actions: Vec<Action>,
+pub(crate) struct Panels {
+    pub(crate) ui: UiState,
+    pub(crate) actions: Vec<Action>,
 }
 
-fn harness() -> Harness<'static, Panels> {
+pub(crate) fn harness() -> Harness<'static, Panels> {
     let state = Panels {
         ui: UiState::new(GaitParams::PAPER_WALK, 0.05),
         actions: Vec::new(),

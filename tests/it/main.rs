@@ -8,6 +8,8 @@ mod classifier;
 mod cli;
 mod common;
 mod controller;
+#[cfg(feature = "gui")]
+mod demo;
 mod determinism;
 mod emergence;
 mod export;
@@ -17,6 +19,7 @@ mod inputs;
 mod kinematics;
 mod mass;
 mod mujoco;
+mod perturb;
 mod provenance;
 #[cfg(feature = "gui")]
 mod render;
