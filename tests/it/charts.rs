@@ -439,9 +439,13 @@ fn run_csv_of_a_trot_yields_a_maintained_trot() {
     let tint = c.map(|v| (255.0 * (1.0 - a) + v as f64 * a).round() as u8);
     let shaded = img.count(|p| close(p, tint, 3));
     assert!(shaded > 200_000, "only {shaded} trot-shaded pixels");
-    // Footfall bars: dark pixels, about half of four rows.
+    // Footfall bars: dark pixels, about half of four rows (≈ 43 000; the lower panel shares its
+    // height with the gait band).
     let dark = img.count(|p| p == [45, 45, 45]);
-    assert!(dark > 50_000, "only {dark} stance pixels");
+    assert!(dark > 35_000, "only {dark} stance pixels");
+    // The gait band: every cycle of the ideal trot is a trot, in the trot colour.
+    let band = img.count(|p| p == c);
+    assert!(band > 10_000, "only {band} gait-band pixels");
     // Δφ in the legs' colours, the app's: RF's line at π (drawn over LH's) and RH's at 0.
     for leg in [Leg::RF, Leg::RH] {
         let n = img.count(|p| p == LEG_RGB[leg.index()]);

@@ -9,7 +9,7 @@ use std::sync::atomic::AtomicBool;
 
 use quadgait::controller::GaitParams;
 use quadgait::model::{Robot, RobotConfig};
-use quadgait::output::{RUN_CSV_HEADER, RunCsvWriter};
+use quadgait::output::{RunCsvWriter, run_csv_columns};
 use quadgait::run::experiment::{Ending, run_simulation};
 use quadgait::sim::Simulation;
 
@@ -50,11 +50,12 @@ fn run_writes_the_csv_schema_and_a_summary() {
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&csv).expect("csv");
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some(RUN_CSV_HEADER.join(",").as_str()));
+    assert_eq!(lines.next(), Some(run_csv_columns().join(",").as_str()));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 300, "one row per 10 ms step");
     for (i, r) in rows.iter().enumerate() {
-        assert_eq!(r.len(), 13);
+        assert_eq!(r.len(), 16);
+        assert_eq!(&r[13..], ["0.0000"; 3], "no outside force without a push");
         let t: f64 = r[0].parse().expect("t_s");
         assert!((t - i as f64 * 0.01).abs() < 1e-9);
         for v in &r[1..8] {

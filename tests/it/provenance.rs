@@ -278,8 +278,8 @@ fn killed_runs_keep_whole_rows_and_sigterm_ends_like_ctrl_c() {
             "trial {trial} ({signal}): a torn last row"
         );
         assert!(
-            text.lines().all(|l| l.split(',').count() == 13),
-            "trial {trial}: a row without 13 fields"
+            text.lines().all(|l| l.split(',').count() == 16),
+            "trial {trial}: a row without 16 fields"
         );
         if signal == "-TERM" {
             assert_eq!(out.status.code(), Some(130), "trial {trial}");

@@ -15,7 +15,7 @@ use quadgait::controller::{
 };
 use quadgait::model::config::{ControllerKind, TegotaeConfig};
 use quadgait::model::{ConfigError, ConfigOverride, Leg, Robot, RobotConfig};
-use quadgait::output::RUN_CSV_HEADER;
+use quadgait::output::run_csv_columns;
 use quadgait::run::sweep::{Condition, SweepAxis};
 use quadgait::run::sweep_run::SweepPlan;
 use quadgait::sim::Simulation;
@@ -599,7 +599,7 @@ fn cli_runs_tegotae_for_20_s_with_the_paper_rules_csv_header() {
             .map(str::to_owned)
     };
     assert_eq!(header(&teg), header(&paper));
-    assert_eq!(header(&teg), Some(RUN_CSV_HEADER.join(",")));
+    assert_eq!(header(&teg), Some(run_csv_columns().join(",")));
     let rows = std::fs::read_to_string(&teg).expect("csv").lines().count() - 1;
     assert_eq!(rows, 2000);
     // Bad values are usage errors naming the flag's meaning.
