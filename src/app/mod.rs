@@ -269,24 +269,7 @@ impl App {
                 }
             }
             Action::ToggleRecord => self.toggle_record(),
-            Action::LoadRobot(path) => match crate::model::Robot::load(&path) {
-                Ok(robot) => {
-                    self.ui.set_robot(&robot.config);
-                    self.ui.notices.push(format!("robot {}", path.display()));
-                    let mut record = crate::run::provenance::Provenance::new("app run");
-                    if let Err(e) = record.set_robot(&path, &[]) {
-                        self.ui
-                            .notices
-                            .push(format!("the export will not record the robot: {e}"));
-                    }
-                    worker.send(Command::LoadRobot(
-                        Box::new(robot.clone()),
-                        Box::new(record),
-                    ));
-                    self.robot = robot;
-                }
-                Err(e) => self.ui.notices.push(format!("cannot load robot: {e}")),
-            },
+            Action::Restart(r) => self.restart(r),
         }
     }
 
@@ -348,6 +331,46 @@ impl App {
                 gfx.window.request_redraw();
             }
         }
+    }
+
+    /// A new run on the robot at `r.robot`, with its parameters and warm start.
+    fn restart(&mut self, r: crate::app::ui::Restart) {
+        let Some(worker) = &self.worker else { return };
+        let robot = match crate::model::Robot::load(&r.robot) {
+            Ok(robot) => robot,
+            Err(e) => {
+                self.ui.notices.push(format!("cannot load robot: {e}"));
+                return;
+            }
+        };
+        self.ui.set_robot(&robot.config);
+        let mut record = crate::run::provenance::Provenance::new("app run");
+        if let Err(e) = record.set_robot(&r.robot, &[]) {
+            self.ui
+                .notices
+                .push(format!("the export will not record the robot: {e}"));
+        }
+        let params = r.params.unwrap_or(self.ui.params);
+        self.ui.params = params;
+        self.ui.notices.push(if r.warm_start_s > 0.0 {
+            format!(
+                "robot {}, simulating {:.0} s first…",
+                r.robot.display(),
+                r.warm_start_s
+            )
+        } else {
+            format!("robot {}", r.robot.display())
+        });
+        worker.send(Command::LoadRobot {
+            robot: Box::new(robot.clone()),
+            record: Box::new(record),
+            params,
+            script: crate::run::script::Script {
+                events: Vec::new(),
+                warm_start_s: r.warm_start_s,
+            },
+        });
+        self.robot = robot;
     }
 
     /// Starts recording the window to `quadgait-clip-N.gif`, or stops and writes it.

@@ -8,7 +8,7 @@ use std::sync::atomic::Ordering;
 use std::sync::mpsc::{Receiver, channel};
 use std::time::Duration;
 
-use quadgait::app::ui::{Action, UiState};
+use quadgait::app::ui::{Action, Restart, UiState};
 use quadgait::app::worker::{Command, Speed, Status, Telemetry, Worker, WorkerStart};
 use quadgait::controller::Controller;
 use quadgait::controller::GaitParams;
@@ -280,7 +280,11 @@ fn the_robot_buttons_load_the_one_iteration_variant_which_says_it_is_not_converg
     h.run();
     let path = RobotConfig::one_iteration_path();
     assert!(
-        h.state().actions.contains(&Action::LoadRobot(path.clone())),
+        h.state().actions.contains(&Action::Restart(Restart {
+            robot: path.clone(),
+            params: None,
+            warm_start_s: 0.0,
+        })),
         "{:?}",
         h.state().actions
     );
@@ -298,10 +302,12 @@ fn the_robot_buttons_load_the_one_iteration_variant_which_says_it_is_not_converg
     // The worker restarts on the robot it is given: a new run from t = 0 on one iteration.
     let (w, rx) = worker(false, Speed::Max);
     let before = wait_for(&w, &rx, |t| t.snapshot.t_s > 0.5);
-    w.send(Command::LoadRobot(
-        Box::new(variant),
-        Box::new(quadgait::run::provenance::Provenance::new("app run")),
-    ));
+    w.send(Command::LoadRobot {
+        robot: Box::new(variant),
+        record: Box::new(quadgait::run::provenance::Provenance::new("app run")),
+        params: GaitParams::PAPER_WALK,
+        script: quadgait::run::script::Script::default(),
+    });
     let after = wait_for(&w, &rx, |t| t.run_id > before.run_id);
     w.send(Command::Probe(Box::new(|sim: &mut Simulation| {
         assert_eq!(sim.world().integration_parameters.num_solver_iterations, 1);
@@ -361,7 +367,21 @@ fn with_the_tegotae_rule_the_panel_shows_omega_and_sigma_and_the_worker_applies_
 
 // --- The real window ---------------------------------------------------------------------------
 
+/// Fails in one line naming what the window test needs when it is missing: `xvfb-run`, or a
+/// Vulkan driver (lavapipe on a machine without a GPU).
+fn require_window_prerequisites() {
+    let has = |tool: &str| {
+        std::env::var_os("PATH")
+            .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(tool).is_file()))
+    };
+    assert!(
+        has("xvfb-run"),
+        "the window test needs xvfb-run on PATH: apt-get install xvfb xauth (.ci/run does)"
+    );
+}
+
 fn app_screenshot(dir: &Path, name: &str, frames: u32) -> Image {
+    require_window_prerequisites();
     let shot = dir.join(name);
     let o = Process::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1280x800x24"])
@@ -371,11 +391,16 @@ fn app_screenshot(dir: &Path, name: &str, frames: u32) -> Image {
         .arg(&shot)
         .output()
         .expect("xvfb-run is installed (apt-get install xvfb; .ci/run does)");
+    let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         o.status.success(),
-        "the app under Xvfb: {}\n{}",
+        "{}the app under Xvfb: {}\n{err}",
+        if err.contains("adapter") {
+            "no Vulkan driver (apt-get install mesa-vulkan-drivers for lavapipe); "
+        } else {
+            ""
+        },
         o.status,
-        String::from_utf8_lossy(&o.stderr)
     );
     Image::load_png(&shot).expect("the screenshot is a PNG")
 }

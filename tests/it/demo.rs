@@ -307,3 +307,38 @@ fn the_app_and_capture_refuse_a_script_that_cannot_act() {
     ]);
     assert_clean_failure(&o, 2, "not before the end of the run");
 }
+
+#[test]
+fn the_held_trot_button_restarts_with_the_trot_already_maintained() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("trot, held (1.50°)").click();
+    h.run();
+    let restart = h
+        .state()
+        .actions
+        .iter()
+        .find_map(|a| match a {
+            Action::Restart(r) => Some(r.clone()),
+            _ => None,
+        })
+        .expect("a restart");
+    let params = restart.params.expect("the demo's parameters");
+    assert_eq!(params.theta_deg, 1.5);
+    let (w, rx) = worker(true, Speed::RealTime(1.0));
+    let before = wait_for(&w, &rx, |_| true);
+    w.send(Command::LoadRobot {
+        robot: Box::new(Robot::load(&restart.robot).expect("robot")),
+        record: Box::new(quadgait::run::provenance::Provenance::new("app run")),
+        params,
+        script: Script {
+            events: Vec::new(),
+            warm_start_s: restart.warm_start_s,
+        },
+    });
+    let first = wait_for(&w, &rx, |t| t.run_id > before.run_id);
+    assert!((first.snapshot.t_s - restart.warm_start_s).abs() < 1e-9);
+    assert_eq!(first.params, params);
+    assert_eq!(first.gait.gait, Some(quadgait::analysis::Gait::Trot));
+    assert!(first.gait.cycles >= 6, "{:?}", first.gait);
+}

@@ -59,8 +59,8 @@ pub enum Action {
     Screenshot,
     /// Save the run so far as CSV.
     ExportCsv,
-    /// Restart on another robot config (the condition buttons' robots).
-    LoadRobot(std::path::PathBuf),
+    /// Restart on a robot config (the robot and condition buttons).
+    Restart(Restart),
     /// The Tegotae sliders changed (`controller.kind = "tegotae"`).
     SetTegotae(crate::controller::tegotae::TegotaeParams),
     /// A push button (the push's `at_s` is the worker's to set).
@@ -77,6 +77,17 @@ pub enum Action {
     ToggleFullscreen,
     /// Start or stop recording a clip of the window.
     ToggleRecord,
+}
+
+/// A new run from the robot and condition buttons.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Restart {
+    /// The robot config.
+    pub robot: std::path::PathBuf,
+    /// New parameters, or the sliders' current ones.
+    pub params: Option<GaitParams>,
+    /// Simulated seconds before the first frame (the gait already held).
+    pub warm_start_s: f64,
 }
 
 /// Everything the panels show and edit.

@@ -2,7 +2,7 @@
 //! (dφ/dt = ω − σ·N·cos φ), never the sliders of a rule that is not running; the condition
 //! buttons and the robot buttons.
 
-use super::{Action, UiState};
+use super::{Action, Restart, UiState};
 use crate::controller::{GaitParams, RuleValues};
 use crate::model::RobotConfig;
 use crate::model::config::ControllerKind;
@@ -32,25 +32,23 @@ impl UiState {
                 self.params = GaitParams::PAPER_TROT;
             }
         });
-        ui.horizontal(|ui| {
-            let hint = "the one-iteration variant's walk and trot bands in its reproduced Fig. 12; \
-                        the converged default robot trots at both (docs/reproduction.md)";
-            let band = |theta_deg| GaitParams {
-                theta_deg,
-                ..GaitParams::PAPER_WALK
-            };
-            if ui
-                .button("0.40° (1-it. walk)")
-                .on_hover_text(hint)
-                .clicked()
-            {
-                self.params = band(GaitParams::LOW_BAND_THETA_DEG);
-            }
-            if ui.button("1.50° (trot)").on_hover_text(hint).clicked() {
-                self.params = band(GaitParams::HIGH_BAND_THETA_DEG);
+        ui.horizontal_wrapped(|ui| {
+            for demo in DEMOS {
+                if ui.button(demo.label).on_hover_text(demo.hint).clicked() {
+                    self.params = GaitParams {
+                        theta_deg: demo.theta_deg,
+                        ..GaitParams::PAPER_WALK
+                    };
+                    actions.push(Action::Restart(Restart {
+                        robot: (demo.robot)(),
+                        params: Some(self.params),
+                        warm_start_s: demo.warm_start_s,
+                    }));
+                }
             }
         });
-        if self.params != before && self.params.validate().is_ok() {
+        let restarting = actions.iter().any(|a| matches!(a, Action::Restart(_)));
+        if self.params != before && self.params.validate().is_ok() && !restarting {
             actions.push(Action::SetParams(self.params));
         }
     }
@@ -67,6 +65,37 @@ impl UiState {
         }
     }
 }
+
+/// A condition the app can open in with its gait already held: a robot, θ' (the paper's T1 and
+/// σ'), and the warm start after which the gait is maintained (docs/reproduction.md).
+struct Demo {
+    label: &'static str,
+    hint: &'static str,
+    robot: fn() -> std::path::PathBuf,
+    theta_deg: f64,
+    warm_start_s: f64,
+}
+
+/// The two demos: the walk that exists on the one-iteration variant (from ≈ 45 s at 0.40°) and
+/// the default robot's converged trot (from ≈ 6 s at 1.50°).
+const DEMOS: [Demo; 2] = [
+    Demo {
+        label: "walk, held (1-it. robot 0.40°)",
+        hint: "restart on assets/robot-one-iteration.toml at 0.40°, 120 s simulated first: its \
+               walk (from ≈ 45 s) exists only at rapier's one-iteration solve",
+        robot: RobotConfig::one_iteration_path,
+        theta_deg: GaitParams::LOW_BAND_THETA_DEG,
+        warm_start_s: 120.0,
+    },
+    Demo {
+        label: "trot, held (1.50°)",
+        hint: "restart on the default robot at 1.50°, 60 s simulated first: its converged trot \
+               forms within ≈ 6 s",
+        robot: RobotConfig::default_path,
+        theta_deg: GaitParams::HIGH_BAND_THETA_DEG,
+        warm_start_s: 60.0,
+    },
+];
 
 /// Restart on the default robot or on the one-iteration variant.
 /// The rule's heading and one slider per parameter of its description, in its units.
@@ -94,7 +123,11 @@ fn robot_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
             .on_hover_text("assets/robot.toml: 4 solver iterations; trots, never walks")
             .clicked()
         {
-            actions.push(Action::LoadRobot(RobotConfig::default_path()));
+            actions.push(Action::Restart(Restart {
+                robot: RobotConfig::default_path(),
+                params: None,
+                warm_start_s: 0.0,
+            }));
         }
         if ui
             .button("1-iteration robot")
@@ -104,7 +137,11 @@ fn robot_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
             )
             .clicked()
         {
-            actions.push(Action::LoadRobot(RobotConfig::one_iteration_path()));
+            actions.push(Action::Restart(Restart {
+                robot: RobotConfig::one_iteration_path(),
+                params: None,
+                warm_start_s: 0.0,
+            }));
         }
     });
 }

@@ -387,10 +387,19 @@ impl WorkerState {
                 }
             }
             Command::Reset => self.reset(),
-            Command::LoadRobot(robot, record) => {
+            Command::LoadRobot {
+                robot,
+                record,
+                params,
+                script,
+            } => {
                 self.robot = *robot;
                 self.record = *record;
+                self.script = script;
                 self.tegotae = None;
+                if params.validate().is_ok() {
+                    self.sim.set_params(params);
+                }
                 self.reset();
             }
             Command::SetTegotae(p) => {

@@ -58,9 +58,18 @@ pub enum Command {
     Step,
     /// Back to the start state with the current parameters.
     Reset,
-    /// Back to the start state on another robot, with the current parameters, and what the
-    /// export's sidecar records of it.
-    LoadRobot(Box<Robot>, Box<Provenance>),
+    /// A new run: on `robot` (the export's sidecar records it as `record`), with `params`, run
+    /// by `script` (its warm start simulated before the next telemetry).
+    LoadRobot {
+        /// The robot.
+        robot: Box<Robot>,
+        /// What the export records of it.
+        record: Box<Provenance>,
+        /// The rule's parameters.
+        params: GaitParams,
+        /// Events and warm start.
+        script: Script,
+    },
     /// New ω, σ for a running Tegotae rule (ignored by the paper's rule); kept across resets.
     SetTegotae(TegotaeParams),
     /// Change the speed.
