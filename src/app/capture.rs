@@ -141,6 +141,8 @@ pub struct CaptureSpec {
     pub out: PathBuf,
     /// A clip's frames per second.
     pub fps: f64,
+    /// The plots' time span (`None`: the whole run), as the app's span buttons set it.
+    pub plot_span_s: Option<f64>,
 }
 
 /// Where captured frames go: PNG files, or one clip.
@@ -228,6 +230,7 @@ pub fn capture(
     state.offscreen = true;
     state.set_robot(&robot.config);
     state.camera = Camera::preset(spec.preset, glam::Vec3::ZERO);
+    state.span_s = spec.plot_span_s;
     // The samples since the last frame, the events, and the gait analysis of all of them.
     let seen = std::cell::RefCell::new((
         GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, threshold_n),

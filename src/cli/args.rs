@@ -424,9 +424,21 @@ pub struct CaptureArgs {
     /// A clip's frames per second [default: real time, 1 / --every-s, within 1-50].
     #[arg(long, value_parser = parse_fps)]
     pub fps: Option<f64>,
+    /// The panels' plot span, seconds (0: the whole run), as the app's span buttons set it.
+    #[arg(long, default_value_t = 20.0, value_parser = parse_plot_span_s)]
+    pub plot_span_s: f64,
     /// Warm start, changes and pushes, as for `run`; frame times count from the warm start's end.
     #[command(flatten)]
     pub script: super::script_args::ScriptArgs,
+}
+
+#[cfg(feature = "gui")]
+fn parse_plot_span_s(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        |v| (0.0..=1.0e6).contains(&v),
+        "plot span must be 0 to 1e6 seconds",
+    )
 }
 
 #[cfg(feature = "gui")]

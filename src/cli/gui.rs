@@ -85,6 +85,7 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
         with_ui: !args.no_ui,
         out: args.out.clone(),
         fps,
+        plot_span_s: (args.plot_span_s > 0.0).then_some(args.plot_span_s),
     };
     let written = crate::app::capture::capture(&robot, params, &script, &spec)?;
     let frames = spec.times_s.len();

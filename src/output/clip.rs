@@ -65,6 +65,9 @@ pub struct ClipWriter {
     frames: u64,
     /// `None` once finished.
     sink: Option<Sink>,
+    /// The last GIF frame: pixels that did not change are written transparent over it, which
+    /// the GIF's compression turns into almost nothing (a still panel costs no bytes).
+    previous: Option<Vec<u8>>,
 }
 
 impl ClipWriter {
@@ -96,6 +99,7 @@ impl ClipWriter {
             fps,
             frames: 0,
             sink: Some(sink),
+            previous: None,
         })
     }
 
@@ -112,9 +116,17 @@ impl ClipWriter {
             None => Err("the clip is finished".to_owned()),
             Some(Sink::Gif(enc)) => {
                 let mut pixels = rgba.to_vec();
+                for (new, old) in pixels
+                    .chunks_exact_mut(4)
+                    .zip(self.previous.iter().flat_map(|p| p.chunks_exact(4)))
+                {
+                    new[3] = if new[..3] == old[..3] { 0 } else { 255 };
+                }
                 // Speed 10 of 1..30: NeuQuant's palette at a fraction of its slowest cost.
                 let mut frame = gif::Frame::from_rgba_speed(w as u16, h as u16, &mut pixels, 10);
                 frame.delay = (100.0 / self.fps).round().max(1.0) as u16;
+                frame.dispose = gif::DisposalMethod::Keep;
+                self.previous = Some(rgba.to_vec());
                 enc.write_frame(&frame).map_err(|e| e.to_string())
             }
             Some(Sink::Ffmpeg(_, stdin)) => stdin.write_all(rgba).map_err(|e| e.to_string()),

@@ -62,8 +62,23 @@ proptest! {
         let _ = ConfigOverride::parse(&s);
         let _ = SweepAxis::parse(&s);
         let _ = ParamChange::parse(&s);
+        let _ = quadgait::sim::Push::parse(&s);
         let _ = Shard::parse(&s);
         let _ = Shard::from_slurm(&s, Some(&s), &s);
+    }
+
+    #[test]
+    fn any_parsed_push_round_trips_and_applies_a_finite_bounded_force(
+        at in -1.0e3f64..1.0e6, f in proptest::array::uniform3(-2.0e3f64..2.0e3),
+        d in -1.0f64..100.0,
+    ) {
+        let text = format!("{at}:{},{},{}:{d}", f[0], f[1], f[2]);
+        if let Ok(p) = quadgait::sim::Push::parse(&text) {
+            prop_assert!(p.force_n.is_finite() && p.force_n.length() <= quadgait::sim::MAX_PUSH_N);
+            prop_assert!(p.duration_s > 0.0 && p.duration_s <= quadgait::sim::MAX_PUSH_S);
+            let event = quadgait::run::script::RunEvent::Push(p);
+            prop_assert_eq!(quadgait::run::script::RunEvent::parse("push", &event.to_arg()), Ok(event));
+        }
     }
 
     #[test]

@@ -104,6 +104,7 @@ fn a_captured_frame_has_the_requested_size() {
         with_ui: false,
         out: out.clone(),
         fps: 10.0,
+        plot_span_s: Some(20.0),
     };
     let written = capture(&robot, paper_walk(), &Script::default(), &spec).expect("captures");
     assert_eq!(written, vec![out.clone()]);
@@ -312,6 +313,7 @@ fn capture_without_no_ui_includes_the_panels() {
             with_ui,
             out: path.clone(),
             fps: 10.0,
+            plot_span_s: Some(20.0),
         };
         capture(&robot, paper_walk(), &Script::default(), &spec).expect("captures");
     }
