@@ -323,9 +323,10 @@ fn capture_without_no_ui_includes_the_panels() {
     );
     // The controls panel (right, 300 px) is egui's flat dark fill where the bare frame has floor.
     let panel = ui.pixel(1015, 630);
-    let flat = (730..1020)
-        .step_by(7)
-        .flat_map(|x| (520..635).step_by(7).map(move |y| (x, y)))
+    // Beside the Simulation heading and its buttons, the panel has nothing drawn on it.
+    let flat = (950..1022)
+        .step_by(3)
+        .flat_map(|x| (290..335).step_by(3).map(move |y| (x, y)))
         .filter(|&(x, y)| ui.pixel(x, y) == panel)
         .count();
     assert!(
