@@ -322,7 +322,7 @@ fn capture_without_no_ui_includes_the_panels() {
         Image::load_png(&bare_png).expect("png"),
     );
     // The controls panel (right, 300 px) is egui's flat dark fill where the bare frame has floor.
-    let panel = ui.pixel(1015, 630);
+    let panel = ui.pixel(1000, 310);
     // Beside the Simulation heading and its buttons, the panel has nothing drawn on it.
     let flat = (950..1022)
         .step_by(3)
@@ -338,7 +338,7 @@ fn capture_without_no_ui_includes_the_panels() {
         "egui's dark panel: {panel:?}"
     );
     assert_ne!(
-        bare.pixel(1015, 630),
+        bare.pixel(1000, 310),
         panel,
         "the bare frame has no panel there"
     );
