@@ -342,3 +342,29 @@ fn the_held_trot_button_restarts_with_the_trot_already_maintained() {
     assert_eq!(first.gait.gait, Some(quadgait::analysis::Gait::Trot));
     assert!(first.gait.cycles >= 6, "{:?}", first.gait);
 }
+
+#[test]
+fn the_record_button_s_recorder_writes_every_frame_it_is_handed() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("window.gif");
+    let mut r = quadgait::app::record::Recorder::start(&out, (40, 30)).expect("starts");
+    assert!(r.due(), "the first frame is due at once");
+    for k in 0..6u8 {
+        r.push(vec![k * 40; 40 * 30 * 4]);
+    }
+    let msg = r.finish();
+    assert!(
+        msg.starts_with("wrote") && msg.contains("6 frames"),
+        "{msg}"
+    );
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options
+        .read_info(std::fs::File::open(&out).expect("gif"))
+        .expect("decodes");
+    let mut frames = 0;
+    while decoder.read_next_frame().expect("frame").is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, 6);
+}
