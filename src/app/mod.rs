@@ -373,50 +373,6 @@ impl App {
         self.robot = robot;
     }
 
-    /// Starts recording the window to `quadgait-clip-N.gif`, or stops and writes it.
-    fn toggle_record(&mut self) {
-        if let Some(r) = self.recorder.take() {
-            self.ui.notices.push(r.finish());
-        } else if let Some(gfx) = &self.gfx {
-            let path = PathBuf::from(format!("quadgait-clip-{}.gif", self.frames));
-            let size = (gfx.config.width, gfx.config.height);
-            match record::Recorder::start(&path, size) {
-                Ok(r) => {
-                    self.ui
-                        .notices
-                        .push(format!("recording {}", path.display()));
-                    self.recorder = Some(r);
-                }
-                Err(e) => self.ui.notices.push(format!("cannot record: {e}")),
-            }
-        }
-        self.ui.recording = self.recorder.is_some();
-    }
-
-    /// Hands this frame to the recorder when one is due; a resized window ends the clip.
-    fn record_frame(&mut self, frame: &EguiFrame) {
-        let Some(r) = &self.recorder else { return };
-        if !r.due() {
-            return;
-        }
-        if r.size() != frame.size_px {
-            let msg = self.recorder.take().map(|r| r.finish()).unwrap_or_default();
-            self.ui
-                .notices
-                .push(format!("the window changed size; {msg}"));
-            self.ui.recording = false;
-            return;
-        }
-        match self.read_frame(frame) {
-            Ok(image) => {
-                if let Some(r) = &mut self.recorder {
-                    r.push(image.rgba);
-                }
-            }
-            Err(e) => self.ui.notices.push(format!("recording: {e:#}")),
-        }
-    }
-
     fn screenshot_result(&self, msg: &str) -> Result<()> {
         if msg.starts_with("wrote") {
             Ok(())

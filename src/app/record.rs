@@ -7,6 +7,8 @@ use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use super::App;
+use super::ui::compose::EguiFrame;
 use crate::output::clip::{ClipError, ClipWriter};
 
 /// Frames per second the app records at: smooth enough for a gait, light enough for a laptop.
@@ -97,4 +99,51 @@ fn encode(mut writer: ClipWriter, frames: Receiver<Vec<u8>>) -> Result<u64, Clip
         writer.write_frame(&frame)?;
     }
     writer.finish()
+}
+
+/// The record button, in the window.
+impl App {
+    /// Starts recording the window to `quadgait-clip-N.gif`, or stops and writes it.
+    pub(super) fn toggle_record(&mut self) {
+        if let Some(r) = self.recorder.take() {
+            self.ui.notices.push(r.finish());
+        } else if let Some(gfx) = &self.gfx {
+            let path = PathBuf::from(format!("quadgait-clip-{}.gif", self.frames));
+            let size = (gfx.config.width, gfx.config.height);
+            match Recorder::start(&path, size) {
+                Ok(r) => {
+                    self.ui
+                        .notices
+                        .push(format!("recording {}", path.display()));
+                    self.recorder = Some(r);
+                }
+                Err(e) => self.ui.notices.push(format!("cannot record: {e}")),
+            }
+        }
+        self.ui.recording = self.recorder.is_some();
+    }
+
+    /// Hands this frame to the recorder when one is due; a resized window ends the clip.
+    pub(super) fn record_frame(&mut self, frame: &EguiFrame) {
+        let Some(r) = &self.recorder else { return };
+        if !r.due() {
+            return;
+        }
+        if r.size() != frame.size_px {
+            let msg = self.recorder.take().map(|r| r.finish()).unwrap_or_default();
+            self.ui
+                .notices
+                .push(format!("the window changed size; {msg}"));
+            self.ui.recording = false;
+            return;
+        }
+        match self.read_frame(frame) {
+            Ok(image) => {
+                if let Some(r) = &mut self.recorder {
+                    r.push(image.rgba);
+                }
+            }
+            Err(e) => self.ui.notices.push(format!("recording: {e:#}")),
+        }
+    }
 }

@@ -10,8 +10,6 @@ use crate::controller::GaitParams;
 use crate::model::config::ControllerKind;
 use crate::model::{ConfigOverride, Robot, RobotConfig};
 use crate::output::run_csv::TimeMark;
-#[cfg(feature = "gui")]
-use crate::render::CameraPreset;
 use crate::run::sweep::{Shard, SweepAxis};
 
 /// quadgait: gaits that emerge from T' = T1 + N·σ' (Takei et al.), simulated and analysed.
@@ -25,59 +23,7 @@ pub struct Cli {
     /// The app's options.
     #[cfg(feature = "gui")]
     #[command(flatten)]
-    pub app: AppArgs,
-}
-
-/// The app (`quadgait` with no subcommand).
-#[cfg(feature = "gui")]
-#[derive(Debug, Args)]
-pub struct AppArgs {
-    /// Parameters (preset the sliders) and robot.
-    #[command(flatten)]
-    pub params: ParamArgs,
-    /// Start paused (after the warm start).
-    #[arg(long)]
-    pub paused: bool,
-    /// Warm start and scripted changes and pushes, as for `run`.
-    #[command(flatten)]
-    pub script: super::script_args::ScriptArgs,
-    /// Open fullscreen (F11 toggles).
-    #[arg(long)]
-    pub fullscreen: bool,
-    /// Scale of the panels' text and controls (1 = egui's default; 1.25-1.5 for a projector).
-    #[arg(long, default_value_t = 1.0, value_parser = parse_ui_scale)]
-    pub ui_scale: f32,
-    /// Start speed: a real-time factor (0.25, 1, 4, …) or `max`.
-    #[arg(long, default_value = "1", value_parser = parse_speed)]
-    pub speed: crate::app::worker::Speed,
-    /// Window size, WIDTHxHEIGHT (logical pixels).
-    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
-    pub size: (u32, u32),
-    /// Quit after this many frames (for tests and scripted demos).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-    pub exit_after_frames: Option<u64>,
-    /// Write the last frame (panels and 3D view, as the window shows them) to this PNG on exit;
-    /// needs `--exit-after-frames`.
-    #[arg(long, requires = "exit_after_frames")]
-    pub screenshot: Option<PathBuf>,
-}
-
-#[cfg(feature = "gui")]
-fn parse_ui_scale(s: &str) -> Result<f32, String> {
-    parse_checked(s, |v| (0.5..=3.0).contains(&v), "UI scale must be 0.5 to 3").map(|v| v as f32)
-}
-
-#[cfg(feature = "gui")]
-fn parse_speed(s: &str) -> Result<crate::app::worker::Speed, String> {
-    if s.eq_ignore_ascii_case("max") {
-        return Ok(crate::app::worker::Speed::Max);
-    }
-    parse_checked(
-        s,
-        |v| v > 0.0 && v <= 1000.0,
-        "speed must be in (0, 1000] or `max`",
-    )
-    .map(crate::app::worker::Speed::RealTime)
+    pub app: super::gui_args::AppArgs,
 }
 
 /// The subcommands.
@@ -98,7 +44,7 @@ pub enum Command {
     Bench(BenchArgs),
     /// Simulate headless to a time and draw the robot offscreen to PNG (or a numbered sequence).
     #[cfg(feature = "gui")]
-    Capture(CaptureArgs),
+    Capture(super::gui_args::CaptureArgs),
     /// The same θ' sweep at the shipped numerics, twice the solver iterations and half the
     /// physics step: which maintained gaits survive refining the solve (resumable).
     Convergence(ConvergenceArgs),
@@ -392,64 +338,10 @@ pub struct BenchArgs {
     pub frames: u32,
 }
 
-/// `quadgait capture`: frames drawn offscreen.
-#[cfg(feature = "gui")]
-#[derive(Debug, Args)]
-pub struct CaptureArgs {
-    /// Parameters and robot.
-    #[command(flatten)]
-    pub params: ParamArgs,
-    /// Simulate to this time, then draw (the first frame of a sequence).
-    #[arg(long, default_value_t = 5.0, value_parser = parse_time_s, allow_negative_numbers = true)]
-    pub at_s: f64,
-    /// With `--until-s`: a frame every this many seconds, written as OUT_0000.png, OUT_0001.png, …
-    #[arg(long, requires = "until_s", value_parser = parse_duration_s, allow_negative_numbers = true)]
-    pub every_s: Option<f64>,
-    /// Last frame time of a sequence.
-    #[arg(long, requires = "every_s", value_parser = parse_time_s, allow_negative_numbers = true)]
-    pub until_s: Option<f64>,
-    /// Frame size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
-    pub size: (u32, u32),
-    /// Camera placement, following the robot: side, front, top or three-quarter.
-    #[arg(long, default_value = "three-quarter", value_parser = str::parse::<CameraPreset>)]
-    pub camera: CameraPreset,
-    /// Draw the 3D view alone, without the app's panels and plots.
-    #[arg(long)]
-    pub no_ui: bool,
-    /// The PNG to write (a sequence: OUT_0000.png, …), or a clip: `run.gif`, or `run.mp4` with
-    /// ffmpeg on PATH.
-    #[arg(long, default_value = "frame.png")]
-    pub out: PathBuf,
-    /// A clip's frames per second [default: real time, 1 / --every-s, within 1-50].
-    #[arg(long, value_parser = parse_fps)]
-    pub fps: Option<f64>,
-    /// The panels' plot span, seconds (0: the whole run), as the app's span buttons set it.
-    #[arg(long, default_value_t = 20.0, value_parser = parse_plot_span_s)]
-    pub plot_span_s: f64,
-    /// Warm start, changes and pushes, as for `run`; frame times count from the warm start's end.
-    #[command(flatten)]
-    pub script: super::script_args::ScriptArgs,
-}
-
-#[cfg(feature = "gui")]
-fn parse_plot_span_s(s: &str) -> Result<f64, String> {
-    parse_checked(
-        s,
-        |v| (0.0..=1.0e6).contains(&v),
-        "plot span must be 0 to 1e6 seconds",
-    )
-}
-
-#[cfg(feature = "gui")]
-fn parse_fps(s: &str) -> Result<f64, String> {
-    parse_checked(s, |v| v > 0.0 && v <= 100.0, "fps must be in (0, 100]")
-}
-
 /// Largest frame side accepted: wgpu's guaranteed 2D texture limit.
 pub const MAX_FRAME_SIDE: u32 = 8192;
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
+pub(super) fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let bad = || format!("size must be WIDTHxHEIGHT, each 1..={MAX_FRAME_SIDE}, got {s:?}");
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let w: u32 = w.trim().parse().map_err(|_| bad())?;
@@ -458,15 +350,6 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
         return Err(bad());
     }
     Ok((w, h))
-}
-
-#[cfg(feature = "gui")]
-fn parse_time_s(s: &str) -> Result<f64, String> {
-    parse_checked(
-        s,
-        |v| (0.0..=1.0e7).contains(&v),
-        "time must be in [0, 1e7] seconds",
-    )
 }
 
 fn parse_f64(s: &str) -> Result<f64, String> {
@@ -490,7 +373,7 @@ fn parse_rule_param(s: &str, key: &str) -> Result<f64, String> {
 }
 
 /// A number that `valid` accepts, or the usage error `why, got <value>`.
-fn parse_checked(s: &str, valid: fn(f64) -> bool, why: &str) -> Result<f64, String> {
+pub(super) fn parse_checked(s: &str, valid: fn(f64) -> bool, why: &str) -> Result<f64, String> {
     let v = parse_f64(s)?;
     if valid(v) {
         Ok(v)
@@ -524,7 +407,7 @@ fn parse_sigma_tegotae(s: &str) -> Result<f64, String> {
     parse_rule_param(s, "sigma_tegotae")
 }
 
-fn parse_duration_s(s: &str) -> Result<f64, String> {
+pub(super) fn parse_duration_s(s: &str) -> Result<f64, String> {
     parse_checked(
         s,
         |v| v > 0.0 && v <= 1.0e7,

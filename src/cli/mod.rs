@@ -37,6 +37,10 @@ macro_rules! sayln {
 mod files;
 #[cfg(feature = "gui")]
 mod gui;
+#[cfg(feature = "gui")]
+mod gui_args;
+#[cfg(feature = "gui")]
+pub use gui_args::{AppArgs, CaptureArgs};
 mod sweeps;
 
 use files::{export, plot, summarize};

@@ -8,6 +8,8 @@
 //! The worker owns the whole run's samples, so "export CSV" writes exactly what `quadgait run`
 //! would have written for the same steps.
 
+mod export;
+mod interact;
 mod protocol;
 
 pub use protocol::{
@@ -21,16 +23,14 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crate::analysis::{CurrentGait, DEFAULT_TOLERANCE_RAD, GaitAnalyzer, MAINTAINED_MIN_CYCLES};
+use crate::analysis::{CurrentGait, DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
 use crate::controller::Controller;
 use crate::controller::GaitParams;
 use crate::controller::tegotae::TegotaeParams;
 use crate::model::Robot;
-use crate::output::RunCsvWriter;
-use crate::run::experiment::ParamChange;
 use crate::run::provenance::Provenance;
 use crate::run::script::{RunEvent, Script, ScriptCursor};
-use crate::sim::{Push, Simulation, StepSample};
+use crate::sim::{Simulation, StepSample};
 
 type Waker = Box<dyn Fn() + Send>;
 
@@ -339,43 +339,16 @@ impl WorkerState {
         match c {
             Command::SetParams(p) => {
                 if p.validate().is_ok() {
-                    let change = change_between(self.sim.time_s(), self.sim.params(), p);
+                    let change = export::change_between(self.sim.time_s(), self.sim.params(), p);
                     self.sim.set_params(p);
                     self.log(change.map(RunEvent::Change).into_iter().collect());
                 }
             }
-            Command::Push(p) => {
-                let push = Push {
-                    at_s: self.sim.time_s(),
-                    ..p
-                };
-                self.sim.start_push(&push);
-                self.log(vec![RunEvent::Push(push)]);
-            }
-            Command::Grab(ray) => {
-                self.grab_depth_m = self
-                    .sim
-                    .grab(ray.origin_m, ray.direction)
-                    .map(|hit| (hit - ray.origin_m).length());
-            }
-            Command::DragTo(ray) => {
-                if let Some(depth) = self.grab_depth_m {
-                    let target = ray.origin_m + ray.direction.normalize_or_zero() * depth;
-                    self.sim.drag_to(target);
-                }
-            }
-            Command::Release => {
-                self.sim.release();
-                self.grab_depth_m = None;
-            }
-            Command::FastForward => {
-                if self.fast_forward_from.is_none() && !self.gait_maintained() {
-                    self.fast_forward_from = Some(self.speed);
-                    self.speed = Speed::Max;
-                    self.paused = false;
-                    self.restart_schedule();
-                }
-            }
+            Command::Push(p) => self.push(p),
+            Command::Grab(ray) => self.grab(ray),
+            Command::DragTo(ray) => self.drag_to(ray),
+            Command::Release => self.release(),
+            Command::FastForward => self.fast_forward(),
             Command::Pause => self.paused = true,
             Command::Resume => {
                 self.paused = false;
@@ -436,47 +409,8 @@ impl WorkerState {
         self.publish();
     }
 
-    /// The run so far in `quadgait run`'s CSV, with a sidecar recording the robot, the start's
-    /// parameters and warm start, and every slider move and push at its time.
-    fn export(&self, path: &std::path::Path) -> Result<u64, String> {
-        let mut w = RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD).map_err(|e| e.to_string())?;
-        for s in &self.history {
-            w.write(s).map_err(|e| e.to_string())?;
-        }
-        w.flush().map_err(|e| e.to_string())?;
-        let mut p = self.record.clone();
-        let start = self.start_params;
-        p.set("theta_deg", start.theta_deg);
-        p.set("t1_ms", start.t1_ms);
-        p.set("sigma_ms_per_n", start.sigma_ms_per_n);
-        p.set("duration_s", self.sim.time_s());
-        let script = Script {
-            events: self.events.clone(),
-            warm_start_s: self.script.warm_start_s,
-        };
-        script.record(&mut p);
-        p.write_for(path).map_err(|e| e.to_string())?;
-        Ok(w.rows())
-    }
-
     fn current_gait(&self) -> CurrentGait {
         CurrentGait::of(&self.analyzer)
-    }
-
-    fn gait_maintained(&self) -> bool {
-        let g = self.current_gait();
-        g.gait.is_some() && g.cycles >= MAINTAINED_MIN_CYCLES
-    }
-
-    /// Ends a fast-forward once the gait is maintained.
-    fn check_fast_forward(&mut self) {
-        if self.fast_forward_from.is_some() && (self.gait_maintained() || !self.running()) {
-            self.speed = self
-                .fast_forward_from
-                .take()
-                .unwrap_or(Speed::RealTime(1.0));
-            self.restart_schedule();
-        }
     }
 
     fn publish(&mut self) {
@@ -546,17 +480,4 @@ fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
         .map(|s| s.to_string())
         .or_else(|| p.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic".into())
-}
-
-/// The slider move from `old` to `new` at `at_s`, naming only what changed (none if nothing did).
-fn change_between(at_s: f64, old: GaitParams, new: GaitParams) -> Option<ParamChange> {
-    let moved = |a: f64, b: f64| (a != b).then_some(b);
-    let change = ParamChange {
-        at_s,
-        theta_deg: moved(old.theta_deg, new.theta_deg),
-        t1_ms: moved(old.t1_ms, new.t1_ms),
-        sigma_ms_per_n: moved(old.sigma_ms_per_n, new.sigma_ms_per_n),
-    };
-    (change.theta_deg.is_some() || change.t1_ms.is_some() || change.sigma_ms_per_n.is_some())
-        .then_some(change)
 }
