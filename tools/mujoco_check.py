@@ -12,6 +12,9 @@ block (qg_*), so nothing here re-derives the geometry.
       loads the model, checks the mass and the start toe positions against rapier's, settles 2 s
       at the start pose with the servos holding and prints the mean toe forces over the next 1 s
       as key=value lines (tests/it/mujoco.rs compares them with quadgait's).
+  python3 tools/mujoco_check.py robot.xml --bench --theta-deg 0.99 --duration-s 30 --repeats 5
+      control steps per second of this loop (rule, servos, physics, toe forces) and of the
+      physics and read-out alone: the peer of `quadgait bench` (tools/bench_vs_mujoco.py).
   python3 tools/mujoco_check.py robot.xml --replay run.csv --theta-deg 0.8
       feeds the toe forces of a `quadgait run --out run.csv` to this port of the rule and prints
       the largest difference from that run's phases: the port is checked against the Rust rule.
@@ -296,6 +299,38 @@ class Check:
                 out.write(",".join(row) + "\n")
                 forces = self.physics_step()
 
+    def bench(self, theta_deg, seconds, repeats):
+        """Control steps per second, median of `repeats`: (a) the whole loop of `run` -- the rule
+        in Python, the servo commands, the physics and the toe-force read-out -- without writing
+        rows, and (b) the physics and read-out alone (mj_step + mj_contactForce), what MuJoCo's C
+        costs per step with the rule taken away."""
+        import time
+
+        steps = round(seconds / self.dt_s)
+        theta_rad = math.radians(theta_deg)
+        loop, physics = [], []
+        for _ in range(repeats):
+            self.reset()
+            rules, forces = self.rules(), [0.0] * 4
+            start = time.perf_counter()
+            for step in range(steps):
+                self.actuate(rules, step * self.dt_s, forces, theta_rad)
+                for rule, (hip, knee) in zip(rules, self.act):
+                    self.data.ctrl[hip] = rule.hip
+                    self.data.ctrl[knee] = rule.knee
+                forces = self.physics_step()
+            loop.append(steps / (time.perf_counter() - start))
+            self.reset()
+            start = time.perf_counter()
+            for _ in range(steps):
+                self.physics_step()
+            physics.append(steps / (time.perf_counter() - start))
+        median = lambda v: sorted(v)[len(v) // 2]
+        print(f"mujoco_version={self.mj.__version__}")
+        print(f"timestep_s={self.model.opt.timestep} substeps={self.substeps}")
+        print(f"mujoco_steps_per_s={median(loop):.0f}")
+        print(f"mujoco_physics_steps_per_s={median(physics):.0f}")
+
     def selftest(self, settle_s=2.0, average_s=1.0):
         mj = self.mj
         self.reset()
@@ -334,6 +369,9 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("mjcf", help="the model `quadgait export --mjcf` wrote")
     p.add_argument("--selftest", action="store_true", help="mass, start pose, standing toe forces")
+    p.add_argument("--bench", action="store_true",
+                   help="control steps per second (median of --repeats runs of --duration-s) at --theta-deg")
+    p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--replay", metavar="RUN.csv",
                    help="check this port of the rule on a `quadgait run` CSV's forces (with --theta-deg)")
     p.add_argument("--theta-deg", type=float, help="theta' of the --replay run")
@@ -359,6 +397,9 @@ def main():
         sys.exit(f"error: cannot load {a.mjcf}: {str(e).strip().splitlines()[0]}")
     if a.selftest:
         check.selftest()
+        return
+    if a.bench:
+        check.bench(a.theta_deg or 0.99, a.duration_s, max(a.repeats, 1))
         return
     if a.replay:
         if a.theta_deg is None:

@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""quadgait's step rate against MuJoCo's on the same robot, measured back to back (issue 14).
+
+Exports the robot (`quadgait export --mjcf`, the same config and `--set`s), then alternates, for
+each repeat: `quadgait bench --repeats 1` (the rule, the toe-force sensing, the servos, rapier's
+step), and `tools/mujoco_check.py --bench` on the export (the same rule and force read-out on
+MuJoCo) at 10 ms (the shipped step; MuJoCo clamps the toe's contact time constant to two steps
+there, 15x softer than stated) and at 2 ms x 5 substeps (where MuJoCo keeps the stated toe, as the
+cross-engine check runs it). Interleaving keeps a busy machine's drift out of the ratios. Prints
+medians and ratios; the last line is `ratio_vs_mujoco_10ms: <quadgait / MuJoCo loop>`.
+
+    python3 tools/bench_vs_mujoco.py [--quadgait target/release/quadgait] [--repeats 5]
+        [--seconds 30] [--theta-deg 0.99] [--set KEY=VALUE ...]
+
+Needs `pip install mujoco`.
+"""
+
+import argparse
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def number(pattern, text):
+    m = re.search(pattern, text)
+    if not m:
+        raise SystemExit(f"error: no {pattern!r} in:\n{text}")
+    return float(m.group(1))
+
+
+def run(cmd):
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0:
+        raise SystemExit(f"error: {' '.join(cmd)} failed: {out.stderr.strip()}")
+    return out.stdout
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quadgait", default="target/release/quadgait")
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--seconds", type=float, default=30.0)
+    ap.add_argument("--theta-deg", type=float, default=0.99)
+    ap.add_argument("--set", action="append", default=[])
+    a = ap.parse_args()
+    sets = [x for s in a.set for x in ("--set", s)]
+    check = os.path.join(HERE, "mujoco_check.py")
+    with tempfile.TemporaryDirectory() as tmp:
+        mjcf = os.path.join(tmp, "robot.xml")
+        run([a.quadgait, "export", "--mjcf", mjcf, "--theta-deg", str(a.theta_deg), *sets])
+        rates = {"quadgait": [], "mj10": [], "mj10_physics": [], "mj2x5": []}
+        for i in range(a.repeats):
+            q = run([a.quadgait, "bench", "--repeats", "1", "--seconds", str(a.seconds),
+                     "--theta-deg", str(a.theta_deg), *sets])
+            rates["quadgait"].append(number(r"steps_per_s: (\d+)", q))
+            bench = [sys.executable, check, mjcf, "--bench", "--repeats", "1",
+                     "--duration-s", str(a.seconds), "--theta-deg", str(a.theta_deg)]
+            m = run(bench + ["--substeps", "1"])
+            rates["mj10"].append(number(r"mujoco_steps_per_s=(\d+)", m))
+            rates["mj10_physics"].append(number(r"mujoco_physics_steps_per_s=(\d+)", m))
+            m5 = run(bench + ["--substeps", "5"])
+            rates["mj2x5"].append(number(r"mujoco_steps_per_s=(\d+)", m5))
+            print(f"repeat {i + 1}: quadgait {rates['quadgait'][-1]:.0f}, MuJoCo 10 ms "
+                  f"{rates['mj10'][-1]:.0f} (physics alone {rates['mj10_physics'][-1]:.0f}), "
+                  f"MuJoCo 2 ms x 5 {rates['mj2x5'][-1]:.0f} control steps/s", flush=True)
+    med = {k: statistics.median(v) for k, v in rates.items()}
+    print(f"# {a.repeats} repeats x {a.seconds:g} s simulated at theta' {a.theta_deg} deg, "
+          f"one thread each, interleaved" + "".join(f"; --set {s}" for s in a.set))
+    print(f"quadgait_steps_per_s: {med['quadgait']:.0f}")
+    print(f"mujoco_10ms_steps_per_s: {med['mj10']:.0f} (physics and read-out alone "
+          f"{med['mj10_physics']:.0f})")
+    print(f"mujoco_2ms_x5_steps_per_s: {med['mj2x5']:.0f}")
+    print(f"ratio_vs_mujoco_2ms_x5: {med['quadgait'] / med['mj2x5']:.2f}")
+    print(f"ratio_vs_mujoco_10ms_physics_alone: {med['quadgait'] / med['mj10_physics']:.2f}")
+    print(f"ratio_vs_mujoco_10ms: {med['quadgait'] / med['mj10']:.2f}")
+
+
+if __name__ == "__main__":
+    main()
