@@ -106,6 +106,7 @@ pub fn build_world(
     world.gravity = Vec3::new(0.0, 0.0, -cfg.physics.gravity_m_s2 as f32);
     world.integration_parameters.dt = cfg.physics.physics_dt_s() as f32;
     world.integration_parameters.num_solver_iterations = cfg.physics.solver_iterations;
+    world.integration_parameters.num_internal_pgs_iterations = cfg.physics.internal_pgs_iterations;
     // The floor is fixed, so toe contacts use the static softness; both are set so that every
     // contact has the config's stated spring.
     let softness = SpringCoefficients::new(

@@ -161,6 +161,11 @@ fn insert_optional_defaults(table: &mut toml::Table) {
         toml::Value::Float(ContactConfig::RAPIER_DAMPING_RATIO),
     );
     default("physics", "substeps", toml::Value::Integer(1));
+    default(
+        "physics",
+        "internal_pgs_iterations",
+        toml::Value::Integer(1),
+    );
     if let Some(toml::Value::Table(controller)) = table.get_mut("controller") {
         controller
             .entry("kind")
@@ -559,8 +564,13 @@ pub struct PhysicsConfig {
     pub dt_ms: f64,
     /// Gravity.
     pub gravity_m_s2: f64,
-    /// rapier's `num_solver_iterations`.
+    /// rapier's `num_solver_iterations`: its solver *substeps*, each of which rebuilds the
+    /// multibody's mass matrix (docs/performance.md), so a step costs about this many times one.
     pub solver_iterations: usize,
+    /// rapier's `num_internal_pgs_iterations`: Gauss–Seidel sweeps inside each solver substep
+    /// (rapier's default 1), cheaper than substeps because the mass matrix is not rebuilt.
+    #[serde(default = "one")]
+    pub internal_pgs_iterations: usize,
     /// Physics steps inside each control step of `dt_ms` (CoppeliaSim's default is two 5 ms
     /// dynamics steps per 10 ms frame). The rule still runs once per `dt_ms`; the toe force it
     /// reads is the mean over the sub-steps.

@@ -242,6 +242,11 @@ impl RobotConfig {
             p.solver_iterations as f64,
             within(1.0, 100.0),
         )?;
+        check(
+            "physics.internal_pgs_iterations",
+            p.internal_pgs_iterations as f64,
+            within(1.0, 100.0),
+        )?;
         check("physics.substeps", p.substeps as f64, within(1.0, 100.0))
     }
 }

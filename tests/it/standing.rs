@@ -41,3 +41,25 @@ fn standing_toe_forces_sum_to_weight() {
     let s = sim.sample();
     assert!(!s.fallen() && s.body_position_m.z > 0.1, "stands: {s:?}");
 }
+
+#[test]
+fn the_solver_settings_reach_rapier_with_rapiers_defaults_where_unstated() {
+    let params = quadgait::controller::GaitParams::PAPER_WALK;
+    let shipped =
+        quadgait::sim::Simulation::new(&crate::common::robot_with(&[]), params).expect("sim");
+    let p = &shipped.world().integration_parameters;
+    assert_eq!(
+        (p.num_solver_iterations, p.num_internal_pgs_iterations),
+        (4, 1)
+    );
+    let cheap = crate::common::robot_with(&[
+        "physics.solver_iterations=1",
+        "physics.internal_pgs_iterations=4",
+    ]);
+    let sim = quadgait::sim::Simulation::new(&cheap, params).expect("sim");
+    let p = &sim.world().integration_parameters;
+    assert_eq!(
+        (p.num_solver_iterations, p.num_internal_pgs_iterations),
+        (1, 4)
+    );
+}
