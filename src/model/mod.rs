@@ -6,6 +6,7 @@
 pub mod assets;
 pub mod build;
 pub mod config;
+mod config_file;
 pub mod mesh;
 mod ranges;
 
