@@ -41,6 +41,8 @@ pub struct Recovery {
     pub broke_at_s: Option<f64>,
     /// When a gait was maintained again: the start of its first cycle.
     pub maintained_again_at_s: Option<f64>,
+    /// The gait maintained again.
+    pub gait_again: Option<Gait>,
     /// What came of it.
     pub outcome: Outcome,
     /// LF cycles completed after the push (how much of the aftermath the run saw).
@@ -73,6 +75,7 @@ impl Recovery {
             before,
             broke_at_s: broke.map(|i| after[i].start_s),
             maintained_again_at_s: again.map(|i| after[i].start_s),
+            gait_again: again.and_then(|i| after[i].gait),
             outcome,
             cycles_after: after.len(),
         }

@@ -73,14 +73,9 @@ fn recorded_marks(
             });
         }
         if let Some(t) = r.maintained_again_at_s {
-            let again = trace
-                .cycles
-                .iter()
-                .find(|c| c.start_s == t)
-                .and_then(|c| c.gait);
             marks.push(TimeMark {
                 t_s: t,
-                label: format!("{} maintained", name(again)),
+                label: format!("{} maintained", name(r.gait_again)),
             });
         }
     }

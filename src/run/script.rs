@@ -37,10 +37,7 @@ impl RunEvent {
     pub fn to_arg(&self) -> String {
         match self {
             RunEvent::Change(c) => c.to_arg(),
-            RunEvent::Push(p) => {
-                let f = p.force_n;
-                format!("{}:{},{},{}:{}", p.at_s, f.x, f.y, f.z, p.duration_s)
-            }
+            RunEvent::Push(p) => p.to_arg(),
         }
     }
 

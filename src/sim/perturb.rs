@@ -92,6 +92,12 @@ impl Push {
         })
     }
 
+    /// The push in `--push`'s syntax, read back exactly by [`Push::parse`].
+    pub fn to_arg(&self) -> String {
+        let f = self.force_n;
+        format!("{}:{},{},{}:{}", self.at_s, f.x, f.y, f.z, self.duration_s)
+    }
+
     /// "push at 100.0 s: (3.00, 0.00, 0.00) N for 0.10 s = 0.300 N·s".
     pub fn describe(&self) -> String {
         let f = self.force_n;
