@@ -153,6 +153,10 @@ class Check:
         # not corrected, larger ones by what exceeds it, as Simulation::command_servos does.
         has_band = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_NUMERIC, "qg_servo_dead_band_rad") >= 0
         self.dead_band_rad = num("servo_dead_band_rad")[0] if has_band else 0.0
+        # servo.model = "position_loop" (CoppeliaSim's joint): before every physics step each
+        # velocity actuator's control is clamp(P/h (q* - q), +-max speed), as Simulation does.
+        has_loop = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_NUMERIC, "qg_servo_loop") >= 0
+        self.loop_rate_per_s, self.loop_max_speed = num("servo_loop") if has_loop else (0.0, 0.0)
         self.rapier_mass_kg = num("total_mass_kg")[0]
         self.stepping = text("joint_stepping")
         self.timing = text("timing")
@@ -206,6 +210,7 @@ class Check:
         total = [0.0] * 4
         for _ in range(self.substeps):
             self.apply_dead_band()
+            self.apply_position_loop()
             self.mj.mj_step(self.model, self.data)
             total = [a + b for a, b in zip(total, self.toe_forces_n())]
         return [f / self.substeps for f in total]
@@ -220,6 +225,16 @@ class Check:
                 q = float(self.data.qpos[qa])
                 e = target - q
                 self.data.ctrl[a] = q + math.copysign(max(abs(e) - band, 0.0), e)
+
+    def apply_position_loop(self):
+        """The position-loop servo: each velocity actuator's target speed from its error."""
+        if self.loop_rate_per_s <= 0.0 or self.targets is None:
+            return
+        vmax = self.loop_max_speed
+        for (hip, knee), (qh, qk), (th, tk) in zip(self.act, self.act_qpos, self.targets):
+            for a, qa, target in ((hip, qh, th), (knee, qk, tk)):
+                speed = self.loop_rate_per_s * (target - float(self.data.qpos[qa]))
+                self.data.ctrl[a] = min(max(speed, -vmax), vmax)
 
     def pose(self):
         q = self.data.qpos
@@ -318,6 +333,7 @@ class Check:
                 for rule, (hip, knee) in zip(rules, self.act):
                     self.data.ctrl[hip] = rule.hip
                     self.data.ctrl[knee] = rule.knee
+                self.targets = [(rule.hip, rule.knee) for rule in rules]
                 forces = self.physics_step()
             loop.append(steps / (time.perf_counter() - start))
             self.reset()

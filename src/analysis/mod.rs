@@ -4,6 +4,7 @@
 //!
 //! Pure functions of the samples; it never touches the simulation, and the robot never sees it.
 
+pub mod premise;
 pub mod recovery;
 
 use std::f64::consts::{PI, TAU};
@@ -232,6 +233,7 @@ pub struct GaitAnalyzer {
     last: Option<StepSample>,
     forward_m: f64,
     fell_at_s: Option<f64>,
+    premise: premise::PremiseStats,
 }
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -254,6 +256,7 @@ impl GaitAnalyzer {
             last: None,
             forward_m: 0.0,
             fell_at_s: None,
+            premise: premise::PremiseStats::new(contact_threshold_n),
         }
     }
 
@@ -277,6 +280,7 @@ impl GaitAnalyzer {
             }
         }
         self.last_lf_phase = Some(lf);
+        self.premise.push(s);
         let dphi = phase_differences(s.phases);
         for (m, d) in self.current.0.iter_mut().zip(dphi) {
             m.add(d);
@@ -362,6 +366,17 @@ impl GaitAnalyzer {
     /// Samples seen.
     pub fn samples(&self) -> u64 {
         self.samples
+    }
+
+    /// Whether the rule's premise held (swing toes in the air) and what the gait cost, for a
+    /// robot of `mass_kg` under `gravity_m_s2` ([`premise`]).
+    pub fn premise(&self, mass_kg: f64, gravity_m_s2: f64) -> premise::Premise {
+        let duty = premise::Duty {
+            contact: self.contact_duty(),
+            phase: self.phase_duty(),
+        };
+        self.premise
+            .summary(duty, mass_kg * gravity_m_s2, self.mean_speed_m_s())
     }
 }
 

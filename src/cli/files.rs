@@ -159,6 +159,11 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
             warm_start_steps: 0,
             dt_s: last_t_s / steps.saturating_sub(1).max(1) as f64,
             ending: Ending::Completed,
+            // A run CSV does not say what the robot weighed: no cost of transport.
+            weight: RobotWeight {
+                mass_kg: f64::NAN,
+                gravity_m_s2: f64::NAN,
+            },
         };
         let row = SweepRow::from_result(theta_deg, Vec::new(), params.omega0_deg_s(), &result);
         sayln!(

@@ -16,7 +16,9 @@ use crate::analysis::{DEFAULT_TOLERANCE_RAD, Gait, GaitAnalyzer};
 use crate::controller::GaitParams;
 use crate::model::{Leg, Robot, RobotConfig};
 use crate::output::RunCsvWriter;
-use crate::run::experiment::{ConditionResult, Ending, run_condition, run_condition_scheduled};
+use crate::run::experiment::{
+    ConditionResult, Ending, RobotWeight, run_condition, run_condition_scheduled,
+};
 use crate::run::sweep::{Shard, SweepAxis};
 
 mod args;

@@ -1,6 +1,7 @@
 //! The end-of-run report `quadgait run` prints: the parameters, the maintained gaits, duty
 //! factors, speed and wall time.
 
+use crate::analysis::premise::{Premise, UNLOADED_SWING_MAX_N, UNLOADED_SWING_MAX_TOUCHING};
 use crate::analysis::recovery::Recovery;
 use crate::analysis::{Gait, GaitAnalyzer, gait_name};
 use crate::model::config::ControllerKind;
@@ -126,6 +127,7 @@ pub fn summary_body(result: &ConditionResult, wall_s: f64) -> String {
         })
         .collect();
     let _ = writeln!(out, "duty factor (contact/phase): {}", legs.join(", "));
+    out += &premise_lines(&result.premise());
     let _ = writeln!(
         out,
         "mean forward speed: {:.4} m/s along the heading (net displacement {:.2} m)",
@@ -147,4 +149,49 @@ pub fn summary_body(result: &ConditionResult, wall_s: f64) -> String {
         result.steps as f64 / wall_s.max(1e-9)
     );
     out
+}
+
+/// What the premise diagnostics say ([`crate::analysis::premise`]): each swing's load, touching
+/// and clearance, the supports, the slip, and what the gait cost.
+fn premise_lines(p: &Premise) -> String {
+    let per_leg = |f: &dyn Fn(usize) -> String| -> String {
+        Leg::ALL
+            .iter()
+            .map(|l| format!("{} {}", l.name().to_uppercase(), f(l.index())))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let or_na = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("n/a".to_owned(), f);
+    let verdict = if p.swing_unloaded() {
+        "yes".to_owned()
+    } else {
+        format!(
+            "no (worst {:.2} N, touching {:.0} % of swing; unloaded is <= {} N and <= {:.0} %)",
+            p.worst_swing_force_n(),
+            p.worst_swing_touching() * 100.0,
+            UNLOADED_SWING_MAX_N,
+            UNLOADED_SWING_MAX_TOUCHING * 100.0
+        )
+    };
+    let s = p.support_fraction;
+    format!(
+        "swing toe force (mean N / touching): {}\n\
+         mid-swing toe clearance: {}\n\
+         swing unloaded (the rule's premise): {verdict}\n\
+         time on 4/3/2/<=1 toes: {:.0}/{:.0}/{:.0}/{:.0} %\n\
+         stance toe slip {}, servo power {}, cost of transport {}\n",
+        per_leg(&|i| format!(
+            "{:.2}/{:.0}%",
+            p.swing_force_n[i],
+            p.swing_touching[i] * 100.0
+        )),
+        per_leg(&|i| or_na(p.mid_swing_clearance_mm[i], &|v| format!("{v:.1} mm"))),
+        s[0] * 100.0,
+        s[1] * 100.0,
+        s[2] * 100.0,
+        s[3] * 100.0,
+        or_na(p.stance_slip_m_s, &|v| format!("{:.1} mm/s", v * 1e3)),
+        or_na(p.servo_power_w, &|v| format!("{v:.3} W")),
+        or_na(p.cost_of_transport, &|v| format!("{v:.1}")),
+    )
 }

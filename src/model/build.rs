@@ -160,19 +160,23 @@ pub fn build_world(
         servo.damping_nms_per_rad as f32,
         servo.max_torque_nm as f32,
     );
-    let spring = servo.model == ServoModel::Spring;
+    let velocity_gain = servo.loop_velocity_gain_nms_per_rad as f32;
     let servo_joint = |anchor1: Vec3, target: f32| {
         let joint = RevoluteJointBuilder::new(JOINT_AXIS)
             .local_anchor1(anchor1)
             .local_anchor2(Vec3::ZERO)
             .contacts_enabled(false);
-        if spring {
-            joint
-        } else {
-            joint
+        match servo.model {
+            ServoModel::Spring => joint,
+            ServoModel::Motor => joint
                 .motor_model(MotorModel::ForceBased)
                 .motor_position(target, kp, kd)
-                .motor_max_force(max_torque)
+                .motor_max_force(max_torque),
+            // Starts at rest; `Simulation` sets the loop's target speed before every step.
+            ServoModel::PositionLoop => joint
+                .motor_model(MotorModel::ForceBased)
+                .motor_velocity(0.0, velocity_gain)
+                .motor_max_force(max_torque),
         }
     };
 

@@ -4,7 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use super::config::{ContactConfig, ControllerKind, RobotConfig, TegotaeConfig, unlimited};
+use super::config::{
+    ContactConfig, ControllerKind, RobotConfig, TegotaeConfig, default_loop_max_speed_rad_s,
+    default_loop_p_gain, default_loop_step_ms, default_loop_velocity_gain, unlimited,
+};
 
 /// Errors reading or validating a robot configuration. One line each, naming the problem.
 #[derive(Debug, thiserror::Error)]
@@ -151,6 +154,17 @@ fn insert_optional_defaults(table: &mut toml::Table) {
         toml::Value::Float(unlimited()),
     );
     default("servo", "dead_band_deg", toml::Value::Float(0.0));
+    for (key, value) in [
+        ("loop_p_gain", default_loop_p_gain()),
+        ("loop_step_ms", default_loop_step_ms()),
+        ("loop_max_speed_rad_s", default_loop_max_speed_rad_s()),
+        (
+            "loop_velocity_gain_nms_per_rad",
+            default_loop_velocity_gain(),
+        ),
+    ] {
+        default("servo", key, toml::Value::Float(value));
+    }
     default(
         "contact",
         "natural_frequency_hz",

@@ -119,6 +119,18 @@ impl RobotConfig {
             )?;
         }
         check("servo.dead_band_deg", s.dead_band_deg, within(0.0, 10.0))?;
+        check("servo.loop_p_gain", s.loop_p_gain, above(0.0, 10.0))?;
+        check("servo.loop_step_ms", s.loop_step_ms, above(0.01, 1000.0))?;
+        check(
+            "servo.loop_max_speed_rad_s",
+            s.loop_max_speed_rad_s,
+            above(0.0, 10_000.0),
+        )?;
+        check(
+            "servo.loop_velocity_gain_nms_per_rad",
+            s.loop_velocity_gain_nms_per_rad,
+            above(0.0, 100_000.0),
+        )?;
         let c = &self.contact;
         check(
             "contact.natural_frequency_hz",

@@ -263,6 +263,7 @@ pub fn write_mjcf(
     let (joint_damping, actuator_kv) = match servo.model {
         ServoModel::Spring => (servo.damping_nms_per_rad, 0.0),
         ServoModel::Motor => (0.0, servo.damping_nms_per_rad),
+        ServoModel::PositionLoop => (0.0, 0.0),
     };
     let mut qpos_joints = Vec::new();
     let mut actuators = String::new();
@@ -307,12 +308,7 @@ pub fn write_mjcf(
             );
             x += &inertial(bh, &indent);
             x += &geoms(bh, Some(leg), &indent);
-            let _ = writeln!(
-                actuators,
-                "    <position name=\"{name}\" joint=\"{name}\" kp=\"{}\" kv=\"{actuator_kv}\" \
-                 forcelimited=\"true\" forcerange=\"{} {}\"/>",
-                servo.stiffness_nm_per_rad, -servo.max_torque_nm, servo.max_torque_nm
-            );
+            actuators += &actuator(&name, servo, actuator_kv);
         }
         for _ in 0..2 {
             indent.truncate(indent.len() - 2);
@@ -351,6 +347,25 @@ pub fn write_mjcf(
     })
 }
 
+/// One servo's actuator. The position-loop servo is MuJoCo's velocity actuator (kv, the force
+/// range) whose control `tools/mujoco_check.py` sets before every physics step to
+/// `clamp(P/h·(q* − q), ±max speed)` (`qg_servo_loop` in `<custom>`), as `sim` does.
+fn actuator(name: &str, servo: &crate::model::config::ServoConfig, actuator_kv: f64) -> String {
+    let range = format!("{} {}", -servo.max_torque_nm, servo.max_torque_nm);
+    match servo.model {
+        ServoModel::PositionLoop => format!(
+            "    <velocity name=\"{name}\" joint=\"{name}\" kv=\"{}\" forcelimited=\"true\" \
+             forcerange=\"{range}\"/>\n",
+            servo.loop_velocity_gain_nms_per_rad
+        ),
+        ServoModel::Spring | ServoModel::Motor => format!(
+            "    <position name=\"{name}\" joint=\"{name}\" kp=\"{}\" kv=\"{actuator_kv}\" \
+             forcelimited=\"true\" forcerange=\"{range}\"/>\n",
+            servo.stiffness_nm_per_rad
+        ),
+    }
+}
+
 /// The `<custom>` block: everything `tools/mujoco_check.py` needs to run the paper's rule as
 /// `controller::paper` does, and rapier's numbers to check the model against.
 fn custom(
@@ -384,6 +399,14 @@ fn custom(
     num(
         "servo_dead_band_rad",
         vec![cfg.servo.dead_band_deg.to_radians()],
+    );
+    let servo_loop = cfg.servo.position_loop();
+    num(
+        "servo_loop",
+        match cfg.servo.model {
+            ServoModel::PositionLoop => vec![servo_loop.rate_per_s(), servo_loop.max_speed_rad_s],
+            ServoModel::Spring | ServoModel::Motor => vec![0.0, 0.0],
+        },
     );
     num(
         "start_phase_lag_cycles",

@@ -338,6 +338,7 @@ fn parse_run_record(
         body_up_z: up_z,
         body_heading_xy: heading,
         external_force_n,
+        legs: None,
     };
     Ok((sample, [v[5], v[6], v[7]]))
 }

@@ -166,6 +166,17 @@ pub struct ConditionResult {
     pub dt_s: f64,
     /// How it ended.
     pub ending: Ending,
+    /// The robot's mass and gravity, for the cost of transport.
+    pub weight: RobotWeight,
+}
+
+/// What the cost of transport divides by: the robot's mass under its gravity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotWeight {
+    /// The robot's total mass as the engine has it.
+    pub mass_kg: f64,
+    /// Gravity.
+    pub gravity_m_s2: f64,
 }
 
 impl ConditionResult {
@@ -180,6 +191,12 @@ impl ConditionResult {
             RunEvent::Change(c) => Some(c),
             RunEvent::Push(_) => None,
         })
+    }
+
+    /// Whether the rule's premise held and what the gait cost ([`crate::analysis::premise`]).
+    pub fn premise(&self) -> crate::analysis::premise::Premise {
+        self.analyzer
+            .premise(self.weight.mass_kg, self.weight.gravity_m_s2)
     }
 
     /// The pushes that were applied.
@@ -249,6 +266,10 @@ fn step_and_analyse(
 ) -> ConditionResult {
     let params = sim.params();
     let dt_s = sim.dt_s();
+    let weight = RobotWeight {
+        mass_kg: sim.robot_mass_kg(),
+        gravity_m_s2: sim.gravity_m_s2(),
+    };
     let mut cursor = script.cursor(dt_s);
     let mut events = Vec::new();
     let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, contact_threshold_n);
@@ -287,5 +308,6 @@ fn step_and_analyse(
         warm_start_steps: warm_start_steps.min(steps),
         dt_s,
         ending,
+        weight,
     }
 }

@@ -9,6 +9,7 @@ pub mod convergence;
 pub mod experiment;
 pub mod merge;
 mod plan;
+pub mod premise_columns;
 pub mod provenance;
 pub mod script;
 pub mod sweep;

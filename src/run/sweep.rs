@@ -7,7 +7,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::analysis::Gait;
+use crate::analysis::premise::Premise;
 use crate::run::experiment::{ConditionResult, Ending};
+use crate::run::premise_columns::{premise_cells, premise_from_cells, premise_header};
 
 pub use super::plan::{Condition, Shard, SweepAxis, conditions};
 
@@ -32,6 +34,9 @@ pub struct SweepRow {
     pub lf_cycles: usize,
     /// Fraction of those cycles classified as each gait (maintained or not), `Gait::ALL` order.
     pub cycle_fraction: [f64; 6],
+    /// Whether the rule's premise held (swings in the air) and what the gait cost; `None` for a
+    /// table written without those columns.
+    pub premise: Option<Premise>,
 }
 
 /// First and longest maintained episode of one gait in one run.
@@ -79,6 +84,7 @@ impl SweepRow {
             fell: r.analyzer.fell() || matches!(r.ending, Ending::Diverged(_)),
             lf_cycles: cycles.len(),
             cycle_fraction,
+            premise: Some(r.premise()),
         }
     }
 
@@ -155,6 +161,7 @@ pub fn header(param_keys: &[String]) -> Vec<String> {
     for g in Gait::ALL {
         h.push(format!("frac_{}", g.name()));
     }
+    h.extend(premise_header());
     h
 }
 
@@ -193,6 +200,11 @@ impl SweepRow {
         r.push(if self.fell { "1" } else { "0" }.into());
         r.push(self.lf_cycles.to_string());
         r.extend(self.cycle_fraction.iter().map(|f| format!("{f:.4}")));
+        // A row without premise statistics (read from an older table) keeps its cells empty.
+        match &self.premise {
+            Some(p) => r.extend(premise_cells(p)),
+            None => r.extend(premise_header().iter().map(|_| String::new())),
+        }
         r
     }
 
@@ -242,6 +254,7 @@ impl SweepRow {
         for (slot, g) in cycle_fraction.iter_mut().zip(Gait::ALL) {
             *slot = f(&format!("frac_{}", g.name()))?;
         }
+        let premise = premise_from_cells(|name| col(name).ok().map(str::to_owned))?;
         Ok(SweepRow {
             theta_deg: f("theta_deg")?,
             params,
@@ -252,6 +265,7 @@ impl SweepRow {
             fell: col("fell")? == "1",
             lf_cycles: f("lf_cycles")? as usize,
             cycle_fraction,
+            premise,
         })
     }
 
@@ -417,6 +431,7 @@ mod summary_tests {
             fell,
             lf_cycles: 100,
             cycle_fraction: [0.0; 6],
+            premise: None,
         }
     }
 

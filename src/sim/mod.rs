@@ -9,11 +9,11 @@ use glam::DVec3;
 use rapier3d::prelude::*;
 
 use crate::controller::{Controller, GaitController, GaitParams, JointAngles, Phase};
-use crate::model::build::{RobotHandles, SERVO_DOF_AXIS, build_world};
-use crate::model::config::ServoModel;
+use crate::model::build::{RobotHandles, build_world};
 use crate::model::{ConfigError, Leg, Robot};
 
 mod perturb;
+mod servo;
 mod snapshot;
 pub use perturb::{
     AppliedForce, DRAG_DAMPING_N_S_PER_M, DRAG_STIFFNESS_N_PER_M, MAX_DRAG_N, MAX_PUSH_N,
@@ -58,6 +58,24 @@ pub struct StepSample {
     /// The outside force (push and drag, [`Push`]) applied during the step that starts here,
     /// newtons, mean over its physics steps; zero when nothing pushes.
     pub external_force_n: DVec3,
+    /// What the simulation measured of the legs' bodies (toe heights, slip, servo power);
+    /// `None` for samples read back from a run CSV, which does not carry them.
+    pub legs: Option<LegReadings>,
+}
+
+/// Measured state of the legs at one step: what shows whether the rule's premise holds (a
+/// swinging toe is in the air) and what the gait costs (issue 20's diagnostics; see
+/// [`crate::analysis::premise`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LegReadings {
+    /// Height of each toe's lowest point above the floor (negative: pressed into it), LF, LH,
+    /// RF, RH.
+    pub toe_clearance_m: [f64; 4],
+    /// Horizontal speed of each toe's lowest point: its slip when the toe is on the floor.
+    pub toe_slip_m_s: [f64; 4],
+    /// Mechanical power of the eight servos, Σ|τ·q̇|, mean over the physics steps of the step
+    /// that starts here (τ from the servo law of `servo.model`, see [`Simulation::servo_torques_nm`]).
+    pub servo_power_w: f64,
 }
 
 impl StepSample {
@@ -74,17 +92,14 @@ pub struct Simulation {
     controller: Controller,
     dt_s: f64,
     step_index: u64,
-    servo_gains: (f32, f32),
-    servo_model: ServoModel,
-    servo_max_torque_nm: f32,
-    /// Joint speed at which the servo's torque falls to zero (`servo.no_load_speed_rad_s`).
-    servo_no_load_speed_rad_s: f32,
-    /// Position error the servo does not correct (`servo.dead_band_deg`).
-    servo_dead_band_rad: f32,
+    /// The servos: their law and what they were last commanded.
+    servos: servo::Servos,
     /// Physics steps per control step (`physics.substeps`).
     substeps: usize,
     /// Each toe's contact force averaged over the last control step's physics steps.
     mean_contact_forces_n: [f64; 4],
+    /// The servos' mechanical power averaged over the same physics steps.
+    mean_servo_power_w: f64,
     /// The toe forces as the rule's sensor reads them (`controller.force_filter_ms`).
     sensor: ForceSensor,
     /// Pushes and the drag spring.
@@ -124,17 +139,6 @@ impl ForceSensor {
     }
 }
 
-/// A hobby servo's dead band: errors within ±`band_rad` are not corrected, larger ones are
-/// corrected by what exceeds the band (so the drive is continuous at the band's edge). A zero band
-/// passes the error through unchanged.
-fn dead_band(error_rad: f32, band_rad: f32) -> f32 {
-    if band_rad <= 0.0 {
-        error_rad
-    } else {
-        error_rad.signum() * (error_rad.abs() - band_rad).max(0.0)
-    }
-}
-
 impl Simulation {
     /// A robot standing at its start phases (φ = 3π/2 on every leg by default), driven by the
     /// rule `controller.kind` names; `params` are the paper rule's (stored, unused, by Tegotae).
@@ -163,16 +167,10 @@ impl Simulation {
             controller,
             dt_s: config.physics.dt_ms * 1e-3,
             step_index: 0,
-            servo_gains: (
-                config.servo.stiffness_nm_per_rad as f32,
-                config.servo.damping_nms_per_rad as f32,
-            ),
-            servo_model: config.servo.model,
-            servo_max_torque_nm: config.servo.max_torque_nm as f32,
-            servo_no_load_speed_rad_s: config.servo.no_load_speed_rad_s as f32,
-            servo_dead_band_rad: config.servo.dead_band_deg.to_radians() as f32,
+            servos: servo::Servos::of(&config.servo),
             substeps: config.physics.substeps,
             mean_contact_forces_n: [0.0; 4],
+            mean_servo_power_w: 0.0,
             sensor: ForceSensor::new(
                 config.controller.force_filter_ms * 1e-3,
                 config.physics.dt_ms * 1e-3,
@@ -265,58 +263,11 @@ impl Simulation {
                     t_s,
                     why: "the physics engine failed on a non-finite state".into(),
                 })?;
+        if let Some(legs) = sample.legs.as_mut() {
+            legs.servo_power_w = self.mean_servo_power_w;
+        }
         self.step_index += 1;
         Ok(sample)
-    }
-
-    /// Sets every servo's position target.
-    pub fn command_servos(&mut self, targets: [JointAngles; 4]) {
-        let (kp, kd) = self.servo_gains;
-        let spring = self.servo_model == ServoModel::Spring;
-        let max_error = self.servo_max_torque_nm / kp.max(f32::EPSILON);
-        let limited = self.servo_no_load_speed_rad_s.is_finite();
-        let qdot_rad_s = if limited {
-            self.joint_speeds_rad_s()
-        } else {
-            [[0.0; 2]; 4]
-        };
-        for leg in Leg::ALL {
-            let q = targets[leg.index()];
-            for (joint, (handle, target)) in [
-                (self.handles.hips[leg.index()], q.hip_rad),
-                (self.handles.knees[leg.index()], q.knee_rad),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                if let Some((mb, id)) = self.world.multibody_joints.get_mut(handle)
-                    && let Some(link) = mb.link_mut(id)
-                {
-                    if spring {
-                        // Torque limit: the spring never pulls harder than τ_max, nor, with a
-                        // no-load speed, harder than the motor's torque–speed line allows.
-                        let q = link.joint.coords()[SERVO_DOF_AXIS];
-                        let (lo, hi) = if limited {
-                            let speed =
-                                qdot_rad_s[leg.index()][joint] / self.servo_no_load_speed_rad_s;
-                            (
-                                -max_error * (1.0 + speed).min(1.0),
-                                max_error * (1.0 - speed).min(1.0),
-                            )
-                        } else {
-                            (-max_error, max_error)
-                        };
-                        let error = dead_band(target as f32 - q, self.servo_dead_band_rad);
-                        let rest = q + error.clamp(lo, hi.max(lo));
-                        link.joint.set_spring(SERVO_DOF_AXIS, kp, rest);
-                    } else {
-                        link.joint
-                            .data
-                            .set_motor_position(JointAxis::AngX, target as f32, kp, kd);
-                    }
-                }
-            }
-        }
     }
 
     /// Advances the physics alone by one control step (servos keep their targets); for tests of
@@ -335,6 +286,7 @@ impl Simulation {
     fn advance_physics(&mut self, targets: Option<[JointAngles; 4]>) -> std::thread::Result<DVec3> {
         let mut sum_n = [0.0; 4];
         let mut external_n = DVec3::ZERO;
+        let mut power_w = 0.0;
         for _ in 0..self.substeps {
             if let Some(targets) = targets {
                 self.command_servos(targets);
@@ -345,30 +297,12 @@ impl Simulation {
             for (sum, f) in sum_n.iter_mut().zip(self.contact_forces_n()) {
                 *sum += f;
             }
+            power_w += self.servo_power_w();
         }
+        self.mean_servo_power_w = power_w / self.substeps as f64;
         self.mean_contact_forces_n = sum_n.map(|f| f / self.substeps as f64);
         self.end_perturbation_step();
         Ok(external_n / self.substeps as f64)
-    }
-
-    /// Joint speeds (hip, knee) of every leg, from the multibody's generalised velocity.
-    fn joint_speeds_rad_s(&self) -> [[f32; 2]; 4] {
-        Leg::ALL.map(|leg| {
-            [
-                self.handles.hips[leg.index()],
-                self.handles.knees[leg.index()],
-            ]
-            .map(|h| {
-                self.world
-                    .multibody_joints
-                    .get(h)
-                    .and_then(|(mb, id)| {
-                        let dof = mb.link(id)?.assembly_id();
-                        mb.generalized_velocity().get(dof).copied()
-                    })
-                    .unwrap_or(0.0)
-            })
-        })
     }
 
     fn sample_with(&self, t_s: f64, forces: [f64; 4]) -> StepSample {
@@ -385,7 +319,28 @@ impl Simulation {
             body_up_z: up.z.into(),
             body_heading_xy: heading,
             external_force_n: DVec3::ZERO,
+            legs: Some(self.leg_readings()),
         }
+    }
+
+    /// The toes' clearance and slip now (the servo power is the step's, filled in by `step`).
+    fn leg_readings(&self) -> LegReadings {
+        let mut readings = LegReadings::default();
+        for (i, &toe) in self.handles.toes.iter().enumerate() {
+            let collider = &self.world.colliders[toe];
+            let aabb = collider.compute_aabb();
+            let lowest = glam::Vec3::new(
+                0.5 * (aabb.mins.x + aabb.maxs.x),
+                0.5 * (aabb.mins.y + aabb.maxs.y),
+                aabb.mins.z,
+            );
+            let slip = collider.parent().map_or(glam::Vec3::ZERO, |b| {
+                self.world.bodies[b].velocity_at_point(lowest)
+            });
+            readings.toe_clearance_m[i] = f64::from(lowest.z);
+            readings.toe_slip_m_s[i] = f64::from(slip.truncate().length());
+        }
+        readings
     }
 
     /// Steps taken since the start.
@@ -440,6 +395,11 @@ impl Simulation {
         &self.handles
     }
 
+    /// The magnitude of the world's gravity.
+    pub fn gravity_m_s2(&self) -> f64 {
+        f64::from(self.world.gravity.length())
+    }
+
     /// Total mass of the robot's bodies as rapier sees it.
     pub fn robot_mass_kg(&self) -> f64 {
         std::iter::once(self.handles.body)
@@ -452,17 +412,7 @@ impl Simulation {
 
 #[cfg(test)]
 mod tests {
-    use super::{ForceSensor, dead_band};
-
-    #[test]
-    fn the_dead_band_ignores_small_errors_and_is_continuous_at_its_edge() {
-        assert_eq!(dead_band(0.3, 0.0), 0.3);
-        assert_eq!(dead_band(0.004, 0.005), 0.0);
-        assert_eq!(dead_band(-0.004, 0.005), 0.0);
-        assert!((dead_band(0.015, 0.005) - 0.010).abs() < 1e-7);
-        assert!((dead_band(-0.015, 0.005) + 0.010).abs() < 1e-7);
-        assert!(dead_band(0.005 + 1e-6, 0.005) < 1e-5);
-    }
+    use super::ForceSensor;
 
     #[test]
     fn force_sensor_passes_through_at_zero_time_constant_and_lags_otherwise() {

@@ -108,6 +108,7 @@ fn row(theta_deg: f64, params: &[(&str, f64)], gaits: &[(Gait, usize)], fell: bo
         fell,
         lf_cycles: 100,
         cycle_fraction: [0.0; 6],
+        premise: None,
     }
 }
 

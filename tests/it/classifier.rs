@@ -42,6 +42,7 @@ fn synthetic(gait: Gait, cycles: usize, period_s: f64, noise_rad: f64) -> Vec<St
                 body_up_z: 1.0,
                 body_heading_xy: DVec2::X,
                 external_force_n: DVec3::ZERO,
+                legs: None,
             }
         })
         .collect()

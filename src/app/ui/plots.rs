@@ -333,6 +333,7 @@ mod tests {
             body_up_z: 1.0,
             body_heading_xy: glam::DVec2::X,
             external_force_n: glam::DVec3::ZERO,
+            legs: None,
         }
     }
 
