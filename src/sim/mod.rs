@@ -270,6 +270,16 @@ impl Simulation {
         Ok(sample)
     }
 
+    /// Advances the physics by one control step with the servos driven toward `targets` before
+    /// each physics step, as [`Simulation::step`] does, but without the rule; for tests of the
+    /// servos.
+    pub fn step_toward(&mut self, targets: [JointAngles; 4]) {
+        if let Err(panic) = self.advance_physics(Some(targets)) {
+            std::panic::resume_unwind(panic);
+        }
+        self.step_index += 1;
+    }
+
     /// Advances the physics alone by one control step (servos keep their targets); for tests of
     /// the body.
     pub fn step_physics_only(&mut self) {

@@ -20,6 +20,7 @@ mod kinematics;
 mod mass;
 mod mujoco;
 mod perturb;
+mod premise;
 mod provenance;
 #[cfg(feature = "gui")]
 mod render;

@@ -1,0 +1,196 @@
+//! The premise diagnostics (issue 20, item 1) and the paper engine's servo (item 2).
+//!
+//! A swing toe in the air reads 0 N and a dragging one more; the position-loop servo follows
+//! its law `q̇ = clamp(P/h·(q* − q), ±max speed)` step by step, at refined numerics too.
+
+use std::f64::consts::PI;
+
+use glam::{DVec2, DVec3};
+use quadgait::analysis::premise::PremiseStats;
+use quadgait::controller::{GaitController, GaitParams, Phase};
+use quadgait::model::config::PositionLoop;
+use quadgait::sim::{LegReadings, Simulation, StepSample};
+
+use crate::common::robot_with;
+
+/// A sample with LF in mid-swing in the air, LH in mid-swing dragging (1.2 N, 0.2 mm up), and
+/// RF, RH in stance carrying the rest.
+fn sample(t_s: f64) -> StepSample {
+    StepSample {
+        t_s,
+        phases: [0.5 * PI, 0.5 * PI, 1.5 * PI, 1.5 * PI].map(Phase::wrap),
+        normal_forces_n: [0.0, 1.2, 4.0, 4.6],
+        body_position_m: DVec3::new(0.0, 0.0, 0.12),
+        body_up_z: 1.0,
+        body_heading_xy: DVec2::X,
+        external_force_n: DVec3::ZERO,
+        legs: Some(LegReadings {
+            toe_clearance_m: [0.012, 0.0002, -0.0003, -0.0002],
+            toe_slip_m_s: [0.05, 0.01, 0.004, 0.006],
+            servo_power_w: 0.5,
+        }),
+    }
+}
+
+#[test]
+fn a_lifted_swing_reads_zero_and_a_dragging_one_its_load() {
+    let mut stats = PremiseStats::new(0.05);
+    for k in 0..10 {
+        stats.push(&sample(k as f64 * 0.01));
+    }
+    let duty = quadgait::analysis::premise::Duty {
+        contact: [0.0; 4],
+        phase: [0.0; 4],
+    };
+    let p = stats.summary(duty, 9.81, 0.05);
+    assert_eq!(p.swing_force_n[0], 0.0, "{p:?}");
+    assert_eq!(p.swing_touching[0], 0.0);
+    assert!((p.swing_force_n[1] - 1.2).abs() < 1e-12, "{p:?}");
+    assert_eq!(p.swing_touching[1], 1.0);
+    // Stance legs have no swing samples: nothing to load.
+    assert_eq!(p.swing_force_n[2], 0.0);
+    let clear = p.mid_swing_clearance_mm;
+    assert!(
+        (clear[0].expect("measured") - 12.0).abs() < 1e-9,
+        "{clear:?}"
+    );
+    assert!((clear[1].expect("measured") - 0.2).abs() < 1e-9);
+    assert_eq!(clear[2], None, "stance legs have no mid-swing");
+    // Three toes touch in every sample.
+    assert_eq!(p.support_fraction, [0.0, 1.0, 0.0, 0.0]);
+    // Only the touching stance toes slip: RF and RH, mean 5 mm/s.
+    assert!((p.stance_slip_m_s.expect("slip") - 0.005).abs() < 1e-12);
+    // 0.5 W carrying 9.81 N at 0.05 m/s: 1.02.
+    assert!((p.cost_of_transport.expect("cot") - 0.5 / (9.81 * 0.05)).abs() < 1e-12);
+    assert!(!p.swing_unloaded(), "LH drags");
+    assert_eq!(stats.summary(duty, 9.81, 0.0).cost_of_transport, None);
+}
+
+#[test]
+fn samples_without_body_readings_leave_those_statistics_unmeasured() {
+    let mut stats = PremiseStats::new(0.05);
+    let mut s = sample(0.0);
+    s.legs = None;
+    stats.push(&s);
+    let duty = quadgait::analysis::premise::Duty {
+        contact: [0.0; 4],
+        phase: [0.0; 4],
+    };
+    let p = stats.summary(duty, 9.81, 0.05);
+    assert_eq!(p.mid_swing_clearance_mm, [None; 4]);
+    assert_eq!((p.stance_slip_m_s, p.servo_power_w), (None, None));
+    assert_eq!(p.cost_of_transport, None);
+    assert!(
+        (p.swing_force_n[1] - 1.2).abs() < 1e-12,
+        "forces need no body state"
+    );
+}
+
+/// The LF hip's angle after each of `steps` control steps toward a target `step_rad` above its
+/// start, the rest of the robot held at its start, in zero gravity (the toes rise off the floor
+/// whichever way the hip turns from mid-stance).
+fn hip_step_response(sets: &[&str], step_rad: f64, steps: usize) -> (f64, Vec<f64>) {
+    let mut sets = sets.to_vec();
+    sets.extend(["servo.model=position_loop", "physics.gravity_m_s2=0"]);
+    let robot = robot_with(&sets);
+    let mut sim = Simulation::new(&robot, GaitParams::PAPER_WALK).expect("sim");
+    let mut targets = sim.controller().joint_targets();
+    let start = sim.joint_angles()[0].hip_rad;
+    targets[0].hip_rad = start + step_rad;
+    let mut angles = Vec::new();
+    for _ in 0..steps {
+        sim.step_toward(targets);
+        angles.push(sim.joint_angles()[0].hip_rad - start);
+    }
+    (start, angles)
+}
+
+/// The law, physics step by physics step: the joint moves at the loop's target speed.
+fn law(servo: PositionLoop, step_rad: f64, dt_s: f64, substeps: usize, steps: usize) -> Vec<f64> {
+    let (mut q, mut out) = (0.0, Vec::new());
+    let h = dt_s / substeps as f64;
+    for _ in 0..steps {
+        for _ in 0..substeps {
+            q += servo.target_speed_rad_s(step_rad - q) * h;
+        }
+        out.push(q);
+    }
+    out
+}
+
+#[test]
+fn the_position_loop_servo_follows_its_law_at_shipped_and_refined_numerics() {
+    let servo = robot_with(&[]).config.servo.position_loop();
+    assert_eq!(servo.rate_per_s(), 20.0, "P = 0.1 over h = 5 ms");
+    let step_rad = 0.05;
+    let mut responses = Vec::new();
+    for (sets, substeps) in [
+        (vec![], 1),
+        (vec!["physics.solver_iterations=8"], 1),
+        (vec!["physics.substeps=2"], 2),
+    ] {
+        let (_, got) = hip_step_response(&sets, step_rad, 20);
+        let want = law(servo, step_rad, 0.01, substeps, 20);
+        for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+            assert!(
+                (g - w).abs() <= 0.02 * step_rad,
+                "{sets:?}: step {k}: {g:.5} rad against the law's {w:.5}"
+            );
+        }
+        responses.push(got);
+    }
+    // Refinement changes the response by less than 3 % of the step at every step.
+    for other in &responses[1..] {
+        for (a, b) in responses[0].iter().zip(other) {
+            assert!((a - b).abs() <= 0.03 * step_rad, "{a} vs {b}");
+        }
+    }
+    // A lag, not a jump: after one 10 ms step the joint has covered a fifth of the way.
+    assert!((responses[0][0] - 0.2 * step_rad).abs() < 0.02 * step_rad);
+}
+
+#[test]
+fn the_position_loop_is_clamped_to_the_servos_maximum_speed() {
+    let servo = robot_with(&[]).config.servo.position_loop();
+    assert_eq!(servo.target_speed_rad_s(0.01), 0.2);
+    assert_eq!(servo.target_speed_rad_s(1.0), 6.2);
+    assert_eq!(servo.target_speed_rad_s(-1.0), -6.2);
+}
+
+#[test]
+fn the_default_robots_hind_swings_drag_while_its_front_swings_lift() {
+    use std::sync::atomic::AtomicBool;
+
+    use quadgait::model::{Leg, Robot};
+    use quadgait::run::experiment::run_condition;
+    use quadgait::run::sweep::{SweepRow, header};
+
+    let robot = Robot::load_default().expect("robot");
+    let params = GaitParams {
+        theta_deg: 1.4,
+        ..GaitParams::PAPER_WALK
+    };
+    let stop = AtomicBool::new(false);
+    let r = run_condition(&robot, params, 60.0, &stop, |_| Ok(())).expect("runs");
+    let p = r.premise();
+    for hind in [Leg::LH, Leg::RH] {
+        assert!(p.swing_touching[hind.index()] > 0.6, "{hind:?}: {p:?}");
+    }
+    for front in [Leg::LF, Leg::RF] {
+        let clear = p.mid_swing_clearance_mm[front.index()].expect("measured");
+        assert!(clear > 2.0, "{front:?} lifts: {clear} mm");
+    }
+    assert!(!p.swing_unloaded());
+    assert!(p.servo_power_w.expect("measured") > 0.0);
+    assert!(p.cost_of_transport.expect("it moves forward") > 0.0);
+    // The sweep row carries the same figures, and reads back from its cells.
+    let row = SweepRow::from_result(1.4, Vec::new(), params.omega0_deg_s(), &r);
+    let head = header(&[]);
+    let back = SweepRow::from_record(&head, &row.to_record()).expect("reads back");
+    let read = back.premise.expect("premise columns");
+    for i in 0..4 {
+        assert!((read.swing_force_n[i] - p.swing_force_n[i]).abs() < 1e-4);
+        assert!((read.duty.contact[i] - p.duty.contact[i]).abs() < 1e-4);
+    }
+    assert_eq!(read.swing_unloaded(), p.swing_unloaded());
+}
