@@ -160,6 +160,8 @@ class Check:
         self.rapier_mass_kg = num("total_mass_kg")[0]
         self.stepping = text("joint_stepping")
         self.timing = text("timing")
+        has_sensed = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_TEXT, "qg_sensed_force") >= 0
+        self.sensed_force = text("sensed_force") if has_sensed else "floor_normal"
         self.traj, self.start, self.start_toe = {}, {}, {}
         for leg in LEGS:
             flat = num("traj_" + leg)
@@ -169,6 +171,8 @@ class Check:
         gid = lambda n: mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, n)
         self.floor = gid("floor")
         self.toe = [gid("toe_" + leg) for leg in LEGS]
+        bid = lambda n: mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, n)
+        self.shank = [bid("shank_" + leg) for leg in LEGS]
         aid = lambda n: mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
         self.act = [(aid("hip_" + leg), aid("knee_" + leg)) for leg in LEGS]
         qadr = lambda a: int(self.model.jnt_qposadr[self.model.actuator_trnid[a, 0]])
@@ -187,11 +191,14 @@ class Check:
         return bytes(m.text_data[adr : adr + size]).split(b"\0")[0].decode()
 
     def reset(self):
+        """The exported start; the servos hold the start targets until the rule commands."""
         self.mj.mj_resetDataKeyframe(self.model, self.data, self.key)
-        self.targets = None
+        self.targets = [tuple(self.start[leg][1:3]) for leg in LEGS]
 
     def toe_forces_n(self):
-        """Normal force of each toe sphere against the floor, summed over its contacts."""
+        """Each toe's force as quadgait's sensor reads it (controller.sensed_force, `qg_sensed_force`;
+        exports before it existed read the floor normal): the floor's normal force on the toe
+        sphere, or its whole contact force projected on the shank's axis from toe to knee."""
         out = [0.0] * 4
         d = self.data
         for i in range(d.ncon):
@@ -202,39 +209,44 @@ class Check:
             other = c.geom2 if c.geom1 == self.floor else c.geom1
             if other in self.toe:
                 self.mj.mj_contactForce(self.model, d, i, self._force)
-                out[self.toe.index(other)] += float(self._force[0])
+                leg = self.toe.index(other)
+                if self.sensed_force == "sensor_axis":
+                    # The contact frame's rows are the normal and the two tangents; the force acts
+                    # on geom2 (on geom1 with the opposite sign).
+                    frame = self.np.asarray(c.frame).reshape(3, 3)
+                    world = frame.T @ self._force[:3] * (1.0 if c.geom2 == other else -1.0)
+                    axis = d.xpos[self.shank[leg]] - d.geom_xpos[other]
+                    out[leg] += max(float(world @ axis / self.np.linalg.norm(axis)), 0.0)
+                else:
+                    out[leg] += float(self._force[0])
         return out
 
     def physics_step(self):
         """K substeps; returns each toe's mean normal force over them (impulse / dt)."""
         total = [0.0] * 4
         for _ in range(self.substeps):
-            self.apply_dead_band()
-            self.apply_position_loop()
+            self.apply_servo_law()
             self.mj.mj_step(self.model, self.data)
             total = [a + b for a, b in zip(total, self.toe_forces_n())]
         return [f / self.substeps for f in total]
 
-    def apply_dead_band(self):
-        """With a dead band, each servo is driven toward its target only by the error beyond it."""
-        if self.dead_band_rad <= 0.0 or self.targets is None:
+    def apply_servo_law(self):
+        """Each actuator's control from its joint's angle q and target, before every physics
+        step, as Simulation::command_servos does: with a dead band the position target moves
+        by the error beyond the band; the position-loop servo's velocity actuator gets the
+        target speed clamp(P/h (target - q), +-max speed)."""
+        if self.targets is None or (self.loop_rate_per_s <= 0.0 and self.dead_band_rad <= 0.0):
             return
-        band = self.dead_band_rad
+        band, vmax = self.dead_band_rad, self.loop_max_speed
         for (hip, knee), (qh, qk), (th, tk) in zip(self.act, self.act_qpos, self.targets):
             for a, qa, target in ((hip, qh, th), (knee, qk, tk)):
                 q = float(self.data.qpos[qa])
                 e = target - q
-                self.data.ctrl[a] = q + math.copysign(max(abs(e) - band, 0.0), e)
-
-    def apply_position_loop(self):
-        """The position-loop servo: each velocity actuator's target speed from its error."""
-        if self.loop_rate_per_s <= 0.0 or self.targets is None:
-            return
-        vmax = self.loop_max_speed
-        for (hip, knee), (qh, qk), (th, tk) in zip(self.act, self.act_qpos, self.targets):
-            for a, qa, target in ((hip, qh, th), (knee, qk, tk)):
-                speed = self.loop_rate_per_s * (target - float(self.data.qpos[qa]))
-                self.data.ctrl[a] = min(max(speed, -vmax), vmax)
+                e = math.copysign(max(abs(e) - band, 0.0), e) if band > 0.0 else e
+                if self.loop_rate_per_s > 0.0:
+                    self.data.ctrl[a] = min(max(self.loop_rate_per_s * e, -vmax), vmax)
+                else:
+                    self.data.ctrl[a] = q + e
 
     def pose(self):
         q = self.data.qpos

@@ -37,6 +37,20 @@ pub enum TimingMode {
     RoundUp,
 }
 
+/// What the rule's toe sensor reads as "the normal force" N of Eq. 5 (section 3.2: "the
+/// normal force that the toes received from the floor"; the robot's three-axis sensor sits
+/// between Part 2 and Part 3 and turns with the shank, section 3.1).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SensedForce {
+    /// The floor's normal force on the toe: the contact's normal impulse over the step.
+    #[default]
+    FloorNormal,
+    /// The whole contact force on the toe (normal and friction) projected on the sensor's
+    /// axis, the shank's line from the toe to the knee: what a load cell in the shank reads.
+    SensorAxis,
+}
+
 /// The collision shape of the toe (Part 3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -374,6 +388,10 @@ pub struct ControllerConfig {
     /// sensor and its electronics respond in a finite time. Files without the key get 0.
     #[serde(default)]
     pub force_filter_ms: f64,
+    /// What the sensor reads as N ([`SensedForce`]); files without the key read the floor
+    /// normal.
+    #[serde(default)]
+    pub sensed_force: SensedForce,
 }
 
 /// `[tegotae]`: the toe trajectory and the two parameters of the Tegotae rule (Owaki & Ishiguro,

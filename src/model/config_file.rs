@@ -183,6 +183,9 @@ fn insert_optional_defaults(table: &mut toml::Table) {
     );
     if let Some(toml::Value::Table(controller)) = table.get_mut("controller") {
         controller
+            .entry("sensed_force")
+            .or_insert_with(|| toml::Value::String("floor_normal".to_owned()));
+        controller
             .entry("kind")
             .or_insert_with(|| toml::Value::String(ControllerKind::default().name().to_owned()));
     }

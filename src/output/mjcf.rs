@@ -22,7 +22,7 @@ use rapier3d::prelude::*;
 
 use crate::controller::Controller;
 use crate::controller::{GaitController, GaitParams};
-use crate::model::config::{ControllerKind, JointStepping, ServoModel, TimingMode};
+use crate::model::config::{ControllerKind, JointStepping, SensedForce, ServoModel, TimingMode};
 use crate::model::{Leg, PartKind, Robot, RobotConfig};
 use crate::sim::Simulation;
 
@@ -451,10 +451,15 @@ fn custom(
         TimingMode::CarryOver => "carry_over",
         TimingMode::RoundUp => "round_up",
     };
+    let sensed = match cfg.controller.sensed_force {
+        SensedForce::FloorNormal => "floor_normal",
+        SensedForce::SensorAxis => "sensor_axis",
+    };
     let _ = writeln!(
         c,
         "    <text name=\"qg_joint_stepping\" data=\"{stepping}\"/>\n    \
-         <text name=\"qg_timing\" data=\"{timing}\"/>\n  </custom>"
+         <text name=\"qg_timing\" data=\"{timing}\"/>\n    \
+         <text name=\"qg_sensed_force\" data=\"{sensed}\"/>\n  </custom>"
     );
     Ok(c)
 }

@@ -10,9 +10,12 @@ use rapier3d::prelude::*;
 
 use crate::controller::{Controller, GaitController, GaitParams, JointAngles, Phase};
 use crate::model::build::{RobotHandles, build_world};
+use crate::model::config::SensedForce;
 use crate::model::{ConfigError, Leg, Robot};
+use sensing::ForceSensor;
 
 mod perturb;
+mod sensing;
 mod servo;
 mod snapshot;
 pub use perturb::{
@@ -104,39 +107,8 @@ pub struct Simulation {
     sensor: ForceSensor,
     /// Pushes and the drag spring.
     perturbation: perturb::Perturbation,
-}
-
-/// The toe-force sensor the rule reads: a first-order low-pass of the contact force, one update
-/// per step (`y += a·(N − y)`, `a = dt / (τ + dt)`), starting from the first force it sees;
-/// τ = 0 passes N through exactly.
-#[derive(Clone, Copy, Debug)]
-struct ForceSensor {
-    gain: f64,
-    reading_n: Option<[f64; 4]>,
-}
-
-impl ForceSensor {
-    fn new(time_constant_s: f64, dt_s: f64) -> Self {
-        ForceSensor {
-            gain: dt_s / (time_constant_s + dt_s),
-            reading_n: None,
-        }
-    }
-
-    /// Updates with this step's contact forces and returns the reading.
-    fn read(&mut self, forces_n: [f64; 4]) -> [f64; 4] {
-        let reading = match self.reading_n {
-            Some(mut y) if self.gain < 1.0 => {
-                for (y, n) in y.iter_mut().zip(forces_n) {
-                    *y += self.gain * (n - *y);
-                }
-                y
-            }
-            _ => forces_n,
-        };
-        self.reading_n = Some(reading);
-        reading
-    }
+    /// What the toe sensor reads (`controller.sensed_force`).
+    sensed_force: SensedForce,
 }
 
 impl Simulation {
@@ -176,6 +148,7 @@ impl Simulation {
                 config.physics.dt_ms * 1e-3,
             ),
             perturbation: perturb::Perturbation::default(),
+            sensed_force: config.controller.sensed_force,
         })
     }
 
@@ -215,17 +188,6 @@ impl Simulation {
     /// of the last control step (with one physics step per control step, that step's force).
     pub fn sense_normal_forces_n(&self) -> [f64; 4] {
         self.mean_contact_forces_n
-    }
-
-    /// Each toe's contact force from the last physics step alone.
-    fn contact_forces_n(&self) -> [f64; 4] {
-        let dt = self.world.integration_parameters.dt;
-        self.handles.toes.map(|toe| {
-            self.world
-                .narrow_phase
-                .contact_pair(self.handles.floor, toe)
-                .map_or(0.0, |pair| f64::from(pair.total_impulse_magnitude() / dt))
-        })
     }
 
     /// Measured joint angles of every leg (not the commands).
@@ -417,31 +379,5 @@ impl Simulation {
             .chain(self.handles.shanks)
             .map(|h| f64::from(self.world.bodies[h].mass()))
             .sum()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::ForceSensor;
-
-    #[test]
-    fn force_sensor_passes_through_at_zero_time_constant_and_lags_otherwise() {
-        let mut direct = ForceSensor::new(0.0, 0.01);
-        for f in [[0.1, 0.3, 2.45, 0.0], [0.3, 0.1, 0.0, 4.9]] {
-            assert_eq!(direct.read(f), f);
-        }
-        // τ = 40 ms at 10 ms steps: a = 0.2; starts at the first reading, then y += 0.2 (N − y).
-        let mut filtered = ForceSensor::new(0.04, 0.01);
-        assert_eq!(filtered.read([1.0; 4]), [1.0; 4]);
-        let y = filtered.read([0.0, 2.0, 1.0, 6.0]);
-        for (got, want) in y.iter().zip([0.8, 1.2, 1.0, 2.0]) {
-            assert!((got - want).abs() < 1e-12, "{y:?}");
-        }
-        // A step settles towards the new value with time constant τ: after 4τ within 3 % (0.8^16).
-        let mut r = [0.0; 4];
-        for _ in 0..16 {
-            r = filtered.read([0.0; 4]);
-        }
-        assert!(r[3] < 0.03 * 2.0 && r[3] > 0.0, "{r:?}");
     }
 }

@@ -194,3 +194,78 @@ fn the_default_robots_hind_swings_drag_while_its_front_swings_lift() {
     }
     assert_eq!(read.swing_unloaded(), p.swing_unloaded());
 }
+
+/// Standing at the start pose, pushed forward by `push_n` for 1 s after settling: the mean of
+/// each toe's whole contact force over the last 0.5 s, and the sensed forces.
+fn pushed_stance(sets: &[&str], push_n: f64) -> ([DVec3; 4], [f64; 4]) {
+    use quadgait::sim::Push;
+
+    let robot = robot_with(sets);
+    let mut sim = Simulation::new(&robot, GaitParams::PAPER_WALK).expect("sim");
+    let targets = sim.controller().joint_targets();
+    for _ in 0..100 {
+        sim.step_toward(targets);
+    }
+    sim.start_push(&Push {
+        at_s: sim.time_s(),
+        force_n: DVec3::new(push_n, 0.0, 0.0),
+        duration_s: 1.0,
+    });
+    let (mut force, mut sensed) = ([DVec3::ZERO; 4], [0.0; 4]);
+    for k in 0..100 {
+        sim.step_toward(targets);
+        if k >= 50 {
+            let f = sim.toe_contact_forces_n();
+            let n = sim.sense_normal_forces_n();
+            for i in 0..4 {
+                force[i] += f[i] / 50.0;
+                sensed[i] += n[i] / 50.0;
+            }
+        }
+    }
+    (force, sensed)
+}
+
+#[test]
+fn the_toes_whole_contact_force_holds_the_robot_against_a_push() {
+    let weight_n = 0.997 * 9.81;
+    let (force, sensed) = pushed_stance(&[], 1.5);
+    let total: DVec3 = force.iter().sum();
+    // Static: the floor carries the weight and its friction cancels the push.
+    assert!((total.z - weight_n).abs() < 0.03 * weight_n, "{total:?}");
+    assert!(
+        (total.x + 1.5).abs() < 0.1 * 1.5,
+        "friction opposes the push: {total:?}"
+    );
+    assert!(total.y.abs() < 0.1, "{total:?}");
+    for i in 0..4 {
+        assert!(
+            (force[i].z - sensed[i]).abs() < 0.02 * weight_n,
+            "{i}: {force:?} {sensed:?}"
+        );
+    }
+}
+
+#[test]
+fn the_sensor_axis_reading_projects_the_contact_force_on_the_shank() {
+    use quadgait::model::Leg;
+
+    let (floor, _) = pushed_stance(&[], 1.5);
+    let (_, axis) = pushed_stance(&["controller.sensed_force=sensor_axis"], 1.5);
+    for leg in Leg::ALL {
+        let i = leg.index();
+        // Within a tenth of the normal force of it, and not the normal force itself: the
+        // friction of the push adds on the legs whose shank leans one way and subtracts on the
+        // others (front knees point back, hind knees forward: their shanks lean opposite ways).
+        assert!(
+            (axis[i] - floor[i].z).abs() < 0.15 * floor[i].z,
+            "{leg:?}: {axis:?} {floor:?}"
+        );
+    }
+    let front = axis[Leg::LF.index()] - floor[Leg::LF.index()].z;
+    let hind = axis[Leg::LH.index()] - floor[Leg::LH.index()].z;
+    assert!(
+        front * hind < 0.0,
+        "front {front}, hind {hind}: opposite signs"
+    );
+}
