@@ -230,6 +230,14 @@ pub struct SweepArgs {
     /// `trajectory.stance_centre_hind_mm`. Once for a line, twice for a 2-D map.
     #[arg(long = "param", value_name = "KEY=FROM:TO:STEP", value_parser = SweepAxis::parse)]
     pub axes: Vec<SweepAxis>,
+    /// Run each condition K times from seeded start perturbations (`controller.start_seed`
+    /// 0..K-1, every joint's start angle within ±`--jitter-rad`) and report each condition as
+    /// the probability of maintaining each gait with a 95 % interval (ensemble.csv).
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(2..=1000))]
+    pub ensemble: Option<u32>,
+    /// The ensemble's start perturbation, radians.
+    #[arg(long, default_value_t = crate::run::ensemble::DEFAULT_JITTER_RAD, value_parser = parse_jitter_rad, requires = "ensemble")]
+    pub jitter_rad: f64,
     /// Worker threads (default: all cores); the conditions are independent.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub jobs: Option<u32>,
@@ -265,6 +273,14 @@ pub struct PlotArgs {
     /// moved θ': `--mark "400:theta' 0.40 -> 1.50"`); repeatable.
     #[arg(long = "mark", value_name = "AT_S[:LABEL]", value_parser = parse_mark, allow_hyphen_values = true)]
     pub marks: Vec<TimeMark>,
+}
+
+fn parse_jitter_rad(s: &str) -> Result<f64, String> {
+    parse_checked(
+        s,
+        |v| v > 0.0 && v <= 0.1,
+        "the start perturbation must be in (0, 0.1] rad",
+    )
 }
 
 fn parse_threshold_n(s: &str) -> Result<f64, String> {

@@ -2,6 +2,7 @@
 //! (shards into one table), and the charts drawn from a finished table.
 
 use super::*;
+use crate::model::ConfigOverride;
 
 pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
     use crate::run::sweep_run::{SweepPlan, append_log, run_sweep};
@@ -26,16 +27,20 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
         },
     };
     let jobs = jobs_or_all_cores(args.jobs);
+    let (axes, overrides) = match ensemble_plan(&args) {
+        Ok(v) => v,
+        Err(why) => return usage_error(&why),
+    };
     let plan = SweepPlan {
         theta,
-        axes: args.axes.clone(),
+        axes,
         base: args.params.params(),
         robot_path: args
             .params
             .robot
             .clone()
             .unwrap_or_else(RobotConfig::default_path),
-        overrides: args.params.config_overrides(),
+        overrides,
         duration_s: args.duration_s,
         jobs,
         shard,
@@ -83,6 +88,9 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
     for line in crate::run::sweep::summary_lines(&outcome.rows) {
         sayln!("  {line}");
     }
+    if args.ensemble.is_some() && shard.count == 1 {
+        write_ensemble_table(&plan, &outcome.rows)?;
+    }
     if shard.count > 1 {
         // Shards share the directory on a cluster: one chart per shard would race and show a
         // part of the sweep. `merge --chart` draws the whole.
@@ -99,6 +107,65 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
         return Ok(ExitCode::from(130));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The sweep's axes and config overrides, with `--ensemble K`'s: one more axis numbering the
+/// members ([`crate::run::ensemble::SEED_KEY`] 0..K−1) and the start perturbation.
+fn ensemble_plan(args: &SweepArgs) -> Result<(Vec<SweepAxis>, Vec<ConfigOverride>), String> {
+    use crate::run::ensemble::{JITTER_KEY, SEED_KEY};
+    let mut axes = args.axes.clone();
+    let mut overrides = args.params.config_overrides();
+    let Some(members) = args.ensemble else {
+        return Ok((axes, overrides));
+    };
+    if let Some(clash) = axes
+        .iter()
+        .map(|a| a.key.as_str())
+        .chain(overrides.iter().map(|o| o.key.as_str()))
+        .find(|k| *k == SEED_KEY || *k == JITTER_KEY)
+    {
+        return Err(format!(
+            "--ensemble sets {clash} itself: leave it out of --param and --set \
+             (the perturbation is --jitter-rad)"
+        ));
+    }
+    if axes.len() > 1 {
+        return Err(
+            "--ensemble takes at most one --param axis (its members are the second)".into(),
+        );
+    }
+    axes.push(SweepAxis::range(
+        SEED_KEY,
+        0.0,
+        f64::from(members - 1),
+        1.0,
+    )?);
+    overrides.push(ConfigOverride::number(JITTER_KEY, args.jitter_rad));
+    Ok((axes, overrides))
+}
+
+/// `ensemble.csv` beside the sweep table: each condition's probability of each gait over its
+/// members, with the sweep's provenance (`table = "ensemble"`); its lines on stdout.
+fn write_ensemble_table(
+    plan: &crate::run::sweep_run::SweepPlan,
+    rows: &[crate::run::sweep::SweepRow],
+) -> Result<()> {
+    use crate::run::ensemble::{ensembles, header};
+    let conditions = ensembles(rows);
+    for c in &conditions {
+        sayln!("  {}", c.describe());
+    }
+    let path = plan.out_dir.join("ensemble.csv");
+    let mut text = header(&plan.param_keys()).join(",") + "\n";
+    for c in &conditions {
+        text += &(c.to_record().join(",") + "\n");
+    }
+    crate::output::write_text_atomic(&path, &text)?;
+    let mut provenance = plan.provenance().map_err(anyhow::Error::msg)?;
+    provenance.set("table", "ensemble");
+    provenance.write_for(&path)?;
+    sayln!("wrote {}", path.display());
+    Ok(())
 }
 
 pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {

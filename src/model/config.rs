@@ -392,6 +392,13 @@ pub struct ControllerConfig {
     /// normal.
     #[serde(default)]
     pub sensed_force: SensedForce,
+    /// Amplitude of a seeded perturbation of every joint's start angle (uniform in ±this),
+    /// radians: the members of an ensemble (`sweep --ensemble`). 0: the start exactly.
+    #[serde(default)]
+    pub start_jitter_rad: f64,
+    /// Seed of that perturbation: one ensemble member each.
+    #[serde(default)]
+    pub start_seed: u64,
 }
 
 /// `[tegotae]`: the toe trajectory and the two parameters of the Tegotae rule (Owaki & Ishiguro,

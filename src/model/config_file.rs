@@ -186,6 +186,12 @@ fn insert_optional_defaults(table: &mut toml::Table) {
             .entry("sensed_force")
             .or_insert_with(|| toml::Value::String("floor_normal".to_owned()));
         controller
+            .entry("start_jitter_rad")
+            .or_insert(toml::Value::Float(0.0));
+        controller
+            .entry("start_seed")
+            .or_insert(toml::Value::Integer(0));
+        controller
             .entry("kind")
             .or_insert_with(|| toml::Value::String(ControllerKind::default().name().to_owned()));
     }

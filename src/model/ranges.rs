@@ -217,6 +217,11 @@ impl RobotConfig {
             self.controller.force_filter_ms,
             within(0.0, 10_000.0),
         )?;
+        check(
+            "controller.start_jitter_rad",
+            self.controller.start_jitter_rad,
+            within(0.0, 0.1),
+        )?;
         // The Tegotae section is checked whichever rule runs, so a bad value never waits for the
         // day it is used. Reach is checked against the leg when the controller is built. ω's and
         // σ's ranges are those of `controller::rule::TEGOTAE_RULE` (a test keeps them equal).

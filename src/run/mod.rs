@@ -2,10 +2,12 @@
 //! happens to it besides stepping — parameter changes, pushes, a warm start (`script`); a sweep's
 //! axes, conditions and shards (`plan`), its table with the resume and merge rules (`sweep`,
 //! `merge`), running it on worker threads (`sweep_run`), the same sweep at refined numerics
-//! (`convergence`), and what made each table (`provenance`). Nothing here draws or opens a
+//! (`convergence`), ensembles of seeded starts for chaotic conditions (`ensemble`), and what
+//! made each table (`provenance`). Nothing here draws or opens a
 //! window.
 
 pub mod convergence;
+pub mod ensemble;
 pub mod experiment;
 pub mod merge;
 mod plan;

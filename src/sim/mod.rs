@@ -10,7 +10,7 @@ use rapier3d::prelude::*;
 
 use crate::controller::{Controller, GaitController, GaitParams, JointAngles, Phase};
 use crate::model::build::{RobotHandles, build_world};
-use crate::model::config::SensedForce;
+use crate::model::config::{ControllerConfig, SensedForce};
 use crate::model::{ConfigError, Leg, Robot};
 use sensing::ForceSensor;
 
@@ -111,15 +111,28 @@ pub struct Simulation {
     sensed_force: SensedForce,
 }
 
+/// The joints' start angles: the rule's start targets, each moved by a uniform draw in
+/// ±`start_jitter_rad` from a xorshift stream seeded by `start_seed` (an ensemble member,
+/// [`crate::run::ensemble`]); exactly the targets at no jitter.
+fn start_joints_rad(targets: [JointAngles; 4], c: &ControllerConfig) -> [[f32; 2]; 4] {
+    use rand_core::{Rng, SeedableRng};
+    let mut rng = rand_xorshift::XorShiftRng::seed_from_u64(c.start_seed);
+    targets.map(|q| {
+        [q.hip_rad, q.knee_rad].map(|angle| {
+            // 53 random bits as a fraction in [0, 1), then to [-1, 1).
+            let unit = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+            (angle + c.start_jitter_rad * (2.0 * unit - 1.0)) as f32
+        })
+    })
+}
+
 impl Simulation {
     /// A robot standing at its start phases (φ = 3π/2 on every leg by default), driven by the
     /// rule `controller.kind` names; `params` are the paper rule's (stored, unused, by Tegotae).
     pub fn new(robot: &Robot, params: GaitParams) -> Result<Self, ConfigError> {
         let config = &robot.config;
         let controller = Controller::of(config, params)?;
-        let start = controller
-            .joint_targets()
-            .map(|q| [q.hip_rad as f32, q.knee_rad as f32]);
+        let start = start_joints_rad(controller.joint_targets(), &config.controller);
         // Toes 0.5 mm above the floor: no initial penetration, no noticeable drop.
         let body_height_m = match &controller {
             Controller::Paper(_) => (config.trajectory.stance_height_mm + 0.5) * 1e-3,

@@ -12,6 +12,7 @@ mod controller;
 mod demo;
 mod determinism;
 mod emergence;
+mod ensemble;
 mod export;
 mod features;
 mod fuzz;

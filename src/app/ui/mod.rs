@@ -7,6 +7,7 @@
 pub mod compose;
 mod perturb;
 mod plots;
+mod premise;
 mod rule;
 
 pub use perturb::{ARROW_M_PER_N, PUSH_IMPULSE_RANGE_NS};
@@ -17,6 +18,7 @@ use egui::{Color32, RichText};
 
 use crate::analysis::CurrentGait;
 use crate::analysis::Cycle;
+use crate::analysis::premise::PremiseStats;
 use crate::analysis::{MAINTAINED_MIN_CYCLES, gait_name};
 use crate::app::worker::{Ray, SPEEDS, Speed, Status, Telemetry};
 use crate::controller::GaitParams;
@@ -147,6 +149,9 @@ pub struct UiState {
     pub ui_scale: f32,
     run_id: u64,
     contact_threshold_n: f64,
+    /// Whether the swings of this run have been in the air (the rule's premise), from every
+    /// sample the panel was given.
+    premise: PremiseStats,
 }
 
 impl UiState {
@@ -180,6 +185,7 @@ impl UiState {
             ui_scale: 1.0,
             run_id: 0,
             contact_threshold_n,
+            premise: PremiseStats::new(contact_threshold_n),
             numerics_caveat: None,
             rule: crate::model::config::ControllerKind::Paper,
             tegotae: crate::controller::tegotae::TegotaeParams::of(
@@ -199,6 +205,7 @@ impl UiState {
     pub fn absorb(&mut self, t: Telemetry) {
         if t.run_id != self.run_id {
             self.history = History::default();
+            self.premise = PremiseStats::new(self.contact_threshold_n);
             self.cycles.clear();
             self.events.clear();
             self.run_id = t.run_id;
@@ -207,6 +214,7 @@ impl UiState {
         self.events.extend(t.events);
         self.fast_forward = t.fast_forward;
         self.history.extend(&t.samples, self.contact_threshold_n);
+        t.samples.iter().for_each(|s| self.premise.push(s));
         self.camera.track(t.snapshot.body_position_m);
         self.snapshot = Some(t.snapshot);
         self.paused = matches!(t.status, Status::Paused);
@@ -221,6 +229,7 @@ impl UiState {
     /// Takes in samples and a snapshot directly (headless captures, no worker).
     pub fn absorb_samples(&mut self, samples: &[StepSample], snapshot: Snapshot) {
         self.history.extend(samples, self.contact_threshold_n);
+        samples.iter().for_each(|s| self.premise.push(s));
         self.camera.track(snapshot.body_position_m);
         self.snapshot = Some(snapshot);
     }
@@ -319,7 +328,8 @@ impl UiState {
 
     fn controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         if let Some(caveat) = &self.numerics_caveat {
-            ui.label(RichText::new(caveat).color(Color32::from_rgb(230, 160, 40)));
+            let [r, g, b] = crate::style::CAUTION_RGB;
+            ui.label(RichText::new(caveat).color(Color32::from_rgb(r, g, b)));
             ui.separator();
         }
         ui.heading("Gait");
@@ -339,6 +349,7 @@ impl UiState {
                 }
             }
         });
+        self.premise_line(ui);
         ui.separator();
         self.rule_controls(ui, actions);
         ui.separator();

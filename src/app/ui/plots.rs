@@ -36,6 +36,12 @@ pub const LEG_COLOURS: [Color32; 4] = {
     ]
 };
 
+/// The footfall diagram's mark of a swing that touches ([`crate::style::SWING_TOUCH_RGB`]).
+const SWING_TOUCH_COLOUR: Color32 = {
+    let [r, g, b] = crate::style::SWING_TOUCH_RGB;
+    Color32::from_rgb(r, g, b)
+};
+
 /// The run's series as the plots want them, appended from the worker's samples.
 #[derive(Clone, Debug, Default)]
 pub struct History {
@@ -47,6 +53,8 @@ pub struct History {
     pub forces_n: [Vec<f64>; 4],
     /// Stance by toe force.
     pub stance: [Vec<bool>; 4],
+    /// The toe touches while its phase is in swing (φ < π): the rule's premise broken.
+    pub swing_touch: [Vec<bool>; 4],
 }
 
 impl History {
@@ -66,6 +74,7 @@ impl History {
             for (i, stance) in st.into_iter().enumerate() {
                 self.forces_n[i].push(s.normal_forces_n[i]);
                 self.stance[i].push(stance);
+                self.swing_touch[i].push(stance && s.phases[i].is_swing());
             }
         }
     }
@@ -85,7 +94,7 @@ impl History {
         for v in &mut self.forces_n {
             thin(v, half);
         }
-        for v in &mut self.stance {
+        for v in self.stance.iter_mut().chain(&mut self.swing_touch) {
             thin(v, half);
         }
     }
@@ -313,6 +322,17 @@ fn footfall_plot(ui: &mut egui::Ui, w: &Window, height: f32) {
                             .id(("stance", i, k))
                             .width(7.0)
                             .color(LEG_COLOURS[i]),
+                    );
+                }
+                // A swing that touches: a dark core inside the bar, so a dragging foot shows
+                // as a striped bar instead of passing for a stance.
+                let touches = w.h.swing_touch[i][w.start..w.end].iter().copied();
+                for (k, (a, b)) in stance_intervals(t_s, touches, 0.0).into_iter().enumerate() {
+                    p.line(
+                        Line::new("swing touching", vec![[a, row], [b, row]])
+                            .id(("swing touching", i, k))
+                            .width(3.0)
+                            .color(SWING_TOUCH_COLOUR),
                     );
                 }
             }

@@ -1,0 +1,49 @@
+//! The panel's line on the rule's premise: the worst swing load of the run so far. The paper's
+//! rule assumes a swinging toe is in the air and reads 0 N ([`crate::analysis::premise`]); the
+//! line turns the caution colour when a swing carries load, and the footfall diagram marks
+//! each touching swing.
+
+use egui::{Color32, RichText};
+
+use super::UiState;
+use crate::analysis::premise::UNLOADED_SWING_MAX_N;
+use crate::model::Leg;
+use crate::style::CAUTION_RGB;
+
+impl UiState {
+    /// "swing load: worst LH 1.08 N, touching 92 % of its swing", in the caution colour unless
+    /// every swing is unloaded. Nothing before the first swing sample.
+    pub(super) fn premise_line(&self, ui: &mut egui::Ui) {
+        // Mass and speed do not enter the swing figures; the cost of transport is not shown here.
+        let duty = crate::analysis::premise::Duty {
+            contact: [0.0; 4],
+            phase: [0.0; 4],
+        };
+        let p = self.premise.summary(duty, 0.0, 0.0);
+        let worst = Leg::ALL
+            .into_iter()
+            .max_by(|a, b| p.swing_force_n[a.index()].total_cmp(&p.swing_force_n[b.index()]));
+        let Some(leg) = worst.filter(|_| self.history.t_s.len() > 1) else {
+            return;
+        };
+        let i = leg.index();
+        let text = format!(
+            "swing load: worst {} {:.2} N, touching {:.0} % of its swing",
+            leg.label(),
+            p.swing_force_n[i],
+            p.swing_touching[i] * 100.0
+        );
+        let [r, g, b] = CAUTION_RGB;
+        let colour = if p.swing_unloaded() {
+            ui.visuals().text_color()
+        } else {
+            Color32::from_rgb(r, g, b)
+        };
+        ui.label(RichText::new(text).color(colour))
+            .on_hover_text(format!(
+                "The rule assumes a swinging toe is in the air (0 N). Unloaded: every swing \
+             averages <= {UNLOADED_SWING_MAX_N} N and touches in <= 10 % of its samples. \
+             The footfall diagram marks touching swings."
+            ));
+    }
+}
