@@ -11,8 +11,8 @@ use crate::model::Leg;
 use crate::style::CAUTION_RGB;
 
 impl UiState {
-    /// "swing load: worst LH 1.08 N, touching 92 % of its swing", in the caution colour unless
-    /// every swing is unloaded. Nothing before the first swing sample.
+    /// "swing load: worst RF 1.41 N; LH touches in 92 % of its swing", in the caution colour
+    /// unless every swing is unloaded. Nothing before the first samples.
     pub(super) fn premise_line(&self, ui: &mut egui::Ui) {
         // Mass and speed do not enter the swing figures; the cost of transport is not shown here.
         let duty = crate::analysis::premise::Duty {
@@ -20,18 +20,22 @@ impl UiState {
             phase: [0.0; 4],
         };
         let p = self.premise.summary(duty, 0.0, 0.0);
-        let worst = Leg::ALL
-            .into_iter()
-            .max_by(|a, b| p.swing_force_n[a.index()].total_cmp(&p.swing_force_n[b.index()]));
-        let Some(leg) = worst.filter(|_| self.history.t_s.len() > 1) else {
+        if self.history.t_s.len() < 2 {
             return;
+        }
+        let worst = |v: [f64; 4]| {
+            Leg::ALL
+                .into_iter()
+                .max_by(|a, b| v[a.index()].total_cmp(&v[b.index()]))
+                .unwrap_or(Leg::LF)
         };
-        let i = leg.index();
+        let (loaded, touching) = (worst(p.swing_force_n), worst(p.swing_touching));
         let text = format!(
-            "swing load: worst {} {:.2} N, touching {:.0} % of its swing",
-            leg.label(),
-            p.swing_force_n[i],
-            p.swing_touching[i] * 100.0
+            "swing load: worst {} {:.2} N; {} touches in {:.0} % of its swing",
+            loaded.label(),
+            p.swing_force_n[loaded.index()],
+            touching.label(),
+            p.swing_touching[touching.index()] * 100.0
         );
         let [r, g, b] = CAUTION_RGB;
         let colour = if p.swing_unloaded() {
