@@ -73,6 +73,10 @@ pub struct ConvergenceArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub jobs: Option<u32>,
+    /// Ensembles of seeded starts: conditions then agree when the same gaits are likely
+    /// (maintained in at least half the members) under every refinement.
+    #[command(flatten)]
+    pub ensemble: EnsembleArgs,
     /// Output directory: one sweep folder per refinement and `convergence.txt`.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -230,14 +234,9 @@ pub struct SweepArgs {
     /// `trajectory.stance_centre_hind_mm`. Once for a line, twice for a 2-D map.
     #[arg(long = "param", value_name = "KEY=FROM:TO:STEP", value_parser = SweepAxis::parse)]
     pub axes: Vec<SweepAxis>,
-    /// Run each condition K times from seeded start perturbations (`controller.start_seed`
-    /// 0..K-1, every joint's start angle within ±`--jitter-rad`) and report each condition as
-    /// the probability of maintaining each gait with a 95 % interval (ensemble.csv).
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(2..=1000))]
-    pub ensemble: Option<u32>,
-    /// The ensemble's start perturbation, radians.
-    #[arg(long, default_value_t = crate::run::ensemble::DEFAULT_JITTER_RAD, value_parser = parse_jitter_rad, requires = "ensemble")]
-    pub jitter_rad: f64,
+    /// Ensembles of seeded starts.
+    #[command(flatten)]
+    pub ensemble: EnsembleArgs,
     /// Worker threads (default: all cores); the conditions are independent.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub jobs: Option<u32>,
@@ -253,6 +252,19 @@ pub struct SweepArgs {
     /// Parameters (θ' is swept; T1, σ' fixed unless swept) and robot.
     #[command(flatten)]
     pub params: ParamArgs,
+}
+
+/// `--ensemble K` and its perturbation, for `sweep` and `convergence`.
+#[derive(Debug, Args, Clone, Copy)]
+pub struct EnsembleArgs {
+    /// Run each condition K times from seeded start perturbations (`controller.start_seed`
+    /// 0..K-1, every joint's start angle within ±`--jitter-rad`) and report each condition as
+    /// the probability of maintaining each gait with a 95 % interval (ensemble.csv).
+    #[arg(long = "ensemble", value_name = "K", value_parser = clap::value_parser!(u32).range(2..=1000))]
+    pub members: Option<u32>,
+    /// The ensemble's start perturbation, radians.
+    #[arg(long, default_value_t = crate::run::ensemble::DEFAULT_JITTER_RAD, value_parser = parse_jitter_rad, requires = "members")]
+    pub jitter_rad: f64,
 }
 
 /// `quadgait plot`.

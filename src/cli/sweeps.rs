@@ -27,7 +27,12 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
         },
     };
     let jobs = jobs_or_all_cores(args.jobs);
-    let (axes, overrides) = match ensemble_plan(&args) {
+    let planned = ensemble_plan(
+        args.ensemble,
+        args.axes.clone(),
+        args.params.config_overrides(),
+    );
+    let (axes, overrides) = match planned {
         Ok(v) => v,
         Err(why) => return usage_error(&why),
     };
@@ -88,7 +93,7 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
     for line in crate::run::sweep::summary_lines(&outcome.rows) {
         sayln!("  {line}");
     }
-    if args.ensemble.is_some() && shard.count == 1 {
+    if args.ensemble.members.is_some() && shard.count == 1 {
         write_ensemble_table(&plan, &outcome.rows)?;
     }
     if shard.count > 1 {
@@ -109,13 +114,15 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The sweep's axes and config overrides, with `--ensemble K`'s: one more axis numbering the
+/// The sweep's axes and config overrides with `--ensemble K`'s: one more axis numbering the
 /// members ([`crate::run::ensemble::SEED_KEY`] 0..K−1) and the start perturbation.
-fn ensemble_plan(args: &SweepArgs) -> Result<(Vec<SweepAxis>, Vec<ConfigOverride>), String> {
+fn ensemble_plan(
+    ensemble: EnsembleArgs,
+    mut axes: Vec<SweepAxis>,
+    mut overrides: Vec<ConfigOverride>,
+) -> Result<(Vec<SweepAxis>, Vec<ConfigOverride>), String> {
     use crate::run::ensemble::{JITTER_KEY, SEED_KEY};
-    let mut axes = args.axes.clone();
-    let mut overrides = args.params.config_overrides();
-    let Some(members) = args.ensemble else {
+    let Some(members) = ensemble.members else {
         return Ok((axes, overrides));
     };
     if let Some(clash) = axes
@@ -140,7 +147,7 @@ fn ensemble_plan(args: &SweepArgs) -> Result<(Vec<SweepAxis>, Vec<ConfigOverride
         f64::from(members - 1),
         1.0,
     )?);
-    overrides.push(ConfigOverride::number(JITTER_KEY, args.jitter_rad));
+    overrides.push(ConfigOverride::number(JITTER_KEY, ensemble.jitter_rad));
     Ok((axes, overrides))
 }
 
@@ -183,13 +190,22 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
     let stop = stop_flag();
     let mut tables = Vec::new();
     for r in &settings {
+        let planned = ensemble_plan(
+            args.ensemble,
+            Vec::new(),
+            [user_overrides.clone(), r.overrides.clone()].concat(),
+        );
+        let (axes, overrides) = match planned {
+            Ok(v) => v,
+            Err(why) => return usage_error(&why),
+        };
         let plan = SweepPlan {
             theta: SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
                 .map_err(anyhow::Error::msg)?,
-            axes: Vec::new(),
+            axes,
             base: args.params.params(),
             robot_path: robot_path.clone(),
-            overrides: [user_overrides.clone(), r.overrides.clone()].concat(),
+            overrides,
             duration_s: args.duration_s,
             jobs,
             shard: Shard::ALL,
@@ -218,7 +234,10 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
         }
         tables.push(outcome.rows);
     }
-    let lines = report_lines(&settings, &compare(&tables));
+    let lines = match args.ensemble.members {
+        Some(_) => crate::run::convergence::ensemble_report_lines(&settings, &tables),
+        None => report_lines(&settings, &compare(&tables)),
+    };
     let text = format!(
         "# quadgait convergence, robot {}{}, {} s per condition\n{}\n",
         robot_path.display(),

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::analysis::Gait;
 use crate::model::{ConfigOverride, RobotConfig};
+use crate::run::ensemble::{EnsembleRow, ensembles};
 use crate::run::sweep::SweepRow;
 
 /// One way of solving the same robot: a name (also its sub-folder) and the config changes.
@@ -158,5 +159,100 @@ pub fn report_lines(refinements: &[Refinement], comparisons: &[Comparison]) -> V
         "same maintained gaits in {same} of {} conditions",
         comparisons.len()
     ));
+    lines
+}
+
+/// The gaits maintained in at least half of a condition's members: what an ensemble says the
+/// condition does.
+fn likely_gaits(row: &EnsembleRow) -> String {
+    let names: Vec<&str> = Gait::ALL
+        .iter()
+        .filter(|g| row.odds(**g).maintained.p() >= 0.5)
+        .map(|g| g.name())
+        .collect();
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join("+")
+    }
+}
+
+/// An ensemble row as a report cell: each gait maintained in some member, with its probability
+/// and 95 % interval.
+fn odds_cell(row: &EnsembleRow) -> String {
+    let parts: Vec<String> = Gait::ALL
+        .iter()
+        .map(|g| (g, row.odds(*g).maintained))
+        .filter(|(_, m)| m.successes > 0)
+        .map(|(g, m)| {
+            let (lo, hi) = m.wilson_95();
+            format!(
+                "{} {}/{} [{lo:.2}, {hi:.2}]",
+                g.name(),
+                m.successes,
+                m.trials
+            )
+        })
+        .collect();
+    if parts.is_empty() {
+        "none".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// `convergence --ensemble`: one line per θ' with each refinement's odds; a condition agrees
+/// when the same gaits are likely (p ≥ 0.5) under every refinement. The last lines give the
+/// count and, per gait, its worst-case probability over the refinements at each θ' where any
+/// refinement maintains it: the score of issue 20's standard (the worst case, not the best run).
+pub fn ensemble_report_lines(refinements: &[Refinement], tables: &[Vec<SweepRow>]) -> Vec<String> {
+    let ensembles: Vec<Vec<EnsembleRow>> = tables.iter().map(|t| ensembles(t)).collect();
+    let mut lines = vec![format!(
+        "theta_deg | {} | same likely gaits",
+        refinements
+            .iter()
+            .map(|r| format!("{} ({})", r.name, r.describe))
+            .collect::<Vec<_>>()
+            .join(" | ")
+    )];
+    let (mut same, mut compared) = (0, 0);
+    let mut worst: Vec<String> = Vec::new();
+    for row in ensembles.first().map_or(&[][..], Vec::as_slice) {
+        let Some(rows) = ensembles
+            .iter()
+            .map(|t| t.iter().find(|r| r.theta_deg == row.theta_deg))
+            .collect::<Option<Vec<&EnsembleRow>>>()
+        else {
+            continue;
+        };
+        compared += 1;
+        let agrees = rows
+            .windows(2)
+            .all(|w| likely_gaits(w[0]) == likely_gaits(w[1]));
+        same += usize::from(agrees);
+        let cells: Vec<String> = rows.iter().map(|r| odds_cell(r)).collect();
+        lines.push(format!(
+            "{:.2} | {} | {}",
+            row.theta_deg,
+            cells.join(" | "),
+            if agrees { "yes" } else { "NO" }
+        ));
+        for g in Gait::ALL {
+            let ps: Vec<f64> = rows.iter().map(|r| r.odds(g).maintained.p()).collect();
+            if ps.iter().any(|p| *p > 0.0) {
+                let min = ps.iter().copied().fold(1.0, f64::min);
+                worst.push(format!("{} {:.2} at {:.2}", g.name(), min, row.theta_deg));
+            }
+        }
+    }
+    lines.push(format!(
+        "same likely gaits in {same} of {compared} conditions"
+    ));
+    if !worst.is_empty() {
+        lines.push(format!(
+            "worst-case probability over the refinements: {}",
+            worst.join(", ")
+        ));
+    }
     lines
 }

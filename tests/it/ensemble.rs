@@ -131,3 +131,36 @@ fn ensemble_flags_that_cannot_work_are_usage_errors() {
         assert_clean_failure(&o, 2, mentions);
     }
 }
+
+#[test]
+fn convergence_of_ensembles_compares_the_likely_gaits_and_scores_the_worst_case() {
+    use quadgait::model::RobotConfig;
+    use quadgait::run::convergence::{ensemble_report_lines, refinements};
+
+    let config = RobotConfig::load(&RobotConfig::default_path()).expect("config");
+    let settings = refinements(&config);
+    // θ' 0.6: walk in 3/5, 4/5, 3/5 members (likely everywhere); θ' 1.6: 3/5, 1/5, 3/5.
+    let table = |walks_low: usize, walks_high: usize| -> Vec<SweepRow> {
+        let mut rows: Vec<SweepRow> = (0..5)
+            .map(|k| member(0.6, k as f64, (k < walks_low).then_some(500.0)))
+            .collect();
+        rows.extend((0..5).map(|k| member(1.6, k as f64, (k < walks_high).then_some(50.0))));
+        rows
+    };
+    let tables = [table(3, 3), table(4, 1), table(3, 3)];
+    let lines = ensemble_report_lines(&settings, &tables);
+    assert!(
+        lines[1].starts_with("0.60 |") && lines[1].ends_with("| yes"),
+        "{lines:?}"
+    );
+    assert!(lines[1].contains("walk 4/5 [0.38, 0.96]"), "{lines:?}");
+    assert!(
+        lines[2].starts_with("1.60 |") && lines[2].ends_with("| NO"),
+        "{lines:?}"
+    );
+    assert_eq!(lines[3], "same likely gaits in 1 of 2 conditions");
+    assert_eq!(
+        lines[4],
+        "worst-case probability over the refinements: walk 0.60 at 0.60, walk 0.20 at 1.60"
+    );
+}
