@@ -26,6 +26,7 @@ mod provenance;
 #[cfg(feature = "gui")]
 mod render;
 mod schedule;
+mod search;
 mod standing;
 mod sweep;
 mod tegotae;

@@ -1,0 +1,77 @@
+//! The worst-case search (tools/worst_case_search.py, issue 20 item 6) keeps its study in
+//! SQLite: a second call adds to the first call's trials instead of starting over, and draws
+//! new choices. Needs python3 with `pip install optuna` (.ci/run installs it); without them the
+//! test fails, saying so, rather than passing unchecked.
+
+use std::path::Path;
+use std::process::Command;
+
+fn search(dir: &Path, args: &[&str]) -> String {
+    let py = std::env::var("QUADGAIT_PYTHON").unwrap_or_else(|_| "python3".into());
+    let out = Command::new(&py)
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/worst_case_search.py"))
+        .args([
+            "--storage",
+            "study.db",
+            "--quadgait",
+            env!("CARGO_BIN_EXE_quadgait"),
+        ])
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("cannot run {py} ({e}): the search test needs python3 with `pip install optuna`")
+        });
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "the search failed: {stderr}");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The Markdown rows of `--report`, one per finished trial.
+fn trial_rows(report: &str) -> Vec<String> {
+    report
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| trial") && !l.starts_with("| ---"))
+        .map(|l| l.split(" | ").skip(3).collect::<Vec<_>>().join(" | "))
+        .collect()
+}
+
+#[test]
+fn the_search_resumes_from_its_storage_and_draws_new_trials() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let tiny = [
+        "--trials",
+        "1",
+        "--ensemble",
+        "2",
+        "--duration-s",
+        "2",
+        "--low",
+        "0.6",
+        "--high",
+        "1.6",
+        "--jobs",
+        "1",
+        "--work",
+        "work",
+    ];
+    search(dir.path(), &tiny);
+    let first = trial_rows(&search(dir.path(), &["--report"]));
+    assert_eq!(first.len(), 1, "{first:?}");
+    search(dir.path(), &tiny);
+    let report = search(dir.path(), &["--report"]);
+    let both = trial_rows(&report);
+    assert_eq!(both.len(), 2, "the second call adds to the study: {report}");
+    assert!(
+        both.contains(&first[0]),
+        "the first trial is kept: {report}"
+    );
+    assert_ne!(
+        both[0], both[1],
+        "the resumed search draws other choices: {report}"
+    );
+    assert!(
+        !dir.path().join("work/trial_0000").exists(),
+        "trial folders are removed"
+    );
+}
