@@ -21,8 +21,9 @@ pub const LEG_RGB: [[u8; 3]; 4] = [[220, 60, 50], [40, 150, 60], [50, 100, 220],
 /// Where no gait is maintained.
 pub const NO_GAIT_RGB: [u8; 3] = [222, 222, 222];
 
-/// A swing toe on the floor (the rule's premise broken): the footfall diagrams' dark core.
-pub const SWING_TOUCH_RGB: [u8; 3] = [30, 30, 30];
+/// A swing toe on the floor (the rule's premise broken): the footfall diagrams draw it as a
+/// white core inside the stance bar, visible on the app's coloured bars and the PNG's dark ones.
+pub const SWING_TOUCH_RGB: [u8; 3] = [255, 255, 255];
 
 /// A warning that is not an error (a caveat, a paused run).
 pub const CAUTION_RGB: [u8; 3] = [230, 160, 40];

@@ -134,6 +134,9 @@ pub struct RunTrace {
     pub dphi: Vec<[f64; 3]>,
     /// Whether each toe (LF, LH, RF, RH) was in stance (force above the threshold) at each step.
     pub stance: Vec<[bool; 4]>,
+    /// Whether each toe touched while its leg's phase was in swing (φ < π): the rule's premise
+    /// broken at that step.
+    pub swing_touch: Vec<[bool; 4]>,
     /// Maintained episodes (more than five LF cycles), in time order.
     pub episodes: Vec<Episode>,
     /// Every LF cycle, classified: the chart's gait band.
@@ -163,9 +166,11 @@ pub fn read_run_csv(path: &Path, contact_threshold_n: f64) -> Result<RunTrace, O
         analyzer.push(sample);
         trace.t_s.push(sample.t_s);
         trace.dphi.push(dphi);
-        trace
-            .stance
-            .push(sample.normal_forces_n.map(|n| n > contact_threshold_n));
+        let stance = sample.normal_forces_n.map(|n| n > contact_threshold_n);
+        trace.stance.push(stance);
+        trace.swing_touch.push(std::array::from_fn(|i| {
+            stance[i] && sample.phases[i].is_swing()
+        }));
     })?;
     trace.episodes = analyzer.maintained();
     trace.cycles = analyzer.cycles().to_vec();

@@ -324,7 +324,7 @@ fn footfall_plot(ui: &mut egui::Ui, w: &Window, height: f32) {
                             .color(LEG_COLOURS[i]),
                     );
                 }
-                // A swing that touches: a dark core inside the bar, so a dragging foot shows
+                // A swing that touches: a white core inside the bar, so a dragging foot shows
                 // as a striped bar instead of passing for a stance.
                 let touches = w.h.swing_touch[i][w.start..w.end].iter().copied();
                 for (k, (a, b)) in stance_intervals(t_s, touches, 0.0).into_iter().enumerate() {

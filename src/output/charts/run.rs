@@ -7,6 +7,12 @@ use plotters::prelude::*;
 
 use super::*;
 use crate::analysis::stance_intervals;
+
+/// A touching swing's core inside its stance bar ([`crate::style::SWING_TOUCH_RGB`]).
+const SWING_TOUCH: RGBColor = {
+    let [r, g, b] = crate::style::SWING_TOUCH_RGB;
+    RGBColor(r, g, b)
+};
 use crate::output::run_csv::{RunTrace, TimeMark};
 use crate::style::gait_band;
 
@@ -238,6 +244,14 @@ pub fn run_chart(path: &Path, trace: &RunTrace, title: &str) -> Result<(), Chart
                         Rectangle::new([(a, y - 0.3), (b, y + 0.3)], STANCE_DARK.filled())
                     }),
             )?;
+            let touching = trace.swing_touch.iter().map(|s| s[*leg]);
+            feet.draw_series(
+                stance_intervals(&trace.t_s, touching, px_s)
+                    .into_iter()
+                    .map(|(a, b)| {
+                        Rectangle::new([(a, y - 0.1), (b, y + 0.1)], SWING_TOUCH.filled())
+                    }),
+            )?;
         }
         draw_gait_band(&mut feet, trace, &bottom.x)?;
         let (x, y) = bottom.px(bottom.x.start, BAND_ROW);
@@ -247,6 +261,9 @@ pub fn run_chart(path: &Path, trace: &RunTrace, title: &str) -> Result<(), Chart
             font(14).pos(Pos::new(HPos::Right, VPos::Center)),
         ))?;
         let mut entries = vec![(Swatch::Block(STANCE_DARK), "stance".into())];
+        if trace.swing_touch.iter().any(|s| s.iter().any(|t| *t)) {
+            entries.push((Swatch::Outline(STANCE_DARK), "swing touching".into()));
+        }
         let mut band_gaits: Vec<Option<Gait>> = trace.cycles.iter().map(|c| c.gait).collect();
         band_gaits.sort();
         band_gaits.dedup();
