@@ -68,6 +68,17 @@ impl Trajectory {
                     rear_mm + length_mm * u,
                     z_mm + t.swing_clearance_mm * (PI * u).sin(),
                 )?,
+                SwingShape::LiftFirst => {
+                    // u of the inner points spread over the forward move; the first and last
+                    // inner points sit straight above lift-off and touchdown.
+                    let inner = t.swing_points.max(2) - 1;
+                    let along = (k - 1) as f64 / inner as f64;
+                    solve(
+                        phase_rad,
+                        rear_mm + length_mm * along.min(1.0),
+                        z_mm + t.swing_clearance_mm,
+                    )?
+                }
                 SwingShape::JointSpace => {
                     let (a, b) = (lift_off.joints, touchdown.joints);
                     let joints = JointAngles {

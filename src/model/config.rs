@@ -72,6 +72,10 @@ pub enum SwingShape {
     /// The toe on an arc `swing_clearance_mm · sin(πu)` above the stance line, solved by inverse
     /// kinematics: a clean lift, but a long knee travel that makes the swing slow.
     Cartesian,
+    /// A quadrilateral like Fig. 6a's: the toe rises `swing_clearance_mm` straight up at the
+    /// rear in the swing's first segment, moves forward at that height, and comes straight down
+    /// at the front in its last, so it is clear of the floor for all but the two short ends.
+    LiftFirst,
 }
 
 /// `[body]`: the body structure with the hip servos (Table 1).

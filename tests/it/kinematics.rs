@@ -82,3 +82,31 @@ fn trajectory_points_are_reached_and_phases_cover_the_cycle() {
         }
     }
 }
+
+#[test]
+fn the_lift_first_swing_rises_straight_up_moves_at_height_and_comes_straight_down() {
+    let mut config = Robot::load_default().expect("robot").config;
+    config.trajectory.swing_shape = quadgait::model::config::SwingShape::LiftFirst;
+    config.trajectory.swing_clearance_mm = 10.0;
+    let ground_mm = -(config.trajectory.stance_height_mm - config.leg.toe_radius_mm);
+    for leg in Leg::ALL {
+        let t = Trajectory::of(&config, leg).expect("trajectory");
+        let (lift_off, touchdown) = (t.points[0].toe_m, t.points[4].toe_m);
+        let inner: Vec<DVec2> = t.points[1..4].iter().map(|p| p.toe_m * 1e3).collect();
+        for p in &inner {
+            assert!(
+                (p.y - (ground_mm + 10.0)).abs() < 1e-6,
+                "{leg:?}: {inner:?}"
+            );
+        }
+        assert!(
+            (inner[0].x - lift_off.x * 1e3).abs() < 1e-6,
+            "up at the rear: {inner:?}"
+        );
+        assert!(
+            (inner[2].x - touchdown.x * 1e3).abs() < 1e-6,
+            "down at the front: {inner:?}"
+        );
+        assert!((inner[1].x - 0.5 * (lift_off.x + touchdown.x) * 1e3).abs() < 1e-6);
+    }
+}
