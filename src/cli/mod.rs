@@ -344,6 +344,19 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
         quarter_kg,
         c.contact.friction
     );
+    if c.servo.model == crate::model::config::ServoModel::PositionLoop {
+        let l = c.servo.position_loop();
+        sayln!(
+            "servo: position loop, target speed P (q* - q) / h with P {}, h {} ms ({:.0} /s, lag \
+             {:.0} ms), at most {} rad/s, velocity motor {} N*m*s/rad",
+            l.p_gain,
+            l.step_ms,
+            l.rate_per_s(),
+            1e3 / l.rate_per_s(),
+            l.max_speed_rad_s,
+            l.velocity_gain_nms_per_rad
+        );
+    }
     sayln!(
         "servo: {} N*m/rad, {} N*m*s/rad, stall torque {} N*m, no-load speed {} rad/s, dead band {} deg, armature {} kg*m^2",
         c.servo.stiffness_nm_per_rad,
@@ -360,15 +373,22 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
         c.physics.physics_dt_s() * 1e3,
         c.physics.solver_iterations
     );
+    let weight_n = c.total_mass_kg() * c.physics.gravity_m_s2;
+    let paper = crate::controller::GaitParams::PAPER_WALK;
     for leg in [Leg::LF, Leg::LH] {
         let t = crate::controller::Trajectory::of(c, leg)?;
         let (swing, stance) = t.joint_travel_rad();
         sayln!(
-            "{} legs ({}): joint travel swing {:.1} deg, stance {:.1} deg",
+            "{} legs ({}): joint travel swing {:.1} deg, stance {:.1} deg; phase duty with \
+             unloaded swings at T1 {} ms, sigma' {} ms/N: {:.2} on four toes, {:.2} on three",
             if leg.is_front() { "front" } else { "hind" },
             t.len(),
             swing.to_degrees(),
-            stance.to_degrees()
+            stance.to_degrees(),
+            paper.t1_ms,
+            paper.sigma_ms_per_n,
+            t.unloaded_swing_phase_duty(paper, weight_n / 4.0),
+            t.unloaded_swing_phase_duty(paper, weight_n / 3.0)
         );
         for p in &t.points {
             sayln!(

@@ -155,6 +155,21 @@ impl Trajectory {
         }
     }
 
+    /// The phase duty factor the rule gives this trajectory when the swing is unloaded and the
+    /// stance toe carries `stance_force_n` (issue 20's duty bound): the stance takes
+    /// `stance travel / θ'` actuations of T1 + N·σ' (Eq. 5), the swing `swing travel / θ'` of T1,
+    /// so stance/swing = r·(1 + σ'N/T1) = x with r the travel ratio, and the duty is x/(1 + x),
+    /// whatever θ'. A loaded swing only lowers it.
+    pub fn unloaded_swing_phase_duty(
+        &self,
+        params: crate::controller::GaitParams,
+        stance_force_n: f64,
+    ) -> f64 {
+        let (swing, stance) = self.joint_travel_rad();
+        let x = stance / swing * params.period_s(stance_force_n) / params.period_s(0.0);
+        x / (1.0 + x)
+    }
+
     /// Joint travel of the whole cycle: the sum over segments of the longer joint's way, for
     /// swing (φ < π) and stance. Their ratio sets the duty factor of an unloaded rule.
     pub fn joint_travel_rad(&self) -> (f64, f64) {

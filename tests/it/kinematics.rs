@@ -110,3 +110,27 @@ fn the_lift_first_swing_rises_straight_up_moves_at_height_and_comes_straight_dow
         assert!((inner[1].x - 0.5 * (lift_off.x + touchdown.x) * 1e3).abs() < 1e-6);
     }
 }
+
+#[test]
+fn the_duty_bound_is_the_stance_over_swing_time_of_an_unloaded_swing() {
+    use quadgait::controller::GaitParams;
+
+    let config = Robot::load_default().expect("robot").config;
+    let t = Trajectory::of(&config, Leg::LF).expect("trajectory");
+    let (swing, stance) = t.joint_travel_rad();
+    let p = GaitParams::PAPER_WALK;
+    // 2.5 N at sigma' 8 ms/N over T1 20 ms: each stance actuation takes 2x as long.
+    let x = 2.0 * stance / swing;
+    assert!((t.unloaded_swing_phase_duty(p, 2.5) - x / (1.0 + x)).abs() < 1e-12);
+    // No load: the travel ratio alone; theta' does not enter.
+    let r = stance / swing;
+    assert!((t.unloaded_swing_phase_duty(p, 0.0) - r / (1.0 + r)).abs() < 1e-12);
+    let faster = GaitParams {
+        theta_deg: 1.7,
+        ..p
+    };
+    assert_eq!(
+        t.unloaded_swing_phase_duty(faster, 2.5),
+        t.unloaded_swing_phase_duty(p, 2.5)
+    );
+}
