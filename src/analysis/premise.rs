@@ -33,6 +33,7 @@ pub struct PremiseStats {
     supports: [u64; 4],
     mid_swing_samples: [u64; 4],
     mid_swing_clearance_sum_m: [f64; 4],
+    mid_swing_hip_sum_m: [f64; 4],
     stance_slip_sum_m_s: f64,
     stance_slip_samples: u64,
     power_sum_w: f64,
@@ -66,6 +67,7 @@ impl PremiseStats {
             if (phase - PI / 2.0).abs() <= MID_SWING_HALF_WIDTH_RAD {
                 self.mid_swing_samples[i] += 1;
                 self.mid_swing_clearance_sum_m[i] += legs.toe_clearance_m[i];
+                self.mid_swing_hip_sum_m[i] += legs.hip_height_m[i];
             }
             if touching && phase >= PI {
                 self.stance_slip_samples += 1;
@@ -96,6 +98,9 @@ impl PremiseStats {
             support_fraction: self.supports.map(|n| ratio(n, self.samples)),
             mid_swing_clearance_mm: std::array::from_fn(|i| {
                 mean(self.mid_swing_clearance_sum_m[i], self.mid_swing_samples[i]).map(|m| m * 1e3)
+            }),
+            mid_swing_hip_height_mm: std::array::from_fn(|i| {
+                mean(self.mid_swing_hip_sum_m[i], self.mid_swing_samples[i]).map(|m| m * 1e3)
             }),
             stance_slip_m_s: mean(self.stance_slip_sum_m_s, self.stance_slip_samples),
             servo_power_w,
@@ -128,6 +133,9 @@ pub struct Premise {
     pub support_fraction: [f64; 4],
     /// Mean height of the toe's lowest point above the floor at mid-swing, millimetres.
     pub mid_swing_clearance_mm: [Option<f64>; 4],
+    /// Mean height of the leg's hip axis at its mid-swing: against the stance height, how far
+    /// that corner of the body has come down.
+    pub mid_swing_hip_height_mm: [Option<f64>; 4],
     /// Mean horizontal speed of a touching stance toe's lowest point.
     pub stance_slip_m_s: Option<f64>,
     /// Mean mechanical power of the servos, Σ|τ·q̇|.

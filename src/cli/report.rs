@@ -177,6 +177,7 @@ fn premise_lines(p: &Premise) -> String {
     format!(
         "swing toe force (mean N / touching): {}\n\
          mid-swing toe clearance: {}\n\
+         mid-swing hip height: {}\n\
          swing unloaded (the rule's premise): {verdict}\n\
          time on 4/3/2/<=1 toes: {:.0}/{:.0}/{:.0}/{:.0} %\n\
          stance toe slip {}, servo power {}, cost of transport {}\n",
@@ -186,6 +187,7 @@ fn premise_lines(p: &Premise) -> String {
             p.swing_touching[i] * 100.0
         )),
         per_leg(&|i| or_na(p.mid_swing_clearance_mm[i], &|v| format!("{v:.1} mm"))),
+        per_leg(&|i| or_na(p.mid_swing_hip_height_mm[i], &|v| format!("{v:.1} mm"))),
         s[0] * 100.0,
         s[1] * 100.0,
         s[2] * 100.0,

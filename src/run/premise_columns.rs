@@ -106,6 +106,8 @@ pub fn premise_from_cells(
         swing_touching: legs("swing_touch")?,
         support_fraction,
         mid_swing_clearance_mm: clearance,
+        // Not a column: `run` reports it; a table read back does not have it.
+        mid_swing_hip_height_mm: [None; 4],
         stance_slip_m_s: optional("stance_slip_m_s")?,
         servo_power_w: optional("servo_power_w")?,
         cost_of_transport: optional("cost_of_transport")?,

@@ -76,6 +76,9 @@ pub struct LegReadings {
     pub toe_clearance_m: [f64; 4],
     /// Horizontal speed of each toe's lowest point: its slip when the toe is on the floor.
     pub toe_slip_m_s: [f64; 4],
+    /// Height of each hip axis above the floor (the thigh's frame sits on it): how far the body
+    /// sags or tips at that corner.
+    pub hip_height_m: [f64; 4],
     /// Mechanical power of the eight servos, Σ|τ·q̇|, mean over the physics steps of the step
     /// that starts here (τ from the servo law of `servo.model`, see [`Simulation::servo_torques_nm`]).
     pub servo_power_w: f64,
@@ -324,6 +327,8 @@ impl Simulation {
             });
             readings.toe_clearance_m[i] = f64::from(lowest.z);
             readings.toe_slip_m_s[i] = f64::from(slip.truncate().length());
+            readings.hip_height_m[i] =
+                f64::from(self.world.bodies[self.handles.thighs[i]].translation().z);
         }
         readings
     }

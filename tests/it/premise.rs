@@ -27,6 +27,7 @@ fn sample(t_s: f64) -> StepSample {
         legs: Some(LegReadings {
             toe_clearance_m: [0.012, 0.0002, -0.0003, -0.0002],
             toe_slip_m_s: [0.05, 0.01, 0.004, 0.006],
+            hip_height_m: [0.127, 0.121, 0.125, 0.125],
             servo_power_w: 0.5,
         }),
     }
@@ -56,6 +57,12 @@ fn a_lifted_swing_reads_zero_and_a_dragging_one_its_load() {
     );
     assert!((clear[1].expect("measured") - 0.2).abs() < 1e-9);
     assert_eq!(clear[2], None, "stance legs have no mid-swing");
+    let hips = p.mid_swing_hip_height_mm;
+    assert!(
+        (hips[1].expect("measured") - 121.0).abs() < 1e-9,
+        "{hips:?}"
+    );
+    assert_eq!(hips[3], None);
     // Three toes touch in every sample.
     assert_eq!(p.support_fraction, [0.0, 1.0, 0.0, 0.0]);
     // Only the touching stance toes slip: RF and RH, mean 5 mm/s.
