@@ -4,6 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
+use super::input::{MAX_CONFIG_BYTES, read_input_text};
+
 use super::config::{
     ContactConfig, ControllerKind, RobotConfig, TegotaeConfig, default_loop_max_speed_rad_s,
     default_loop_p_gain, default_loop_step_ms, default_loop_velocity_gain, unlimited,
@@ -337,7 +339,7 @@ impl RobotConfig {
         path: &Path,
         overrides: &[ConfigOverride],
     ) -> Result<toml::Table, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+        let text = read_input_text(path, MAX_CONFIG_BYTES).map_err(|source| ConfigError::Read {
             path: path.to_owned(),
             source,
         })?;
@@ -353,7 +355,7 @@ impl RobotConfig {
 
     /// Reads a file, applies `overrides`, validates.
     pub fn load_with(path: &Path, overrides: &[ConfigOverride]) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+        let text = read_input_text(path, MAX_CONFIG_BYTES).map_err(|source| ConfigError::Read {
             path: path.to_owned(),
             source,
         })?;

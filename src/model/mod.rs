@@ -7,6 +7,7 @@ pub mod assets;
 pub mod build;
 pub mod config;
 mod config_file;
+pub mod input;
 pub mod mesh;
 mod ranges;
 

@@ -253,10 +253,9 @@ pub fn for_each_run_sample(
         path: path.to_owned(),
         why,
     };
-    let mut rdr = csv::ReaderBuilder::new()
-        .flexible(true)
-        .from_path(path)
+    let input = crate::model::input::open_input(path, crate::model::input::MAX_TABLE_BYTES)
         .map_err(|e| err(e.to_string()))?;
+    let mut rdr = csv::ReaderBuilder::new().flexible(true).from_reader(input);
     let header = rdr.headers().map_err(|e| err(e.to_string()))?;
     let Some(columns) = RunCsvColumns::of(header) else {
         return Err(err(format!(

@@ -130,7 +130,10 @@ impl Provenance {
     /// Reads the sidecar of `table`; `Ok(None)` when there is none.
     pub fn read_for(table: &Path) -> Result<Option<Self>, ProvenanceError> {
         let path = Self::sidecar_of(table);
-        let text = match std::fs::read_to_string(&path) {
+        let text = match crate::model::input::read_input_text(
+            &path,
+            crate::model::input::MAX_CONFIG_BYTES,
+        ) {
             Ok(t) => t,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => {

@@ -312,7 +312,8 @@ pub fn read_table(path: &Path) -> Result<(Vec<String>, Vec<SweepRow>), SweepFile
         path: path.to_owned(),
         why,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    let text = crate::model::input::read_input_text(path, crate::model::input::MAX_TABLE_BYTES)
+        .map_err(|e| err(e.to_string()))?;
     // Rows reach the file whole, newline last: a last line without one was cut off mid-write
     // (a killed run, a full disk) and is dropped even where it still parses (it reruns).
     let whole = match text.rfind('\n') {

@@ -418,3 +418,22 @@ fn a_chart_is_never_written_over_a_link_or_a_device_and_leaves_no_temp_file() {
     let leftovers = temp_files(dir.path());
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
+
+#[test]
+fn endless_inputs_are_refused_before_they_are_read() {
+    // /dev/zero never ends: a reader that does not check would grow until killed. `timeout`
+    // turns such a regression into a failure instead of a hung test.
+    for args in [
+        vec!["summarize", "/dev/zero", "--theta-deg", "1"],
+        vec!["plot", "/dev/zero", "--out", "/tmp/quadgait-never-written.png"],
+        vec!["run", "--robot", "/dev/zero", "--duration-s", "1"],
+    ] {
+        let o = Command::new("timeout")
+            .arg("20")
+            .arg(env!("CARGO_BIN_EXE_quadgait"))
+            .args(&args)
+            .output()
+            .expect("timeout(1) runs");
+        assert_clean_failure(&o, 1, "not a regular file");
+    }
+}

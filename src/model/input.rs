@@ -1,0 +1,43 @@
+//! Reading a file given as input — a robot config, a sweep table, a sidecar, a run CSV — the one
+//! way every reader does: a regular file (not a device, FIFO or directory, which could be
+//! endless), under a stated size, read no further than that size. A wrong path such as
+//! `/dev/zero` is then one clear error instead of memory growing until the process is killed.
+
+use std::fs::File;
+use std::io::{self, Read};
+use std::path::Path;
+
+/// Largest robot config or provenance sidecar read (a config is a few kilobytes).
+pub const MAX_CONFIG_BYTES: u64 = 1 << 20;
+
+/// Largest table read: a sweep table, or a run CSV (a 5000 s run is about 80 MB).
+pub const MAX_TABLE_BYTES: u64 = 4 << 30;
+
+fn refused(why: String) -> io::Error {
+    io::Error::new(io::ErrorKind::InvalidInput, why)
+}
+
+/// Opens `path` for reading if it is a regular file of at most `max_bytes`; the reader stops at
+/// that size even if the file grows meanwhile.
+pub fn open_input(path: &Path, max_bytes: u64) -> io::Result<io::Take<File>> {
+    let file = File::open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(refused("not a regular file".into()));
+    }
+    if meta.len() > max_bytes {
+        return Err(refused(format!(
+            "{} bytes, more than the {} MB an input may have",
+            meta.len(),
+            max_bytes >> 20
+        )));
+    }
+    Ok(file.take(max_bytes))
+}
+
+/// The whole of `path` as UTF-8 text, read through [`open_input`].
+pub fn read_input_text(path: &Path, max_bytes: u64) -> io::Result<String> {
+    let mut text = String::new();
+    open_input(path, max_bytes)?.read_to_string(&mut text)?;
+    Ok(text)
+}
