@@ -267,6 +267,7 @@ pub fn for_each_run_sample(
     };
     let mut pending: Option<String> = None;
     let mut rec = csv::StringRecord::new();
+    let mut rows = 0_u64;
     loop {
         let line = rdr.position().line();
         match rdr.read_record(&mut rec) {
@@ -277,7 +278,10 @@ pub fn for_each_run_sample(
                 }
                 let line = rec.position().map_or(line, |p| p.line());
                 match parse_run_record(&rec, columns) {
-                    Ok((sample, dphi)) => each(&sample, dphi),
+                    Ok((sample, dphi)) => {
+                        rows += 1;
+                        each(&sample, dphi);
+                    }
                     Err(why) => pending = Some(format!("line {line}: {why}")),
                 }
             }
@@ -289,6 +293,11 @@ pub fn for_each_run_sample(
                 pending = Some(e.to_string());
             }
         }
+    }
+    // Every reader of a run CSV (plot, summarize, the app's import) refuses an empty one alike,
+    // rather than report a run that never happened.
+    if rows == 0 {
+        return Err(err("no rows: a run CSV has one per step".into()));
     }
     Ok(columns)
 }

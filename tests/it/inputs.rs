@@ -437,3 +437,19 @@ fn endless_inputs_are_refused_before_they_are_read() {
         assert_clean_failure(&o, 1, "not a regular file");
     }
 }
+
+#[test]
+fn a_run_csv_without_rows_is_refused_by_every_reader_alike() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let empty = dir.path().join("empty.csv");
+    std::fs::write(&empty, quadgait::output::run_csv_columns().join(",") + "\n").expect("write");
+    let csv = empty.to_str().expect("utf-8");
+    let png = dir.path().join("e.png");
+    for args in [
+        vec!["summarize", csv, "--theta-deg", "1"],
+        vec!["plot", csv, "--out", png.to_str().expect("utf-8")],
+    ] {
+        assert_clean_failure(&quadgait(&args), 1, "no rows");
+    }
+    assert!(!png.exists(), "no chart of a run that never happened");
+}
