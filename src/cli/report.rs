@@ -49,7 +49,7 @@ fn recovery_lines(result: &ConditionResult) -> String {
         .pushes()
         .map(|p| {
             let r = Recovery::of(a.cycles(), p.at_s, a.fell_at_s());
-            format!("after the push at {:.1} s: {}\n", p.at_s, r.describe())
+            format!("after the push at {:.2} s: {}\n", p.at_s, r.describe())
         })
         .collect()
 }

@@ -142,7 +142,9 @@ pub struct ScriptCursor {
 }
 
 impl ScriptCursor {
-    /// Applies to `sim` every event due before its next step, returning them.
+    /// Applies to `sim` every event due before its next step, returning them as applied: on
+    /// the step grid, a push at the step it starts on for its whole steps, so every report
+    /// (the summary, the plot's marks) says what the physics got rather than what was asked.
     pub fn apply_due(&mut self, sim: &mut Simulation) -> Vec<RunEvent> {
         let step = sim.step_index();
         let mut applied = Vec::new();
@@ -150,6 +152,13 @@ impl ScriptCursor {
             if at_step > step {
                 break;
             }
+            let event = match event {
+                RunEvent::Push(p) => RunEvent::Push(p.on_grid(step, sim.dt_s())),
+                RunEvent::Change(c) => RunEvent::Change(ParamChange {
+                    at_s: step as f64 * sim.dt_s(),
+                    ..c
+                }),
+            };
             apply(sim, &event);
             applied.push(event);
             self.next += 1;

@@ -35,6 +35,22 @@ impl Push {
         }
     }
 
+    /// The control steps it acts for at a step of `dt_s`: its duration rounded to whole steps,
+    /// at least one ([`Simulation::start_push`]).
+    pub fn steps(&self, dt_s: f64) -> u64 {
+        (self.duration_s / dt_s).round().max(1.0) as u64
+    }
+
+    /// The push as it is applied when it starts before step `at_step` of `dt_s`: at that step's
+    /// time, for its whole steps, so its time, duration and impulse are reported as applied.
+    pub fn on_grid(&self, at_step: u64, dt_s: f64) -> Push {
+        Push {
+            at_s: at_step as f64 * dt_s,
+            force_n: self.force_n,
+            duration_s: self.steps(dt_s) as f64 * dt_s,
+        }
+    }
+
     /// F·Δt, N·s.
     pub fn impulse_ns(&self) -> DVec3 {
         self.force_n * self.duration_s
@@ -98,11 +114,11 @@ impl Push {
         format!("{}:{},{},{}:{}", self.at_s, f.x, f.y, f.z, self.duration_s)
     }
 
-    /// "push at 100.0 s: (3.00, 0.00, 0.00) N for 0.10 s = 0.300 N·s".
+    /// "push at 100.00 s: (3.00, 0.00, 0.00) N for 0.10 s = 0.300 N·s" (times to the 10 ms step).
     pub fn describe(&self) -> String {
         let f = self.force_n;
         format!(
-            "push at {:.1} s: ({:.2}, {:.2}, {:.2}) N for {:.2} s = {:.3} N s",
+            "push at {:.2} s: ({:.2}, {:.2}, {:.2}) N for {:.2} s = {:.3} N s",
             self.at_s,
             f.x,
             f.y,
@@ -166,7 +182,7 @@ impl Simulation {
     /// Starts `push` now (its `at_s` is the caller's to honour): its force acts for
     /// `round(duration / dt)` control steps, at least one. A new push replaces a running one.
     pub fn start_push(&mut self, push: &Push) {
-        let steps = (push.duration_s / self.dt_s()).round().max(1.0) as u64;
+        let steps = push.steps(self.dt_s());
         self.perturbation.push_force_n = push.force_n;
         self.perturbation.push_steps_left = steps;
     }

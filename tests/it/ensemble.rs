@@ -169,16 +169,27 @@ fn convergence_of_ensembles_compares_the_likely_gaits_and_scores_the_worst_case(
 fn an_ensemble_sweep_resumes_to_the_same_table() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("e");
-    assert!(small_sweep(&out, "2", &["--ensemble", "2"]).status.success());
+    assert!(
+        small_sweep(&out, "2", &["--ensemble", "2"])
+            .status
+            .success()
+    );
     let first = std::fs::read(out.join("ensemble.csv")).expect("ensemble.csv");
     let again = small_sweep(&out, "2", &["--ensemble", "2"]);
-    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
     assert!(
         String::from_utf8_lossy(&again.stdout).contains("(6 already there, 0 run now)"),
         "{}",
         String::from_utf8_lossy(&again.stdout)
     );
-    assert_eq!(std::fs::read(out.join("ensemble.csv")).expect("again"), first);
+    assert_eq!(
+        std::fs::read(out.join("ensemble.csv")).expect("again"),
+        first
+    );
     // Another perturbation is another setting: not resumed into the same table.
     let other = small_sweep(&out, "2", &["--ensemble", "2", "--jitter-rad", "0.001"]);
     assert_clean_failure(&other, 1, "other settings");

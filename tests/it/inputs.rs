@@ -425,7 +425,12 @@ fn endless_inputs_are_refused_before_they_are_read() {
     // turns such a regression into a failure instead of a hung test.
     for args in [
         vec!["summarize", "/dev/zero", "--theta-deg", "1"],
-        vec!["plot", "/dev/zero", "--out", "/tmp/quadgait-never-written.png"],
+        vec![
+            "plot",
+            "/dev/zero",
+            "--out",
+            "/tmp/quadgait-never-written.png",
+        ],
         vec!["run", "--robot", "/dev/zero", "--duration-s", "1"],
     ] {
         let o = Command::new("timeout")

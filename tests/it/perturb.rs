@@ -129,7 +129,7 @@ fn run_records_pushes_in_the_csv_and_sidecar_and_reports_the_gait_after_each() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = stdout(&o);
     assert!(text.contains("warm start: the first 40.0 s"), "{text}");
-    assert!(text.contains("after the push at 50.0 s:"), "{text}");
+    assert!(text.contains("after the push at 50.00 s:"), "{text}");
     let mut pushed = Vec::new();
     let columns = quadgait::output::run_csv::for_each_run_sample(&csv, |s, _| {
         if s.external_force_n != DVec3::ZERO {
@@ -215,4 +215,27 @@ fn recovery_reads_held_recovered_changed_lost_and_fell_from_the_cycles() {
         "{}",
         early.describe()
     );
+}
+
+#[test]
+fn a_push_off_the_step_grid_is_reported_as_applied() {
+    // 10 ms steps: 1.005 s starts at 1.01 s; 0.015 s lasts 2 steps (0.02 s); 1e-300 s lasts one.
+    for (push, said) in [
+        (
+            "1.005:3,0,0",
+            "push at 1.01 s: (3.00, 0.00, 0.00) N for 0.10 s = 0.300 N s",
+        ),
+        (
+            "1:3,0,0:0.015",
+            "push at 1.00 s: (3.00, 0.00, 0.00) N for 0.02 s = 0.060 N s",
+        ),
+        (
+            "1:3,0,0:1e-300",
+            "push at 1.00 s: (3.00, 0.00, 0.00) N for 0.01 s = 0.030 N s",
+        ),
+    ] {
+        let o = crate::common::quadgait(&["run", "--duration-s", "2", "--push", push]);
+        let text = crate::common::stdout(&o);
+        assert!(text.contains(said), "{push}: {text}");
+    }
 }
