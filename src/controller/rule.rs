@@ -138,9 +138,11 @@ impl RuleParam {
         }
     }
 
-    /// Whether `key` names this parameter.
+    /// Whether `key` names this parameter: its key, an alias, or the robot-config key that
+    /// holds it (`tegotae.omega_rad_s` is `omega_rad_s`), so every spelling resolves to one name
+    /// before anything is compared, swept or labelled.
     pub fn is_named(&self, key: &str) -> bool {
-        self.key == key || self.aliases.contains(&key)
+        self.key == key || self.aliases.contains(&key) || self.config_key == Some(key)
     }
 }
 

@@ -50,7 +50,10 @@ impl SweepAxis {
                 .parse::<f64>()
                 .map_err(|_| format!("'{s}' in '{text}' is not a number"))
         };
-        Self::range(key.trim(), num(from)?, num(to)?, num(step)?)
+        // One name per setting: a rule parameter's alias or config key becomes its key.
+        let key = key.trim();
+        let key = crate::controller::rule_param(key).map_or(key, |p| p.key);
+        Self::range(key, num(from)?, num(to)?, num(step)?)
     }
 }
 

@@ -614,3 +614,50 @@ fn cli_runs_tegotae_for_20_s_with_the_paper_rules_csv_header() {
         assert!(err.contains(mentions) && !err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn a_rule_parameter_has_one_name_in_a_sweep_whichever_spelling_is_given() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("s");
+    let out = out.to_str().expect("utf-8");
+    let base = [
+        "sweep",
+        "--from-deg",
+        "1",
+        "--to-deg",
+        "1",
+        "--step-deg",
+        "1",
+        "--duration-s",
+        "1",
+        "--controller",
+        "tegotae",
+        "--jobs",
+        "1",
+        "--quiet",
+        "--out",
+        out,
+    ];
+    let twice = [
+        &base[..],
+        &[
+            "--param",
+            "omega_rad_s=2:3:1",
+            "--param",
+            "tegotae.omega_rad_s=2:3:1",
+        ],
+    ]
+    .concat();
+    crate::common::assert_clean_failure(&crate::common::quadgait(&twice), 1, "swept twice");
+    let by_config_key = [
+        &base[..],
+        &["--param", "tegotae.sigma_rad_per_s_per_n=0.5:0.75:0.25"],
+    ]
+    .concat();
+    assert!(crate::common::quadgait(&by_config_key).status.success());
+    let table = std::fs::read_to_string(Path::new(out).join("sweep.csv")).expect("table");
+    assert!(
+        table.starts_with("theta_deg,sigma_tegotae,omega0_deg_s,"),
+        "{table}"
+    );
+}
