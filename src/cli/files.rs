@@ -94,6 +94,14 @@ pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
     let dir = config_path.parent().unwrap_or(std::path::Path::new("."));
     let mut inputs = vec![config_path.clone()];
     inputs.extend(crate::model::PartKind::ALL.map(|k| dir.join(robot.config.mesh_path(k))));
+    if let (Some(mjcf), Some(urdf)) = (&args.mjcf, &args.urdf)
+        && (mjcf == urdf || crate::output::same_file(mjcf, urdf))
+    {
+        return usage_error(&format!(
+            "--mjcf and --urdf name one file ({}): give each its own",
+            mjcf.display()
+        ));
+    }
     if let Some(urdf) = &args.urdf {
         let meshes = crate::output::urdf::write_urdf(&robot, params, urdf, &inputs)?;
         sayln!("wrote {} and {} hull meshes", urdf.display(), meshes.len());

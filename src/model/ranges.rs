@@ -251,7 +251,9 @@ impl RobotConfig {
 
     fn validate_physics(&self) -> Result<(), ConfigError> {
         let p = &self.physics;
-        check("physics.dt_ms", p.dt_ms, above(0.0, 100.0))?;
+        // From a tenth of a millisecond (a step of 1e-300 ms passed a (0, 100] check and never
+        // finished) to 100 ms; the paper's is 10 ms.
+        check("physics.dt_ms", p.dt_ms, within(0.1, 100.0))?;
         // From none to five times the Earth's (a centrifuge, a heavy planet).
         check("physics.gravity_m_s2", p.gravity_m_s2, within(0.0, 50.0))?;
         check(

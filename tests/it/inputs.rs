@@ -458,3 +458,15 @@ fn a_run_csv_without_rows_is_refused_by_every_reader_alike() {
     }
     assert!(!png.exists(), "no chart of a run that never happened");
 }
+
+#[test]
+fn export_refuses_one_file_for_both_formats_and_a_vanishing_time_step_is_out_of_range() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let x = dir.path().join("x.xml");
+    let x = x.to_str().expect("utf-8");
+    let o = quadgait(&["export", "--mjcf", x, "--urdf", x]);
+    assert_clean_failure(&o, 2, "name one file");
+    assert!(!Path::new(x).exists(), "nothing written");
+    let o = quadgait(&["run", "--set", "physics.dt_ms=1e-300", "--duration-s", "1"]);
+    assert_clean_failure(&o, 1, "physics.dt_ms");
+}
