@@ -50,6 +50,14 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
     refuse_overwriting_inputs(&args.out, &args.params.robot_path(), &robot.config)?;
     let params = args.params.params();
     params.validate().map_err(anyhow::Error::msg)?;
+    let extension = args.out.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if !["png", "gif", "mp4"].contains(&extension) {
+        // The format is the extension's: a .jpg would get PNG bytes, a .webm PNG frames.
+        return usage_error(&format!(
+            "--out {}: capture writes .png (a frame, or a numbered sequence), .gif or .mp4",
+            args.out.display()
+        ));
+    }
     if let Some(until) = args.until_s
         && until < args.at_s
     {

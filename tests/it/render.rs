@@ -350,3 +350,22 @@ fn capture_without_no_ui_includes_the_panels() {
         .count();
     assert!(coloured > 200, "plot markers drawn: {coloured}");
 }
+
+#[test]
+fn capture_refuses_a_format_it_does_not_write() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for name in ["x.jpg", "x.webm", "x"] {
+        let out = dir.path().join(name);
+        let o = quadgait()
+            .args(["capture", "--at-s", "0", "--size", "32x32", "--out"])
+            .arg(&out)
+            .output()
+            .expect("runs");
+        assert_clean_failure(&o, 2, ".gif or .mp4");
+        assert!(!out.exists(), "{name}: nothing written");
+    }
+    assert!(
+        std::fs::read_dir(dir.path()).expect("dir").next().is_none(),
+        "no frames either"
+    );
+}
