@@ -141,13 +141,16 @@ def report(study):
         "swing_clearance_mm", "servo_model", "servo_kp", "loop_p_gain",
     ]
     keys += sorted({k for t in trials for k in t.params} - set(keys))
-    print("| trial | worst score | unloaded (worst) | " + " | ".join(keys) + " |")
-    print("|" + " --- |" * (3 + len(keys)))
+    print("| trial | worst score | unloaded (worst) | P(walk, low) | P(trot, high) | " + " | ".join(keys) + " |")
+    print("|" + " --- |" * (5 + len(keys)))
+    # Each probability under the three settings, shipped / 2x iterations / half step.
+    per_setting = lambda t, what: "/".join(f"{t.user_attrs.get(f'{n}_{what}', 0.0):.2f}" for n in REFINEMENTS)
     for t in sorted(trials, key=lambda t: -t.value):
         unloaded = 1.0 - t.user_attrs.get("constraint", [1.0])[0]
         cells = [str(t.params.get(k, "")) if not isinstance(t.params.get(k), float) else f"{t.params[k]:.3g}"
                  for k in keys]
-        print(f"| {t.number} | {t.value:.3f} | {unloaded:.2f} | " + " | ".join(cells) + " |")
+        print(f"| {t.number} | {t.value:.3f} | {unloaded:.2f} | {per_setting(t, 'p_walk_low')} | "
+              f"{per_setting(t, 'p_trot_high')} | " + " | ".join(cells) + " |")
     print(f"\n{len(trials)} finished trials of {len(study.trials)} in study '{study.study_name}'")
 
 

@@ -32,7 +32,7 @@ fn trial_rows(report: &str) -> Vec<String> {
     report
         .lines()
         .filter(|l| l.starts_with("| ") && !l.starts_with("| trial") && !l.starts_with("| ---"))
-        .map(|l| l.split(" | ").skip(3).collect::<Vec<_>>().join(" | "))
+        .map(|l| l.split(" | ").skip(5).collect::<Vec<_>>().join(" | "))
         .collect()
 }
 
