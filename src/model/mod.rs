@@ -10,6 +10,7 @@ mod config_file;
 pub mod input;
 pub mod mesh;
 mod ranges;
+mod servo_config;
 
 use std::path::Path;
 

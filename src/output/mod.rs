@@ -5,6 +5,7 @@ pub mod charts;
 #[cfg(feature = "gui")]
 pub mod clip;
 pub mod mjcf;
+mod mjcf_custom;
 pub mod run_csv;
 pub mod urdf;
 
