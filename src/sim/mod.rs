@@ -80,7 +80,7 @@ pub struct LegReadings {
     /// sags or tips at that corner.
     pub hip_height_m: [f64; 4],
     /// Mechanical power of the eight servos, Σ|τ·q̇|, mean over the physics steps of the step
-    /// that starts here (τ from the servo law of `servo.model`, see [`Simulation::servo_torques_nm`]).
+    /// that starts here (τ from the law of `servo.model` at the state after each physics step).
     pub servo_power_w: f64,
 }
 
