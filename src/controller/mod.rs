@@ -45,12 +45,13 @@ impl GaitParams {
     };
 
     /// θ' in the walk band of the one-iteration variant's reproduced Fig. 12
-    /// (`assets/robot-one-iteration.toml`: walk from ≈ 45 s; docs/reproduction.md); the default
+    /// (`assets/robot-one-iteration.toml`: walk from ≈ 66 s; docs/reproduction.md); the default
     /// robot (converged) trots there, after a few hundred seconds.
-    pub const LOW_BAND_THETA_DEG: f64 = 0.40;
+    pub const LOW_BAND_THETA_DEG: f64 = 0.38;
 
-    /// θ' in the one-iteration variant's trot band; the default robot trots there too.
-    pub const HIGH_BAND_THETA_DEG: f64 = 1.50;
+    /// θ' in the one-iteration variant's trot band, where the default robot's trot forms within
+    /// ≈ 7 s and holds (352 cycles in 600 s).
+    pub const HIGH_BAND_THETA_DEG: f64 = 1.40;
 
     /// Actuation period T' = T1 + N·σ' (Eq. 5), seconds, for toe force `normal_force_n`.
     pub fn period_s(&self, normal_force_n: f64) -> f64 {

@@ -312,7 +312,7 @@ fn the_app_and_capture_refuse_a_script_that_cannot_act() {
 fn the_held_trot_button_restarts_with_the_trot_already_maintained() {
     let mut h = harness();
     h.run();
-    h.get_by_label("trot, held (1.50°)").click();
+    h.get_by_label("trot, held (1.40°)").click();
     h.run();
     let restart = h
         .state()
@@ -324,7 +324,7 @@ fn the_held_trot_button_restarts_with_the_trot_already_maintained() {
         })
         .expect("a restart");
     let params = restart.params.expect("the demo's parameters");
-    assert_eq!(params.theta_deg, 1.5);
+    assert_eq!(params.theta_deg, 1.4);
     let (w, rx) = worker(true, Speed::RealTime(1.0));
     let before = wait_for(&w, &rx, |_| true);
     w.send(Command::LoadRobot {

@@ -20,6 +20,7 @@ mod inputs;
 mod kinematics;
 mod mass;
 mod mujoco;
+mod multibody_mass;
 mod perturb;
 mod premise;
 mod provenance;

@@ -76,21 +76,21 @@ struct Demo {
     warm_start_s: f64,
 }
 
-/// The two demos: the walk that exists on the one-iteration variant (from ≈ 45 s at 0.40°) and
-/// the default robot's converged trot (from ≈ 6 s at 1.50°).
+/// The two demos: the walk that exists on the one-iteration variant (from ≈ 66 s at 0.38°) and
+/// the default robot's converged trot (from ≈ 7 s at 1.40°).
 const DEMOS: [Demo; 2] = [
     Demo {
-        label: "walk, held (1-it. robot 0.40°)",
-        hint: "restart on assets/robot-one-iteration.toml at 0.40°, 120 s simulated first: its \
-               walk (from ≈ 45 s) exists only at rapier's one-iteration solve",
+        label: "walk, held (1-it. robot 0.38°)",
+        hint: "restart on assets/robot-one-iteration.toml at 0.38°, 120 s simulated first: its \
+               walk (from ≈ 66 s) exists only at rapier's one-iteration solve",
         robot: RobotConfig::one_iteration_path,
         theta_deg: GaitParams::LOW_BAND_THETA_DEG,
         warm_start_s: 120.0,
     },
     Demo {
-        label: "trot, held (1.50°)",
-        hint: "restart on the default robot at 1.50°, 60 s simulated first: its converged trot \
-               forms within ≈ 6 s",
+        label: "trot, held (1.40°)",
+        hint: "restart on the default robot at 1.40°, 60 s simulated first: its converged trot \
+               forms within ≈ 7 s",
         robot: RobotConfig::default_path,
         theta_deg: GaitParams::HIGH_BAND_THETA_DEG,
         warm_start_s: 60.0,
