@@ -10,7 +10,10 @@ cross-engine check runs it). Interleaving keeps a busy machine's drift out of th
 medians and ratios; the last line is `ratio_vs_mujoco_10ms: <quadgait / MuJoCo loop>`.
 
     python3 tools/bench_vs_mujoco.py [--quadgait target/release/quadgait] [--repeats 5]
-        [--seconds 30] [--theta-deg 0.99] [--set KEY=VALUE ...]
+        [--seconds 30] [--theta-deg 0.99] [--set KEY=VALUE ...] [--baseline OTHER_BINARY]
+
+`--baseline` adds a second quadgait binary (e.g. one built against the published rapier3d) to
+the same interleaved rounds and prints its median and the ratio of the two.
 
 Needs `pip install mujoco`.
 """
@@ -47,17 +50,20 @@ def main():
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--theta-deg", type=float, default=0.99)
     ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--baseline", help="a second quadgait binary, benched in the same rounds")
     a = ap.parse_args()
     sets = [x for s in a.set for x in ("--set", s)]
     check = os.path.join(HERE, "mujoco_check.py")
     with tempfile.TemporaryDirectory() as tmp:
         mjcf = os.path.join(tmp, "robot.xml")
         run([a.quadgait, "export", "--mjcf", mjcf, "--theta-deg", str(a.theta_deg), *sets])
-        rates = {"quadgait": [], "mj10": [], "mj10_physics": [], "mj2x5": []}
+        rates = {"quadgait": [], "mj10": [], "mj10_physics": [], "mj2x5": [], "baseline": []}
         for i in range(a.repeats):
-            q = run([a.quadgait, "bench", "--repeats", "1", "--seconds", str(a.seconds),
-                     "--theta-deg", str(a.theta_deg), *sets])
-            rates["quadgait"].append(number(r"steps_per_s: (\d+)", q))
+            binaries = [("quadgait", a.quadgait)] + ([("baseline", a.baseline)] if a.baseline else [])
+            for key, binary in binaries:
+                q = run([binary, "bench", "--repeats", "1", "--seconds", str(a.seconds),
+                         "--theta-deg", str(a.theta_deg), *sets])
+                rates[key].append(number(r"steps_per_s: (\d+)", q))
             bench = [sys.executable, check, mjcf, "--bench", "--repeats", "1",
                      "--duration-s", str(a.seconds), "--theta-deg", str(a.theta_deg)]
             m = run(bench + ["--substeps", "1"])
@@ -65,13 +71,19 @@ def main():
             rates["mj10_physics"].append(number(r"mujoco_physics_steps_per_s=(\d+)", m))
             m5 = run(bench + ["--substeps", "5"])
             rates["mj2x5"].append(number(r"mujoco_steps_per_s=(\d+)", m5))
-            print(f"repeat {i + 1}: quadgait {rates['quadgait'][-1]:.0f}, MuJoCo 10 ms "
+            base = f", baseline {rates['baseline'][-1]:.0f}" if a.baseline else ""
+            print(f"repeat {i + 1}: quadgait {rates['quadgait'][-1]:.0f}{base}, MuJoCo 10 ms "
                   f"{rates['mj10'][-1]:.0f} (physics alone {rates['mj10_physics'][-1]:.0f}), "
                   f"MuJoCo 2 ms x 5 {rates['mj2x5'][-1]:.0f} control steps/s", flush=True)
-    med = {k: statistics.median(v) for k, v in rates.items()}
+    med = {k: statistics.median(v) for k, v in rates.items() if v}
     print(f"# {a.repeats} repeats x {a.seconds:g} s simulated at theta' {a.theta_deg} deg, "
           f"one thread each, interleaved" + "".join(f"; --set {s}" for s in a.set))
     print(f"quadgait_steps_per_s: {med['quadgait']:.0f}")
+    if a.baseline:
+        print(f"baseline_steps_per_s: {med['baseline']:.0f}")
+        ratios = [q / b for q, b in zip(rates["quadgait"], rates["baseline"])]
+        print(f"ratio_vs_baseline: {med['quadgait'] / med['baseline']:.2f} (median of the "
+              f"per-round ratios {statistics.median(ratios):.2f})")
     print(f"mujoco_10ms_steps_per_s: {med['mj10']:.0f} (physics and read-out alone "
           f"{med['mj10_physics']:.0f})")
     print(f"mujoco_2ms_x5_steps_per_s: {med['mj2x5']:.0f}")
