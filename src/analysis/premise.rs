@@ -49,12 +49,18 @@ impl PremiseStats {
         }
     }
 
-    /// Feeds one sample.
+    /// Feeds one sample. A toe's force is the floor's normal force on it where the sample has
+    /// body state ([`crate::sim::LegReadings::floor_normal_n`]): the premise is about the toe being on the
+    /// floor, not about what the sensor reads. A sample read back from a run CSV has only the
+    /// sensed force (the same thing with the default `controller.sensed_force`).
     pub fn push(&mut self, s: &StepSample) {
         self.samples += 1;
         let mut touching_toes = 0;
         for i in 0..4 {
-            let n = s.normal_forces_n[i];
+            let n = s
+                .legs
+                .as_ref()
+                .map_or(s.normal_forces_n[i], |l| l.floor_normal_n[i]);
             let touching = n > self.contact_threshold_n;
             touching_toes += usize::from(touching);
             let phase = s.phases[i].rad();

@@ -82,6 +82,9 @@ pub struct LegReadings {
     /// Mechanical power of the eight servos, Σ|τ·q̇|, mean over the physics steps of the step
     /// that starts here (τ from the law of `servo.model` at the state after each physics step).
     pub servo_power_w: f64,
+    /// The floor's normal force on each toe, mean over the physics steps before this sample:
+    /// whether the toe is on the floor, whatever the sensor reads (`controller.sensed_force`).
+    pub floor_normal_n: [f64; 4],
 }
 
 impl StepSample {
@@ -104,6 +107,9 @@ pub struct Simulation {
     substeps: usize,
     /// Each toe's contact force averaged over the last control step's physics steps.
     mean_contact_forces_n: [f64; 4],
+    /// The floor's normal force on each toe, mean over the last control step's physics steps
+    /// (the premise's measure, [`LegReadings::floor_normal_n`]).
+    mean_floor_normal_n: [f64; 4],
     /// The servos' mechanical power averaged over the same physics steps.
     mean_servo_power_w: f64,
     /// The toe forces as the rule's sensor reads them (`controller.force_filter_ms`).
@@ -158,6 +164,7 @@ impl Simulation {
             servos: servo::Servos::of(&config.servo),
             substeps: config.physics.substeps,
             mean_contact_forces_n: [0.0; 4],
+            mean_floor_normal_n: [0.0; 4],
             mean_servo_power_w: 0.0,
             sensor: ForceSensor::new(
                 config.controller.force_filter_ms * 1e-3,
@@ -273,6 +280,7 @@ impl Simulation {
     /// Returns the mean outside force applied (pushes, the drag spring).
     fn advance_physics(&mut self, targets: Option<[JointAngles; 4]>) -> std::thread::Result<DVec3> {
         let mut sum_n = [0.0; 4];
+        let mut floor_sum_n = [0.0; 4];
         let mut external_n = DVec3::ZERO;
         let mut power_w = 0.0;
         for _ in 0..self.substeps {
@@ -282,13 +290,20 @@ impl Simulation {
             external_n += self.apply_perturbation();
             let world = &mut self.world;
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| world.step()))?;
-            for (sum, f) in sum_n.iter_mut().zip(self.contact_forces_n()) {
-                *sum += f;
+            let floor_n = self.floor_normal_forces_n();
+            let sensed_n = match self.sensed_force {
+                SensedForce::FloorNormal => floor_n,
+                SensedForce::SensorAxis => self.sensor_axis_forces_n(),
+            };
+            for i in 0..4 {
+                sum_n[i] += sensed_n[i];
+                floor_sum_n[i] += floor_n[i];
             }
             power_w += self.servo_power_w();
         }
         self.mean_servo_power_w = power_w / self.substeps as f64;
         self.mean_contact_forces_n = sum_n.map(|f| f / self.substeps as f64);
+        self.mean_floor_normal_n = floor_sum_n.map(|f| f / self.substeps as f64);
         self.end_perturbation_step();
         Ok(external_n / self.substeps as f64)
     }
@@ -313,7 +328,10 @@ impl Simulation {
 
     /// The toes' clearance and slip now (the servo power is the step's, filled in by `step`).
     fn leg_readings(&self) -> LegReadings {
-        let mut readings = LegReadings::default();
+        let mut readings = LegReadings {
+            floor_normal_n: self.mean_floor_normal_n,
+            ..LegReadings::default()
+        };
         for (i, &toe) in self.handles.toes.iter().enumerate() {
             let collider = &self.world.colliders[toe];
             let aabb = collider.compute_aabb();

@@ -5,7 +5,6 @@ use glam::DVec3;
 use rapier3d::prelude::*;
 
 use super::Simulation;
-use crate::model::config::SensedForce;
 
 /// The toe-force sensor the rule reads: a first-order low-pass of the contact force, one update
 /// per step (`y += a·(N − y)`, `a = dt / (τ + dt)`), starting from the first force it sees;
@@ -65,27 +64,26 @@ fn toe_impulse(pair: &ContactPair, toe: ColliderHandle) -> glam::Vec3 {
 }
 
 impl Simulation {
-    /// Each toe's force as the sensor reads it (`controller.sensed_force`), from the last
-    /// physics step alone.
-    pub(super) fn contact_forces_n(&self) -> [f64; 4] {
-        match self.sensed_force {
-            SensedForce::FloorNormal => {
-                let dt = self.world.integration_parameters.dt;
-                self.handles.toes.map(|toe| {
-                    self.world
-                        .narrow_phase
-                        .contact_pair(self.handles.floor, toe)
-                        .map_or(0.0, |pair| f64::from(pair.total_impulse_magnitude() / dt))
-                })
-            }
-            SensedForce::SensorAxis => {
-                let forces = self.toe_contact_forces_n();
-                std::array::from_fn(|i| {
-                    let axis = self.sensor_axis(i).as_dvec3();
-                    forces[i].dot(axis).max(0.0)
-                })
-            }
-        }
+    /// The floor's normal force on each toe over the last physics step: what
+    /// `controller.sensed_force = "floor_normal"` reads, and whether the toe is on the floor.
+    pub(super) fn floor_normal_forces_n(&self) -> [f64; 4] {
+        let dt = self.world.integration_parameters.dt;
+        self.handles.toes.map(|toe| {
+            self.world
+                .narrow_phase
+                .contact_pair(self.handles.floor, toe)
+                .map_or(0.0, |pair| f64::from(pair.total_impulse_magnitude() / dt))
+        })
+    }
+
+    /// The floor's whole force on each toe over the last physics step projected on the shank's
+    /// axis, no less than 0: what `controller.sensed_force = "sensor_axis"` reads.
+    pub(super) fn sensor_axis_forces_n(&self) -> [f64; 4] {
+        let forces = self.toe_contact_forces_n();
+        std::array::from_fn(|i| {
+            let axis = self.sensor_axis(i).as_dvec3();
+            forces[i].dot(axis).max(0.0)
+        })
     }
 
     /// The floor's whole force on each toe over the last physics step (normal and friction),

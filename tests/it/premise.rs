@@ -29,6 +29,7 @@ fn sample(t_s: f64) -> StepSample {
             toe_slip_m_s: [0.05, 0.01, 0.004, 0.006],
             hip_height_m: [0.127, 0.121, 0.125, 0.125],
             servo_power_w: 0.5,
+            floor_normal_n: [0.0, 1.2, 4.0, 4.6],
         }),
     }
 }
@@ -275,4 +276,35 @@ fn the_sensor_axis_reading_projects_the_contact_force_on_the_shank() {
         front * hind < 0.0,
         "front {front}, hind {hind}: opposite signs"
     );
+}
+
+/// The premise is the toe on the floor, not the sensor's reading: a dragging toe whose sensor
+/// reads nothing (the shank-axis reading of `sensor_axis` cancelled by friction) is loaded.
+#[test]
+fn the_swing_load_is_the_floor_s_normal_force_not_the_sensed_one() {
+    let mut stats = PremiseStats::new(0.05);
+    for k in 0..10 {
+        let mut s = sample(k as f64 * 0.01);
+        s.normal_forces_n[1] = 0.0;
+        stats.push(&s);
+    }
+    let duty = quadgait::analysis::premise::Duty {
+        contact: [0.0; 4],
+        phase: [0.0; 4],
+    };
+    let p = stats.summary(duty, 9.8, 0.0);
+    assert!(
+        (p.swing_force_n[1] - 1.2).abs() < 1e-9,
+        "{:?}",
+        p.swing_force_n
+    );
+    assert!(!p.swing_unloaded());
+    // Without body state (a run CSV read back) the sensed force is all there is.
+    let mut stats = PremiseStats::new(0.05);
+    let mut s = sample(0.0);
+    s.normal_forces_n[1] = 0.0;
+    s.legs = None;
+    stats.push(&s);
+    let p = stats.summary(duty, 9.8, 0.0);
+    assert_eq!(p.swing_force_n[1], 0.0);
 }
