@@ -39,7 +39,7 @@ REFINEMENTS = {
 }
 
 
-def suggest(trial):
+def suggest(trial, swing_shapes=("joint_space", "cartesian")):
     """The paper's free choices as --set values (docs/reproduction.md, "The rule's premise")."""
     sets = {
         "trajectory.stance_height_mm": trial.suggest_float("stance_height_mm", 95.0, 125.0),
@@ -57,7 +57,7 @@ def suggest(trial):
         "controller.timing": trial.suggest_categorical("timing", ["carry_over", "round_up"]),
         "contact.natural_frequency_hz": trial.suggest_float("contact_hz", 20.0, 60.0),
     }
-    shape = trial.suggest_categorical("swing_shape", ["joint_space", "cartesian"])
+    shape = trial.suggest_categorical("swing_shape", list(swing_shapes))
     sets["trajectory.swing_shape"] = shape
     if shape == "joint_space":
         sets["trajectory.swing_knee_lift_deg"] = trial.suggest_float("swing_knee_lift_deg", 2.0, 25.0)
