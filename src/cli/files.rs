@@ -7,10 +7,10 @@ pub(super) fn plot(args: PlotArgs) -> Result<ExitCode> {
     use crate::output::charts::run_chart;
     use crate::output::run_csv::read_run_csv;
     if crate::output::same_file(&args.out, &args.run_csv) {
-        anyhow::bail!(
+        return Err(Usage::from_msg(format!(
             "--out {} is the run CSV being plotted; write the chart to a new file",
             args.out.display()
-        );
+        )));
     }
     let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;
     trace.marks = args.marks.clone();
@@ -20,12 +20,16 @@ pub(super) fn plot(args: PlotArgs) -> Result<ExitCode> {
             .split_once(':')
             .and_then(|(a, b)| Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?)))
             .filter(|(a, b)| a < b)
-            .ok_or_else(|| anyhow::anyhow!("--window-s '{w}' is not FROM:TO with FROM < TO"))?;
+            .ok_or_else(|| {
+                Usage::from_msg(format!("--window-s '{w}' is not FROM:TO with FROM < TO"))
+            })?;
         let keep: Vec<usize> = (0..trace.t_s.len())
             .filter(|&i| (a..=b).contains(&trace.t_s[i]))
             .collect();
         if keep.is_empty() {
-            anyhow::bail!("--window-s {w}: the run has no samples in that window");
+            return Err(Usage::from_msg(format!(
+                "--window-s {w}: the run has no samples in that window"
+            )));
         }
         trace.dphi = keep.iter().map(|&i| trace.dphi[i]).collect();
         trace.stance = keep.iter().map(|&i| trace.stance[i]).collect();
@@ -85,7 +89,7 @@ fn recorded_marks(
 pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     let params = args.params.params();
-    params.validate().map_err(anyhow::Error::msg)?;
+    params.validate().map_err(Usage::from_msg)?;
     let config_path = args
         .params
         .robot

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 
-use super::{AppArgs, CaptureArgs, refuse_overwriting_inputs, usage_error};
+use super::{AppArgs, CaptureArgs, Usage, refuse_overwriting_inputs, usage_error};
 use crate::app::capture::{CaptureSpec, capture_times};
 use crate::run::provenance::Provenance;
 
@@ -17,7 +17,7 @@ const MAX_CAPTURE_FRAMES: usize = 36_000;
 pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     let params = args.params.params();
-    params.validate().map_err(anyhow::Error::msg)?;
+    params.validate().map_err(Usage::from_msg)?;
     if let Some(why) = args.script.problem(&robot, params, f64::INFINITY) {
         return usage_error(&why);
     }
@@ -49,7 +49,7 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     refuse_overwriting_inputs(&args.out, &args.params.robot_path(), &robot.config)?;
     let params = args.params.params();
-    params.validate().map_err(anyhow::Error::msg)?;
+    params.validate().map_err(Usage::from_msg)?;
     let extension = args.out.extension().and_then(|e| e.to_str()).unwrap_or("");
     if !["png", "gif", "mp4"].contains(&extension) {
         // The format is the extension's: a .jpg would get PNG bytes, a .webm PNG frames.

@@ -3,7 +3,8 @@
 //! The arguments and their value parsers are in `args`, so bad flags are usage errors (exit 2)
 //! with one line naming the problem; the end-of-run text is in `report`; the sweep commands are
 //! in `sweeps`, the commands over finished files (`plot`, `export`, `summarize`) in `files`.
-//! Runtime failures are one `error:` line and exit 1.
+//! Every failure is one `error:` line; `exit` says which code it gets (2 for the input, 1 for the
+//! run).
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -22,10 +23,12 @@ use crate::run::experiment::{
 use crate::run::sweep::{Shard, SweepAxis};
 
 mod args;
+mod exit;
 mod report;
 mod script_args;
 
 pub use args::*;
+use exit::Usage;
 pub use report::{run_summary, summary, summary_body};
 pub use script_args::ScriptArgs;
 
@@ -72,7 +75,7 @@ pub fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {}", one_line(&e));
-            ExitCode::FAILURE
+            exit::exit_code(&e)
         }
     }
 }
@@ -119,10 +122,10 @@ fn write_shipped_robots(dir: &std::path::Path) -> Result<ExitCode> {
     use crate::model::assets::SHIPPED;
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     if let Some((name, _)) = SHIPPED.iter().find(|(name, _)| dir.join(name).exists()) {
-        anyhow::bail!(
+        return Err(Usage::from_msg(format!(
             "{} already exists; write the shipped robots into an empty folder",
             dir.join(name).display()
-        );
+        )));
     }
     for (name, bytes) in &SHIPPED {
         let path = dir.join(name);
@@ -151,11 +154,11 @@ fn refuse_overwriting_inputs(
     );
     for input in inputs {
         if crate::output::same_file(out, &input) {
-            anyhow::bail!(
+            return Err(Usage::from_msg(format!(
                 "--out {} is an input of this run ({}); write to a new file",
                 out.display(),
                 input.display()
-            );
+            )));
         }
     }
     Ok(())

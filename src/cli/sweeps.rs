@@ -18,11 +18,11 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
         ));
     }
     let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
-        .map_err(anyhow::Error::msg)?;
+        .map_err(Usage::from_msg)?;
     let shard = match args.shard {
         Some(s) => s,
         None => match Shard::from_slurm_env() {
-            Some(s) => s.map_err(anyhow::Error::msg)?,
+            Some(s) => s.map_err(Usage::from_msg)?,
             None => Shard::ALL,
         },
     };
@@ -78,8 +78,7 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
         );
         bar.set_message(line.clone());
         append_log(&dir, &line);
-    })
-    .map_err(anyhow::Error::msg)?;
+    })?;
     bar.finish_and_clear();
     sayln!(
         "{}: {} conditions ({} already there, {} run now) in {:.1} s on {} threads",
@@ -201,7 +200,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
         };
         let plan = SweepPlan {
             theta: SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
-                .map_err(anyhow::Error::msg)?,
+                .map_err(Usage::from_msg)?,
             axes,
             base: args.params.params(),
             robot_path: robot_path.clone(),
@@ -218,8 +217,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
                 &dir,
                 &format!("{done}/{total} theta {:.2}: {:?}", row.theta_deg, row.gaits),
             );
-        })
-        .map_err(anyhow::Error::msg)?;
+        })?;
         sayln!(
             "{} ({}): {} conditions ({} already there) in {:.1} s",
             r.name,
@@ -290,8 +288,7 @@ fn draw_sweep_charts(
 }
 
 pub(super) fn merge(args: MergeArgs) -> Result<ExitCode> {
-    let outcome =
-        crate::run::merge::merge_shards(&args.inputs, &args.out).map_err(anyhow::Error::msg)?;
+    let outcome = crate::run::merge::merge_shards(&args.inputs, &args.out)?;
     for note in &outcome.notes {
         eprintln!("note: {note}");
     }

@@ -18,40 +18,59 @@ pub struct MergeOutcome {
     pub notes: Vec<String>,
 }
 
+/// Why a merge wrote nothing.
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    /// The inputs do not join: no sidecar, other settings, other columns, conflicting rows, an
+    /// output that is an input.
+    #[error("{0}")]
+    Input(String),
+    /// Writing the merged table or its sidecar failed.
+    #[error("{0}")]
+    Failed(String),
+}
+
 /// Merges `inputs` into `out` (and its sidecar). Every input needs a sidecar with the same
 /// settings as the first (else the error names the file and the first difference); `out` may
 /// not be one of the inputs.
-pub fn merge_shards(inputs: &[PathBuf], out: &Path) -> Result<MergeOutcome, String> {
+pub fn merge_shards(inputs: &[PathBuf], out: &Path) -> Result<MergeOutcome, MergeError> {
+    use MergeError::{Failed, Input};
     for input in inputs {
         if crate::output::same_file(input, out) {
-            return Err(format!(
+            return Err(Input(format!(
                 "--out {} is one of the inputs; write the merge to a new file",
                 out.display()
-            ));
+            )));
         }
     }
     let mut first: Option<Provenance> = None;
     let mut notes = Vec::new();
     for input in inputs {
+        if !input.exists() {
+            return Err(Input(format!(
+                "cannot read {}: no such file",
+                input.display()
+            )));
+        }
         let p = Provenance::read_for(input)
-            .map_err(|e| e.to_string())?
+            .map_err(|e| Input(e.to_string()))?
             .ok_or_else(|| {
-                format!(
+                Input(format!(
                     "{} has no {}: cannot tell what made it, so it is not merged",
                     input.display(),
                     Provenance::sidecar_of(input).display()
-                )
+                ))
             })?;
         match &first {
             None => first = Some(p),
             Some(f) => {
                 if let Some(d) = p.first_difference(f) {
-                    return Err(format!(
+                    return Err(Input(format!(
                         "{} was made with other settings than {} ({})",
                         input.display(),
                         inputs[0].display(),
                         d.replace("now", "there").replace("in the table", "here")
-                    ));
+                    )));
                 }
                 if let Some(d) = p.origin_difference(f) {
                     notes.push(format!("{}: {d}", input.display()));
@@ -59,15 +78,18 @@ pub fn merge_shards(inputs: &[PathBuf], out: &Path) -> Result<MergeOutcome, Stri
             }
         }
     }
-    let provenance = first.ok_or("no input tables")?;
-    let (header, rows) = merge_tables(inputs)?;
+    let provenance = first.ok_or_else(|| Input("no input tables".into()))?;
+    let (header, rows) = merge_tables(inputs).map_err(Input)?;
     let have: BTreeSet<String> = rows.iter().map(SweepRow::key).collect();
-    let missing = planned_keys(&provenance)?
+    let missing = planned_keys(&provenance)
+        .map_err(Input)?
         .into_iter()
         .filter(|k| !have.contains(k))
         .collect();
-    write_table(out, &header, &rows)?;
-    provenance.write_for(out).map_err(|e| e.to_string())?;
+    write_table(out, &header, &rows).map_err(Failed)?;
+    provenance
+        .write_for(out)
+        .map_err(|e| Failed(e.to_string()))?;
     Ok(MergeOutcome {
         rows,
         missing,

@@ -104,17 +104,29 @@ impl SweepPlan {
     }
 }
 
+/// Why a sweep did not run to its end.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// The input was wrong: the robot, the plan, or a table in the folder made otherwise.
+    #[error("{0}")]
+    Input(String),
+    /// The run failed: I/O, the table's lock, a worker.
+    #[error("{0}")]
+    Failed(String),
+}
+
 /// Runs the plan. `progress` is called after each finished condition with (done, total).
 pub fn run_sweep(
     plan: &SweepPlan,
     stop: &AtomicBool,
     progress: &(dyn Fn(usize, usize, &SweepRow) + Sync),
-) -> Result<SweepOutcome, String> {
+) -> Result<SweepOutcome, SweepError> {
+    use SweepError::{Failed, Input};
     let base_robot =
-        Robot::load_with(&plan.robot_path, &plan.overrides).map_err(|e| e.to_string())?;
-    check_plan(plan)?;
+        Robot::load_with(&plan.robot_path, &plan.overrides).map_err(|e| Input(e.to_string()))?;
+    check_plan(plan).map_err(Input)?;
     std::fs::create_dir_all(&plan.out_dir)
-        .map_err(|e| format!("cannot create {}: {e}", plan.out_dir.display()))?;
+        .map_err(|e| Failed(format!("cannot create {}: {e}", plan.out_dir.display())))?;
     let table = plan.out_dir.join(plan.shard.file_name());
     let head = header(&plan.param_keys());
 
@@ -126,23 +138,25 @@ pub fn run_sweep(
     // Check every condition builds before spending hours on the first ones.
     for c in &mine {
         plan.build(&base_robot, c)
-            .map_err(|e| format!("condition {}: {e}", c.key()))?;
+            .map_err(|e| Input(format!("condition {}: {e}", c.key())))?;
     }
 
-    let _lock = lock_table(&table)?;
-    let provenance = plan.provenance()?;
-    let rows = existing_rows(&table, &head, &provenance, &mine)?;
+    let _lock = lock_table(&table).map_err(Failed)?;
+    let provenance = plan.provenance().map_err(Failed)?;
+    let rows = existing_rows(&table, &head, &provenance, &mine).map_err(Input)?;
     let done: BTreeSet<String> = rows.iter().map(SweepRow::key).collect();
     let todo: Vec<&Condition> = mine.iter().filter(|c| !done.contains(&c.key())).collect();
     let skipped = mine.len() - todo.len();
     // Rewrite what is there (without a torn last line or rows foreign to the plan), record what
     // makes the rows, then append.
-    write_table(&table, &head, &rows)?;
-    provenance.write_for(&table).map_err(|e| e.to_string())?;
+    write_table(&table, &head, &rows).map_err(Failed)?;
+    provenance
+        .write_for(&table)
+        .map_err(|e| Failed(e.to_string()))?;
     let file = std::fs::OpenOptions::new()
         .append(true)
         .open(&table)
-        .map_err(|e| format!("cannot append to {}: {e}", table.display()))?;
+        .map_err(|e| Failed(format!("cannot append to {}: {e}", table.display())))?;
     let sink = Mutex::new((csv::Writer::from_writer(file), rows));
 
     let next = AtomicUsize::new(0);
@@ -211,17 +225,17 @@ pub fn run_sweep(
         }
     });
     if let Some(e) = failure.lock().ok().and_then(|mut f| f.take()) {
-        return Err(e);
+        return Err(Failed(e));
     }
     let (mut writer, mut rows) = sink
         .into_inner()
-        .map_err(|_| "a worker failed".to_string())?;
+        .map_err(|_| Failed("a worker failed".to_string()))?;
     let _ = writer.flush();
     drop(writer);
     sort_rows(&mut rows);
-    write_table(&table, &head, &rows)?;
+    write_table(&table, &head, &rows).map_err(Failed)?;
     // Return the rows as the table holds them (rounded as written), so callers and merges agree.
-    let (_, rows) = read_table(&table).map_err(|e| e.to_string())?;
+    let (_, rows) = read_table(&table).map_err(|e| Failed(e.to_string()))?;
     let ran = rows.len() - skipped;
     Ok(SweepOutcome {
         table,

@@ -154,7 +154,7 @@ fn bad_robot_files_are_one_line_errors() {
         "--duration-s",
         "1",
     ]);
-    assert_clean_failure(&missing, 1, "cannot read robot config");
+    assert_clean_failure(&missing, 2, "cannot read robot config");
 
     let dir = tempfile::tempdir().expect("tempdir");
     let corrupt = dir.path().join("corrupt.toml");
@@ -166,7 +166,7 @@ fn bad_robot_files_are_one_line_errors() {
         "--duration-s",
         "1",
     ]);
-    assert_clean_failure(&o, 1, "invalid");
+    assert_clean_failure(&o, 2, "invalid");
 
     let negative = dir.path().join("neg");
     std::fs::create_dir(&negative).expect("dir");
@@ -180,10 +180,10 @@ fn bad_robot_files_are_one_line_errors() {
         "--duration-s",
         "1",
     ]);
-    assert_clean_failure(&o, 1, "body.mass_kg");
+    assert_clean_failure(&o, 2, "body.mass_kg");
 
     let unknown = quadgait(&["run", "--set", "body.wings=2", "--duration-s", "1"]);
-    assert_clean_failure(&unknown, 1, "unknown config key");
+    assert_clean_failure(&unknown, 2, "unknown config key");
 
     let unreachable = quadgait(&[
         "run",
@@ -192,7 +192,7 @@ fn bad_robot_files_are_one_line_errors() {
         "--duration-s",
         "1",
     ]);
-    assert_clean_failure(&unreachable, 1, "out of the leg's reach");
+    assert_clean_failure(&unreachable, 2, "out of the leg's reach");
 }
 
 fn write_binary_stl(path: &Path, triangles: &[[[f32; 3]; 3]]) {
@@ -226,7 +226,7 @@ fn bad_meshes_are_one_line_errors() {
         "--duration-s",
         "1",
     ]);
-    assert_clean_failure(&o, 1, "weight.stl");
+    assert_clean_failure(&o, 2, "weight.stl");
 
     // A degenerate mesh: four triangles in one plane.
     let flat = [[0.0, 0.0, 0.0], [10.0, 0.0, 0.0], [0.0, 10.0, 0.0]];
@@ -238,7 +238,7 @@ fn bad_meshes_are_one_line_errors() {
         "--duration-s",
         "1",
     ]);
-    assert_clean_failure(&o, 1, "flat");
+    assert_clean_failure(&o, 2, "flat");
 
     // A non-convex mesh: two small cubes 100 mm apart — its hull is mostly empty space.
     let cube = |x0: f32| -> Vec<[[f32; 3]; 3]> {
@@ -271,7 +271,7 @@ fn bad_meshes_are_one_line_errors() {
         "--duration-s",
         "1",
     ]);
-    assert_clean_failure(&o, 1, "far from convex");
+    assert_clean_failure(&o, 2, "far from convex");
 
     // A missing STL.
     std::fs::remove_file(dir.path().join("weight.stl")).expect("rm");
@@ -282,7 +282,7 @@ fn bad_meshes_are_one_line_errors() {
         "--duration-s",
         "1",
     ]);
-    assert_clean_failure(&o, 1, "cannot open STL");
+    assert_clean_failure(&o, 2, "cannot open STL");
 }
 
 #[test]

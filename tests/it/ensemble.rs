@@ -192,5 +192,5 @@ fn an_ensemble_sweep_resumes_to_the_same_table() {
     );
     // Another perturbation is another setting: not resumed into the same table.
     let other = small_sweep(&out, "2", &["--ensemble", "2", "--jitter-rad", "0.001"]);
-    assert_clean_failure(&other, 1, "other settings");
+    assert_clean_failure(&other, 2, "other settings");
 }

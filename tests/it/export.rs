@@ -91,12 +91,12 @@ fn export_refuses_bad_input_in_one_line() {
     let dir = tempfile::tempdir().expect("tempdir");
     let config = quadgait::model::RobotConfig::default_path();
     let o = quadgait(&["export", "--mjcf", &config.to_string_lossy()]);
-    assert_clean_failure(&o, 1, "refusing to overwrite");
+    assert_clean_failure(&o, 2, "refusing to overwrite");
     let out = dir.path().join("r.xml").to_string_lossy().into_owned();
     let o = quadgait(&["export", "--mjcf", &out, "--set", "body.wings=2"]);
-    assert_clean_failure(&o, 1, "unknown config key");
+    assert_clean_failure(&o, 2, "unknown config key");
     let o = quadgait(&["export", "--mjcf", &out, "--controller", "tegotae"]);
-    assert_clean_failure(&o, 1, "cannot export");
+    assert_clean_failure(&o, 2, "cannot export");
     let o = quadgait(&["export", "--mjcf", &dir.path().to_string_lossy()]);
     assert_clean_failure(&o, 1, "cannot write");
     let o = quadgait(&["export"]);
@@ -146,7 +146,7 @@ fn summarize_classifies_a_run_like_run_does() {
     assert_clean_failure(&o, 2, "one per run");
     let missing = dir.path().join("none.csv").to_string_lossy().into_owned();
     let o = quadgait(&["summarize", "--theta-deg", "0.4", &missing]);
-    assert_clean_failure(&o, 1, "none.csv");
+    assert_clean_failure(&o, 2, "none.csv");
     let o = quadgait(&["summarize", "--theta-deg", "0.4", &table]);
-    assert_clean_failure(&o, 1, "header");
+    assert_clean_failure(&o, 2, "header");
 }

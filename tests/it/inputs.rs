@@ -19,7 +19,7 @@ fn run_refuses_to_write_over_its_robot_config() {
     std::fs::write(&config, &text).expect("write");
     let c = config.to_str().expect("utf-8");
     let o = quadgait(&["run", "--robot", c, "--duration-s", "1", "--out", c]);
-    assert_clean_failure(&o, 1, "is an input of this run");
+    assert_clean_failure(&o, 2, "is an input of this run");
     assert_eq!(std::fs::read_to_string(&config).expect("config"), text);
 }
 
@@ -53,7 +53,7 @@ fn robot_write_puts_the_shipped_files_in_a_folder_and_never_over_files() {
     let config = d.join("robot.toml");
     let o = quadgait(&["robot", "--robot", config.to_str().expect("utf-8")]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_clean_failure(&quadgait(&["robot", "--write", ds]), 1, "already exists");
+    assert_clean_failure(&quadgait(&["robot", "--write", ds]), 2, "already exists");
 }
 
 #[test]
@@ -70,7 +70,7 @@ fn physically_absurd_config_values_are_refused_with_their_range() {
         ),
     ] {
         let o = quadgait(&["run", "--duration-s", "1", "--set", set]);
-        assert_clean_failure(&o, 1, key);
+        assert_clean_failure(&o, 2, key);
         assert!(
             String::from_utf8_lossy(&o.stderr).contains("must be in"),
             "{set}: no range"
@@ -106,7 +106,7 @@ fn sizes_from_input_are_bounded_before_anything_is_allocated() {
         "1",
         &["--param", "sigma=0:500:0.01", "--param", "t1_ms=1:500:0.01"],
     );
-    assert_clean_failure(&o, 1, "conditions");
+    assert_clean_failure(&o, 2, "conditions");
     for mesh in ["/dev/zero", "/dev/urandom"] {
         let o = quadgait(&[
             "run",
@@ -115,7 +115,7 @@ fn sizes_from_input_are_bounded_before_anything_is_allocated() {
             "--set",
             &format!("weight.mesh=\"{mesh}\""),
         ]);
-        assert_clean_failure(&o, 1, "not a regular file");
+        assert_clean_failure(&o, 2, "not a regular file");
     }
 }
 
@@ -158,7 +158,7 @@ fn geometry_keys_that_the_meshes_do_not_follow_are_refused() {
         ("leg.shank_length_mm=60", "leg.shank_length_mm"),
     ] {
         let o = quadgait(&["run", "--duration-s", "1", "--set", set]);
-        assert_clean_failure(&o, 1, key);
+        assert_clean_failure(&o, 2, key);
         assert!(String::from_utf8_lossy(&o.stderr).contains("disagrees with"));
     }
     // Within the tolerance, the mesh's own value runs.
@@ -267,7 +267,7 @@ fn a_fine_closed_mesh_is_a_valid_part_with_its_true_hull() {
 #[test]
 fn config_errors_name_the_key_the_type_and_the_line() {
     let o = quadgait(&["run", "--duration-s", "1", "--set", "body.mass_kg=abc"]);
-    assert_clean_failure(&o, 1, "body.mass_kg takes a float");
+    assert_clean_failure(&o, 2, "body.mass_kg takes a float");
     let o = quadgait(&[
         "run",
         "--duration-s",
@@ -275,12 +275,12 @@ fn config_errors_name_the_key_the_type_and_the_line() {
         "--set",
         "physics.solver_iterations=2.5",
     ]);
-    assert_clean_failure(&o, 1, "physics.solver_iterations = 2.5");
+    assert_clean_failure(&o, 2, "physics.solver_iterations = 2.5");
     let dir = tempfile::tempdir().expect("tempdir");
     let bad = dir.path().join("bad.toml");
     std::fs::write(&bad, "# a robot\n[body]\nmass_kg = = 1\n").expect("write");
     let o = quadgait(&["run", "--robot", bad.to_str().expect("utf-8")]);
-    assert_clean_failure(&o, 1, "line 3 (in [body])");
+    assert_clean_failure(&o, 2, "line 3 (in [body])");
 }
 
 #[test]
@@ -329,7 +329,7 @@ fn a_huge_mesh_is_named_for_its_size_and_a_bogus_backend_for_itself() {
         "--set",
         &format!("weight.mesh=\"{}\"", stl.display()),
     ]);
-    assert_clean_failure(&o, 1, "m across");
+    assert_clean_failure(&o, 2, "m across");
     #[cfg(feature = "gui")]
     {
         let o = Command::new(env!("CARGO_BIN_EXE_quadgait"))
@@ -388,7 +388,7 @@ fn plot_refuses_to_write_over_the_csv_it_plots() {
             .success()
     );
     let before = std::fs::read(&csv).expect("csv");
-    assert_clean_failure(&quadgait(&["plot", c, "--out", c]), 1, "being plotted");
+    assert_clean_failure(&quadgait(&["plot", c, "--out", c]), 2, "being plotted");
     assert_eq!(std::fs::read(&csv).expect("csv"), before);
 }
 
@@ -439,7 +439,7 @@ fn endless_inputs_are_refused_before_they_are_read() {
             .args(&args)
             .output()
             .expect("timeout(1) runs");
-        assert_clean_failure(&o, 1, "not a regular file");
+        assert_clean_failure(&o, 2, "not a regular file");
     }
 }
 
@@ -454,7 +454,7 @@ fn a_run_csv_without_rows_is_refused_by_every_reader_alike() {
         vec!["summarize", csv, "--theta-deg", "1"],
         vec!["plot", csv, "--out", png.to_str().expect("utf-8")],
     ] {
-        assert_clean_failure(&quadgait(&args), 1, "no rows");
+        assert_clean_failure(&quadgait(&args), 2, "no rows");
     }
     assert!(!png.exists(), "no chart of a run that never happened");
 }
@@ -468,5 +468,5 @@ fn export_refuses_one_file_for_both_formats_and_a_vanishing_time_step_is_out_of_
     assert_clean_failure(&o, 2, "name one file");
     assert!(!Path::new(x).exists(), "nothing written");
     let o = quadgait(&["run", "--set", "physics.dt_ms=1e-300", "--duration-s", "1"]);
-    assert_clean_failure(&o, 1, "physics.dt_ms");
+    assert_clean_failure(&o, 2, "physics.dt_ms");
 }

@@ -13,6 +13,7 @@ mod demo;
 mod determinism;
 mod emergence;
 mod ensemble;
+mod exit_codes;
 mod export;
 mod features;
 mod fuzz;

@@ -54,7 +54,7 @@ fn resuming_with_other_settings_is_refused_naming_the_setting() {
     ] {
         let duration = if extra.is_empty() { "2" } else { "1" };
         let o = small_sweep(dir.path(), duration, &extra);
-        assert_clean_failure(&o, 1, names);
+        assert_clean_failure(&o, 2, names);
         assert_eq!(
             std::fs::read(&table).expect("table"),
             before,
@@ -153,7 +153,7 @@ fn the_same_param_key_twice_and_theta_deg_in_a_sweep_are_refused() {
         "1",
         &["--param", "sigma=4:8:4", "--param", "sigma=20:20:1"],
     );
-    assert_clean_failure(&o, 1, "swept twice");
+    assert_clean_failure(&o, 2, "swept twice");
     let o = small_sweep(dir.path(), "1", &["--theta-deg", "1.2"]);
     assert_clean_failure(&o, 2, "--from-deg");
     assert!(!dir.path().join("sweep.csv").exists());
@@ -176,12 +176,12 @@ fn merge_refuses_other_settings_and_its_own_input_and_reports_missing_conditions
     );
     assert_clean_failure(
         &quadgait(&["merge", sa_s, sb_s, "--out", m_s]),
-        1,
+        2,
         "duration_s",
     );
     assert_clean_failure(
         &quadgait(&["merge", sa_s, "--out", sa_s]),
-        1,
+        2,
         "one of the inputs",
     );
     let o = quadgait(&["merge", sa_s, "--out", m_s]);

@@ -648,7 +648,7 @@ fn a_rule_parameter_has_one_name_in_a_sweep_whichever_spelling_is_given() {
         ],
     ]
     .concat();
-    crate::common::assert_clean_failure(&crate::common::quadgait(&twice), 1, "swept twice");
+    crate::common::assert_clean_failure(&crate::common::quadgait(&twice), 2, "swept twice");
     let by_config_key = [
         &base[..],
         &["--param", "tegotae.sigma_rad_per_s_per_n=0.5:0.75:0.25"],

@@ -1,0 +1,73 @@
+//! Exit codes a script can rely on, decided in one place from the error's type:
+//!
+//! | code | meaning |
+//! | --- | --- |
+//! | 0 | done |
+//! | 1 | the run itself failed: writing an output, a divergence, a held lock, a missing tool or GPU |
+//! | 2 | the input was wrong: a flag, a config value, range, type or key, a plan, a file read as input (config, mesh, run CSV, table, sidecar), an output that would overwrite an input, a table made with other settings |
+//! | 130 | interrupted (Ctrl-C, SIGTERM, SIGHUP), with what was computed kept |
+//!
+//! clap's own parse errors exit 2 as well.
+
+use std::process::ExitCode;
+
+use crate::model::{ConfigError, MeshError, RobotError};
+use crate::output::OutputError;
+use crate::output::mjcf::ExportError;
+use crate::run::merge::MergeError;
+use crate::run::provenance::ProvenanceError;
+use crate::run::sweep::SweepFileError;
+use crate::run::sweep_run::SweepError;
+
+/// The input was wrong (exit 2): an error found after parsing, in what the user typed or
+/// configured.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Usage(pub String);
+
+impl Usage {
+    /// A usage error from any message.
+    pub fn from_msg(why: impl Into<String>) -> anyhow::Error {
+        Usage(why.into()).into()
+    }
+}
+
+/// Whether an error is the input's fault (2) or the run's (1): the first cause in its chain that
+/// says.
+pub fn exit_code(e: &anyhow::Error) -> ExitCode {
+    for cause in e.chain() {
+        if let Some(input) = is_input(cause) {
+            return ExitCode::from(if input { 2 } else { 1 });
+        }
+    }
+    ExitCode::FAILURE
+}
+
+/// `Some(true)` for an error in the input, `Some(false)` for a failed run, `None` for an error
+/// type that does not say (its cause may).
+fn is_input(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
+    if cause.is::<Usage>()
+        || cause.is::<ConfigError>()
+        || cause.is::<RobotError>()
+        || cause.is::<MeshError>()
+        || cause.is::<SweepFileError>()
+    {
+        return Some(true);
+    }
+    if let Some(e) = cause.downcast_ref::<OutputError>() {
+        return Some(matches!(e, OutputError::Read { .. }));
+    }
+    if let Some(e) = cause.downcast_ref::<ProvenanceError>() {
+        return Some(!matches!(e, ProvenanceError::Write { .. }));
+    }
+    if let Some(e) = cause.downcast_ref::<ExportError>() {
+        return Some(!matches!(e, ExportError::Io { .. }));
+    }
+    if let Some(e) = cause.downcast_ref::<SweepError>() {
+        return Some(matches!(e, SweepError::Input(_)));
+    }
+    if let Some(e) = cause.downcast_ref::<MergeError>() {
+        return Some(matches!(e, MergeError::Input(_)));
+    }
+    None
+}

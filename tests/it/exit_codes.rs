@@ -1,0 +1,134 @@
+//! The exit-code table (src/cli/exit.rs, README "Exit codes"), walked per command: one bad input of
+//! each class exits 2, a run that cannot write its output exits 1, each with one `error:` line
+//! naming the problem.
+
+use crate::common::{assert_clean_failure, quadgait};
+
+/// A config key that does not exist: the same `--set` error for every command that builds the
+/// robot.
+const BAD_KEY: &str = "body.wings=2";
+
+#[test]
+fn a_bad_config_value_exits_2_from_every_command_that_builds_the_robot() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = |name: &str| dir.path().join(name).to_string_lossy().into_owned();
+    let (sweep_dir, conv_dir, mjcf) = (out("s"), out("c"), out("r.xml"));
+    let commands: Vec<Vec<&str>> = vec![
+        vec!["run", "--duration-s", "1"],
+        vec!["bench", "--seconds", "1"],
+        vec!["sweep", "--duration-s", "1", "--out", &sweep_dir],
+        vec!["convergence", "--duration-s", "1", "--out", &conv_dir],
+        vec!["export", "--mjcf", &mjcf],
+    ];
+    for command in commands {
+        for set in [BAD_KEY, "body.mass_kg=-1", "physics.solver_iterations=2.5"] {
+            let mut args = command.clone();
+            args.extend(["--set", set]);
+            let o = quadgait(&args);
+            assert_clean_failure(&o, 2, set.split('=').next().expect("key"));
+        }
+    }
+}
+
+#[test]
+fn a_bad_plan_exits_2_from_both_sweep_commands() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().to_string_lossy().into_owned();
+    for command in ["sweep", "convergence"] {
+        let o = quadgait(&[
+            command,
+            "--from-deg",
+            "1.7",
+            "--to-deg",
+            "0.2",
+            "--out",
+            &out,
+        ]);
+        assert_clean_failure(&o, 2, "from <= to");
+    }
+    let o = quadgait(&[
+        "sweep",
+        "--param",
+        "sigma=8:9:1",
+        "--param",
+        "sigma=8:9:1",
+        "--out",
+        &out,
+    ]);
+    assert_clean_failure(&o, 2, "swept twice");
+}
+
+#[test]
+fn a_missing_or_unreadable_input_file_exits_2() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let missing = dir.path().join("none.csv").to_string_lossy().into_owned();
+    let png = dir.path().join("x.png").to_string_lossy().into_owned();
+    let merged = dir.path().join("m.csv").to_string_lossy().into_owned();
+    let o = quadgait(&["plot", &missing, "--out", &png]);
+    assert_clean_failure(&o, 2, "none.csv");
+    let o = quadgait(&["summarize", "--theta-deg", "1", &missing]);
+    assert_clean_failure(&o, 2, "none.csv");
+    let o = quadgait(&["merge", &missing, "--out", &merged]);
+    assert_clean_failure(&o, 2, "none.csv");
+    let o = quadgait(&["run", "--duration-s", "1", "--robot", &missing]);
+    assert_clean_failure(&o, 2, "none.csv");
+}
+
+#[test]
+fn an_output_that_cannot_be_written_exits_1() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run_csv = dir.path().join("r.csv").to_string_lossy().into_owned();
+    let o = quadgait(&["run", "--duration-s", "2", "--out", &run_csv]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table_dir = dir.path().join("s").to_string_lossy().into_owned();
+    let o = quadgait(&[
+        "sweep",
+        "--from-deg",
+        "1",
+        "--to-deg",
+        "1",
+        "--duration-s",
+        "1",
+        "--out",
+        &table_dir,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = format!("{table_dir}/sweep.csv");
+    // Under a regular file: no folder can be made there, not even by root.
+    let nowhere = |name: &str| format!("{run_csv}/{name}");
+    let cases: Vec<Vec<String>> = vec![
+        vec![
+            "run".into(),
+            "--duration-s".into(),
+            "1".into(),
+            "--out".into(),
+            nowhere("r.csv"),
+        ],
+        vec![
+            "plot".into(),
+            run_csv.clone(),
+            "--out".into(),
+            nowhere("p.png"),
+        ],
+        vec![
+            "summarize".into(),
+            "--theta-deg".into(),
+            "1".into(),
+            run_csv.clone(),
+            "--out".into(),
+            nowhere("s.csv"),
+        ],
+        vec![
+            "merge".into(),
+            table.clone(),
+            "--out".into(),
+            nowhere("m.csv"),
+        ],
+        vec!["export".into(), "--mjcf".into(), nowhere("r.xml")],
+    ];
+    for case in cases {
+        let args: Vec<&str> = case.iter().map(String::as_str).collect();
+        let o = quadgait(&args);
+        assert_clean_failure(&o, 1, &format!("{run_csv}/"));
+    }
+}
