@@ -6,7 +6,8 @@ premise comes closest to holding, and nothing else: Optuna's TPE draws the paper
 (`worst_case_search.suggest`, with the Fig. 6a-like `lift_first` swing added to the swing shapes)
 at T1 = 20 ms and sigma' = 8.0 ms/N, runs `quadgait sweep` over a few theta' at the shipped
 numerics, and minimises the *worst* swing load: the largest, over legs and theta', of the mean
-toe force in swing (`swing_n_<leg>`, N). A body that falls scores 10 N. Each trial's touching
+toe force in swing (`swing_n_<leg>`, N). A body that falls, or that `quadgait` refuses as
+configured (a trajectory point out of the leg's reach), scores 10 N. Each trial's touching
 share, mid-swing clearance, phase duty, support and gaits are kept as user attributes.
 
 The premise holds (item 3) at <= 0.1 N and <= 10 % of swing samples touching on every leg.
@@ -58,6 +59,8 @@ def run_sweep(args, out, sets, flags=()):
         cmd += ["--set", f"{key}={value}"]
     cmd += list(flags)
     done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode == 2:  # the drawn body is not a valid robot (a point out of reach, ...)
+        return done.stderr.strip()
     if done.returncode != 0:
         raise RuntimeError(f"quadgait sweep failed ({done.returncode}): {done.stderr.strip()}")
     with open(os.path.join(out, "sweep.csv"), newline="") as f:
@@ -65,7 +68,10 @@ def run_sweep(args, out, sets, flags=()):
 
 
 def premise_of(rows):
-    """The worst swing load over legs and conditions, and what goes with it."""
+    """The worst swing load over legs and conditions, and what goes with it; `rows` is the
+    sweep's message instead where the drawn body was refused."""
+    if isinstance(rows, str):
+        return {"worst_swing_n": FELL_SCORE_N, "fell": 0, "refused": rows}
     if any(r["fell"] == "1" for r in rows):
         return {"worst_swing_n": FELL_SCORE_N, "fell": 1}
     num = lambda r, k: float(r[k]) if r.get(k) not in (None, "") else float("nan")
