@@ -93,12 +93,33 @@ def sweep(args, out, thetas, sets):
     for key, value in sets.items():
         cmd += ["--set", f"{key}={value}"]
     done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode == 2:  # the drawn body is not a valid robot (a point out of reach, ...)
+        raise InvalidBody(done.stderr.strip())
     if done.returncode != 0:
         raise RuntimeError(f"quadgait sweep failed ({done.returncode}): {done.stderr.strip()}")
     return os.path.join(out, "ensemble.csv")
 
 
+class InvalidBody(Exception):
+    """quadgait refused the drawn choices as a robot (exit 2)."""
+
+
 def objective(args, trial):
+    try:
+        return scored(args, trial)
+    except InvalidBody as why:
+        # Infeasible, with the worst score: the sampler learns to avoid the region.
+        trial.set_user_attr("refused", str(why))
+        trial.set_user_attr("constraint", [1.0])
+        if hasattr(trial, "set_constraint"):
+            trial.set_constraint("swing_loaded", 1.0)
+        return 0.0
+    finally:
+        if not args.keep:
+            shutil.rmtree(os.path.join(args.work, f"trial_{trial.number:04d}"), ignore_errors=True)
+
+
+def scored(args, trial):
     sets = suggest(trial)
     worst, unloaded_worst = 1.0, 1.0
     for name, extra in REFINEMENTS.items():
@@ -119,8 +140,6 @@ def objective(args, trial):
     trial.set_user_attr("constraint", [violation])
     if hasattr(trial, "set_constraint"):  # Optuna >= 5
         trial.set_constraint("swing_loaded", violation)
-    if not args.keep:
-        shutil.rmtree(os.path.join(args.work, f"trial_{trial.number:04d}"), ignore_errors=True)
     return worst
 
 
