@@ -177,7 +177,8 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
                 gravity_m_s2: f64::NAN,
             },
         };
-        let row = SweepRow::from_result(theta_deg, Vec::new(), params.omega0_deg_s(), &result);
+        let mut row = SweepRow::from_result(theta_deg, Vec::new(), params.omega0_deg_s(), &result);
+        row.body_measured = has_pose;
         sayln!(
             "{}: theta' {:.2}, {:.0} s, {} LF cycles, gaits {}, speed {}, fell {}",
             path.display(),

@@ -30,6 +30,9 @@ pub struct SweepRow {
     pub mean_speed_m_s: f64,
     /// Did the robot tip over (or the simulation diverge)?
     pub fell: bool,
+    /// Whether the body's pose was measured: false for a run CSV without pose columns read
+    /// back (`summarize`), whose speed and fall are then unknown and written as empty cells.
+    pub body_measured: bool,
     /// Complete LF cycles in the run.
     pub lf_cycles: usize,
     /// Fraction of those cycles classified as each gait (maintained or not), `Gait::ALL` order.
@@ -82,6 +85,7 @@ impl SweepRow {
             episodes,
             mean_speed_m_s: r.analyzer.mean_speed_m_s(),
             fell: r.analyzer.fell() || matches!(r.ending, Ending::Diverged(_)),
+            body_measured: true,
             lf_cycles: cycles.len(),
             cycle_fraction,
             premise: Some(r.premise()),
@@ -196,8 +200,12 @@ impl SweepRow {
                 None => r.extend(["".into(), "".into(), "".into()]),
             }
         }
-        r.push(format!("{:.5}", self.mean_speed_m_s));
-        r.push(if self.fell { "1" } else { "0" }.into());
+        if self.body_measured {
+            r.push(format!("{:.5}", self.mean_speed_m_s));
+            r.push(if self.fell { "1" } else { "0" }.into());
+        } else {
+            r.extend([String::new(), String::new()]);
+        }
         r.push(self.lf_cycles.to_string());
         r.extend(self.cycle_fraction.iter().map(|f| format!("{f:.4}")));
         // A row without premise statistics (read from an older table) keeps its cells empty.
@@ -255,14 +263,20 @@ impl SweepRow {
             *slot = f(&format!("frac_{}", g.name()))?;
         }
         let premise = premise_from_cells(|name| col(name).ok().map(str::to_owned))?;
+        let body_measured = !(col("mean_speed_m_s")?.is_empty() && col("fell")?.is_empty());
         Ok(SweepRow {
             theta_deg: f("theta_deg")?,
             params,
             omega0_deg_s: f("omega0_deg_s")?,
             gaits: episodes.keys().copied().collect(),
             episodes,
-            mean_speed_m_s: f("mean_speed_m_s")?,
+            mean_speed_m_s: if body_measured {
+                f("mean_speed_m_s")?
+            } else {
+                f64::NAN
+            },
             fell: col("fell")? == "1",
+            body_measured,
             lf_cycles: f("lf_cycles")? as usize,
             cycle_fraction,
             premise,
@@ -430,6 +444,7 @@ mod summary_tests {
                 .collect(),
             mean_speed_m_s: 0.01,
             fell,
+            body_measured: true,
             lf_cycles: 100,
             cycle_fraction: [0.0; 6],
             premise: None,

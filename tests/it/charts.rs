@@ -106,6 +106,7 @@ fn row(theta_deg: f64, params: &[(&str, f64)], gaits: &[(Gait, usize)], fell: bo
         episodes,
         mean_speed_m_s: 0.02,
         fell,
+        body_measured: true,
         lf_cycles: 100,
         cycle_fraction: [0.0; 6],
         premise: None,

@@ -58,6 +58,7 @@ fn member(theta_deg: f64, seed: f64, walk_s: Option<f64>) -> SweepRow {
         episodes,
         mean_speed_m_s: 0.02,
         fell: false,
+        body_measured: true,
         lf_cycles: 100,
         cycle_fraction: [0.0; 6],
         premise: None,

@@ -135,8 +135,18 @@ fn summarize_classifies_a_run_like_run_does() {
     assert!(summary.contains("speed n/a (no pose columns)"), "{summary}");
     // The walk that `run` reports maintained at 0.40 deg is in the row.
     let maintained = stdout.contains("  walk ");
-    let (_, rows) = quadgait::run::sweep::read_table(std::path::Path::new(&table)).expect("table");
+    let (header, rows) =
+        quadgait::run::sweep::read_table(std::path::Path::new(&table)).expect("table");
     assert_eq!(rows.len(), 1);
+    // Without pose columns the speed and the fall are unknown: empty cells, as the text says
+    // n/a, never a 0 that reads as "did not fall".
+    assert!(!rows[0].body_measured, "{:?}", rows[0]);
+    let text = std::fs::read_to_string(&table).expect("table text");
+    let cells: Vec<&str> = text.lines().nth(1).expect("a row").split(',').collect();
+    for column in ["mean_speed_m_s", "fell"] {
+        let i = header.iter().position(|h| h == column).expect(column);
+        assert_eq!(cells[i], "", "{column} in {text}");
+    }
     assert_eq!(
         rows[0].gaits.contains(&quadgait::analysis::Gait::Walk),
         maintained
