@@ -161,7 +161,7 @@ pub fn run_sweep(
 
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(skipped);
-    let failure: Mutex<Option<String>> = Mutex::new(None);
+    let failure: Mutex<Option<SweepError>> = Mutex::new(None);
     let total = mine.len();
     std::thread::scope(|scope| {
         for _ in 0..plan.jobs.max(1).min(todo.len().max(1)) {
@@ -172,9 +172,11 @@ pub fn run_sweep(
                     }
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(c) = todo.get(i) else { break };
+                    // A condition that does not build or whose rule cannot start (a trajectory
+                    // point out of reach) is the input's fault.
                     let outcome = plan
                         .build(&base_robot, c)
-                        .map_err(|e| e.to_string())
+                        .map_err(|e| Input(format!("condition {}: {e}", c.key())))
                         .and_then(|(params, robot)| {
                             // Fig. 12's x axis is the unloaded angular velocity: θ'/T1 for the
                             // paper's rule, the oscillator's ω (as deg/s of phase) for Tegotae.
@@ -186,7 +188,7 @@ pub fn run_sweep(
                             };
                             run_condition(&robot, params, plan.duration_s, stop, |_| Ok(()))
                                 .map(|r| (r, omega0_deg_s))
-                                .map_err(|e| e.to_string())
+                                .map_err(|e| Input(format!("condition {}: {e}", c.key())))
                         });
                     let (result, omega0_deg_s) = match outcome {
                         Ok(r) => r,
@@ -211,7 +213,10 @@ pub fn run_sweep(
                         .and_then(|_| writer.flush().map_err(|e| e.to_string()));
                     if let Err(e) = written {
                         if let Ok(mut f) = failure.lock() {
-                            f.get_or_insert(format!("cannot write {}: {e}", table.display()));
+                            f.get_or_insert(Failed(format!(
+                                "cannot write {}: {e}",
+                                table.display()
+                            )));
                         }
                         stop.store(true, Ordering::Relaxed);
                         break;
@@ -225,7 +230,7 @@ pub fn run_sweep(
         }
     });
     if let Some(e) = failure.lock().ok().and_then(|mut f| f.take()) {
-        return Err(Failed(e));
+        return Err(e);
     }
     let (mut writer, mut rows) = sink
         .into_inner()

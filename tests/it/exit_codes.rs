@@ -30,6 +30,31 @@ fn a_bad_config_value_exits_2_from_every_command_that_builds_the_robot() {
     }
 }
 
+/// A trajectory the leg cannot reach is found when the rule starts, inside a sweep's worker:
+/// still the input's fault.
+#[test]
+fn an_unreachable_trajectory_exits_2_from_run_and_from_a_sweep() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().to_string_lossy().into_owned();
+    let set = "trajectory.stance_height_mm=135";
+    let o = quadgait(&["run", "--duration-s", "1", "--set", set]);
+    assert_clean_failure(&o, 2, "out of the leg's reach");
+    let o = quadgait(&[
+        "sweep",
+        "--from-deg",
+        "1",
+        "--to-deg",
+        "1",
+        "--duration-s",
+        "1",
+        "--set",
+        set,
+        "--out",
+        &out,
+    ]);
+    assert_clean_failure(&o, 2, "out of the leg's reach");
+}
+
 #[test]
 fn a_bad_plan_exits_2_from_both_sweep_commands() {
     let dir = tempfile::tempdir().expect("tempdir");
