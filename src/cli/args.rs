@@ -126,12 +126,12 @@ pub struct ParamArgs {
     /// the paper's walk condition, for the app, `run` and `capture` alike].
     #[arg(long, value_parser = parse_theta_deg, allow_negative_numbers = true)]
     pub theta_deg: Option<f64>,
-    /// T1: actuation period with no load, milliseconds.
-    #[arg(long, default_value_t = 20.0, value_parser = parse_t1_ms, allow_negative_numbers = true)]
-    pub t1_ms: f64,
-    /// σ': extra actuation period per newton of toe force, ms/N.
-    #[arg(long, default_value_t = 8.0, value_parser = parse_sigma, allow_negative_numbers = true)]
-    pub sigma: f64,
+    /// T1: actuation period with no load, milliseconds [default: 20, the paper's].
+    #[arg(long, value_parser = parse_t1_ms, allow_negative_numbers = true)]
+    pub t1_ms: Option<f64>,
+    /// σ': extra actuation period per newton of toe force, ms/N [default: 8, the paper's].
+    #[arg(long, value_parser = parse_sigma, allow_negative_numbers = true)]
+    pub sigma: Option<f64>,
     /// Robot configuration (TOML); default: the shipped assets/robot.toml.
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
@@ -167,8 +167,8 @@ impl ParamArgs {
     pub fn params_or(&self, default_theta_deg: f64) -> GaitParams {
         GaitParams {
             theta_deg: self.theta_deg.unwrap_or(default_theta_deg),
-            t1_ms: self.t1_ms,
-            sigma_ms_per_n: self.sigma,
+            t1_ms: self.t1_ms.unwrap_or(GaitParams::PAPER_WALK.t1_ms),
+            sigma_ms_per_n: self.sigma.unwrap_or(GaitParams::PAPER_WALK.sigma_ms_per_n),
         }
     }
 

@@ -58,6 +58,15 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
             args.out.display()
         ));
     }
+    if let Some(fps) = args.fps
+        && extension == "png"
+    {
+        return usage_error(&format!(
+            "--fps {fps} sets a clip's rate, and --out {} writes PNG frames: give a .gif or .mp4, \
+             or drop --fps",
+            args.out.display()
+        ));
+    }
     if let Some(until) = args.until_s
         && until < args.at_s
     {

@@ -17,6 +17,9 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
             args.axes.len()
         ));
     }
+    if let Some(why) = overridden_by_an_axis(&args.params, &args.axes) {
+        return usage_error(&why);
+    }
     let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
         .map_err(Usage::from_msg)?;
     let shard = match args.shard {
@@ -113,6 +116,36 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// A flag that a swept axis would silently override: `--t1-ms` or `--sigma` with `--param t1_ms`
+/// or `sigma`, or a `--set` (or `--omega-rad-s`, `--sigma-tegotae`) of a swept key. Names both.
+fn overridden_by_an_axis(params: &ParamArgs, axes: &[SweepAxis]) -> Option<String> {
+    let swept = |key: &str| {
+        axes.iter().find(|a| {
+            a.key == key || crate::controller::rule_param(&a.key).is_some_and(|p| p.is_named(key))
+        })
+    };
+    let flags = [
+        ("--t1-ms", "t1_ms", params.t1_ms),
+        ("--sigma", "sigma", params.sigma),
+    ];
+    for (flag, key, value) in flags {
+        if let (Some(v), Some(a)) = (value, swept(key)) {
+            return Some(format!(
+                "{flag} {v} would be overridden by --param {}=…: give one of them",
+                a.key
+            ));
+        }
+    }
+    params.config_overrides().iter().find_map(|o| {
+        swept(&o.key).map(|a| {
+            format!(
+                "{} is set (--set or its flag) and swept (--param {}=…): give one of them",
+                o.key, a.key
+            )
+        })
+    })
+}
+
 /// The sweep's axes and config overrides with `--ensemble K`'s: one more axis numbering the
 /// members ([`crate::run::ensemble::SEED_KEY`] 0..K−1) and the start perturbation.
 fn ensemble_plan(
@@ -177,6 +210,11 @@ fn write_ensemble_table(
 pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
     use crate::run::convergence::{compare, refinements, report_lines, sweep_dir};
     use crate::run::sweep_run::{SweepPlan, append_log, run_sweep};
+    if args.params.theta_deg.is_some() {
+        return usage_error(
+            "convergence takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg",
+        );
+    }
     let robot_path = args
         .params
         .robot

@@ -157,3 +157,56 @@ fn an_output_that_cannot_be_written_exits_1() {
         assert_clean_failure(&o, 1, &format!("{run_csv}/"));
     }
 }
+
+/// A flag that another flag would override, or that the command does not use, is refused with
+/// both named (exit 2), never silently ignored.
+#[test]
+fn a_flag_that_would_be_ignored_exits_2_naming_both() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("s").to_string_lossy().into_owned();
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &["sweep", "--sigma", "9", "--param", "sigma=8:9:1"],
+            "--sigma 9",
+        ),
+        (
+            &["sweep", "--t1-ms", "25", "--param", "t1_ms=20:25:5"],
+            "--t1-ms 25",
+        ),
+        (
+            &[
+                "sweep",
+                "--set",
+                "trajectory.stance_sag_mm=1",
+                "--param",
+                "trajectory.stance_sag_mm=0:1:1",
+            ],
+            "set (--set or its flag) and swept",
+        ),
+        (
+            &[
+                "sweep",
+                "--controller",
+                "tegotae",
+                "--omega-rad-s",
+                "3",
+                "--param",
+                "omega_rad_s=2:3:1",
+            ],
+            "tegotae.omega_rad_s",
+        ),
+        (&["convergence", "--theta-deg", "1"], "not --theta-deg"),
+    ];
+    for (args, names) in cases {
+        let mut args = args.to_vec();
+        args.extend(["--out", &out]);
+        assert_clean_failure(&quadgait(&args), 2, names);
+    }
+    assert!(!dir.path().join("s").exists(), "nothing was written");
+    #[cfg(feature = "gui")]
+    {
+        let png = dir.path().join("c.png").to_string_lossy().into_owned();
+        let o = quadgait(&["capture", "--fps", "5", "--at-s", "1", "--out", &png]);
+        assert_clean_failure(&o, 2, "--fps 5");
+    }
+}
