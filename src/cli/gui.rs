@@ -58,6 +58,16 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
             args.out.display()
         ));
     }
+    if extension == "mp4" && (args.size.0 % 2 == 1 || args.size.1 % 2 == 1) {
+        // H.264 in yuv420p needs even sides; padding would write another size than asked.
+        return usage_error(&format!(
+            "--size {}x{}: an MP4 needs even sides (H.264, yuv420p); give e.g. {}x{}",
+            args.size.0,
+            args.size.1,
+            args.size.0 + args.size.0 % 2,
+            args.size.1 + args.size.1 % 2
+        ));
+    }
     if let Some(fps) = args.fps
         && extension == "png"
     {

@@ -208,5 +208,9 @@ fn a_flag_that_would_be_ignored_exits_2_naming_both() {
         let png = dir.path().join("c.png").to_string_lossy().into_owned();
         let o = quadgait(&["capture", "--fps", "5", "--at-s", "1", "--out", &png]);
         assert_clean_failure(&o, 2, "--fps 5");
+        // An MP4 of odd sides would come out padded to another size than asked.
+        let mp4 = dir.path().join("c.mp4").to_string_lossy().into_owned();
+        let o = quadgait(&["capture", "--size", "33x17", "--at-s", "1", "--out", &mp4]);
+        assert_clean_failure(&o, 2, "34x18");
     }
 }
