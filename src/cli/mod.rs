@@ -53,9 +53,42 @@ use files::{export, plot, summarize};
 use gui::{app, capture};
 use sweeps::{convergence, merge, sweep};
 
+/// The first failure to write standard output other than a closed pipe (a full disk, `>
+/// /dev/full`): the summary is the only output of a run without `--out`, so losing it fails the
+/// command.
+static STDOUT_FAILURE: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+
 fn say(text: &str) {
     use std::io::Write;
-    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        note_stdout_failure(&e);
+    }
+}
+
+/// Remembers a failed write to stdout; a closed pipe (`quadgait run | head`) is not a failure.
+fn note_stdout_failure(e: &std::io::Error) {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        return;
+    }
+    if let Ok(mut f) = STDOUT_FAILURE.lock() {
+        f.get_or_insert_with(|| e.to_string());
+    }
+}
+
+/// A command that finished but could not write its standard output failed (exit 1).
+fn with_stdout_checked(code: ExitCode) -> ExitCode {
+    use std::io::Write;
+    if let Err(e) = std::io::stdout().lock().flush() {
+        note_stdout_failure(&e);
+    }
+    match STDOUT_FAILURE.lock().ok().and_then(|mut f| f.take()) {
+        Some(why) => {
+            eprintln!("error: cannot write the standard output: {why}");
+            ExitCode::FAILURE
+        }
+        None => code,
+    }
 }
 
 /// Entry point: parses arguments, runs, reports one line on failure.
@@ -72,7 +105,7 @@ pub fn main() -> ExitCode {
     }));
     let cli = Cli::parse();
     match dispatch(cli) {
-        Ok(code) => code,
+        Ok(code) => with_stdout_checked(code),
         Err(e) => {
             eprintln!("error: {}", one_line(&e));
             exit::exit_code(&e)

@@ -214,3 +214,26 @@ fn a_flag_that_would_be_ignored_exits_2_naming_both() {
         assert_clean_failure(&o, 2, "34x18");
     }
 }
+
+/// A run without `--out` has its summary as its only output: losing it to a full disk fails the
+/// run (exit 1); a reader that closes the pipe early (`| head`) is not a failure.
+#[test]
+fn a_lost_standard_output_fails_and_a_closed_pipe_does_not() {
+    use std::process::{Command, Stdio};
+    let full = std::fs::File::create("/dev/full").expect("/dev/full (Linux)");
+    let o = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(["run", "--duration-s", "1"])
+        .stdout(full)
+        .output()
+        .expect("runs");
+    assert_clean_failure(&o, 1, "cannot write the standard output");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(["run", "--duration-s", "1"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawns");
+    drop(child.stdout.take());
+    let o = child.wait_with_output().expect("waits");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
