@@ -14,6 +14,7 @@ use std::process::ExitCode;
 use crate::model::{ConfigError, MeshError, RobotError};
 use crate::output::OutputError;
 use crate::output::mjcf::ExportError;
+use crate::output::policy::Refused;
 use crate::run::merge::MergeError;
 use crate::run::provenance::ProvenanceError;
 use crate::run::sweep::SweepFileError;
@@ -51,6 +52,7 @@ fn is_input(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         || cause.is::<RobotError>()
         || cause.is::<MeshError>()
         || cause.is::<SweepFileError>()
+        || cause.is::<Refused>()
     {
         return Some(true);
     }

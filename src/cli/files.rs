@@ -6,12 +6,7 @@ use super::*;
 pub(super) fn plot(args: PlotArgs) -> Result<ExitCode> {
     use crate::output::charts::run_chart;
     use crate::output::run_csv::read_run_csv;
-    if crate::output::same_file(&args.out, &args.run_csv) {
-        return Err(Usage::from_msg(format!(
-            "--out {} is the run CSV being plotted; write the chart to a new file",
-            args.out.display()
-        )));
-    }
+    crate::output::policy::Inputs::new([args.run_csv.clone()]).check(&args.out)?;
     let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;
     trace.marks = args.marks.clone();
     trace.marks.extend(recorded_marks(&args.run_csv, &trace)?);
@@ -98,6 +93,10 @@ pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
     let dir = config_path.parent().unwrap_or(std::path::Path::new("."));
     let mut inputs = vec![config_path.clone()];
     inputs.extend(crate::model::PartKind::ALL.map(|k| dir.join(robot.config.mesh_path(k))));
+    let policy = super::robot_inputs(&config_path, &robot.config);
+    for out in args.mjcf.iter().chain(&args.urdf) {
+        policy.check(out)?;
+    }
     if let (Some(mjcf), Some(urdf)) = (&args.mjcf, &args.urdf)
         && (mjcf == urdf || crate::output::same_file(mjcf, urdf))
     {
@@ -147,6 +146,9 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
             args.runs.len(),
             args.theta_deg.len()
         ));
+    }
+    if let Some(out) = &args.out {
+        crate::output::policy::Inputs::new(args.runs.clone()).check_with_sidecar(out)?;
     }
     let mut rows = Vec::new();
     for (path, &theta_deg) in args.runs.iter().zip(&args.theta_deg) {

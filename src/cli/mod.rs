@@ -160,6 +160,11 @@ fn write_shipped_robots(dir: &std::path::Path) -> Result<ExitCode> {
             dir.join(name).display()
         )));
     }
+    let nothing_read = crate::output::policy::Inputs::default();
+    for (name, _) in &SHIPPED {
+        // A dangling link in DIR would otherwise be followed out of it.
+        nothing_read.check(&dir.join(name))?;
+    }
     for (name, bytes) in &SHIPPED {
         let path = dir.join(name);
         std::fs::write(&path, bytes).with_context(|| format!("cannot write {}", path.display()))?;
@@ -173,28 +178,30 @@ fn write_shipped_robots(dir: &std::path::Path) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Refuses an output path that is one of the run's inputs: the robot config or a mesh it names.
+/// The robot's input files: its config and the meshes it names (with their sidecars, as
+/// [`crate::output::policy::Inputs`] holds them).
+fn robot_inputs(
+    robot_path: &std::path::Path,
+    config: &RobotConfig,
+) -> crate::output::policy::Inputs {
+    let dir = robot_path.parent().unwrap_or(std::path::Path::new("."));
+    crate::output::policy::Inputs::new(
+        std::iter::once(robot_path.to_owned()).chain(
+            crate::model::PartKind::ALL
+                .into_iter()
+                .map(|k| dir.join(config.mesh_path(k))),
+        ),
+    )
+}
+
+/// Refuses an output (and its sidecar) that the output policy refuses: a link, a device, or one
+/// of the run's inputs (the robot config or a mesh it names).
 fn refuse_overwriting_inputs(
     out: &std::path::Path,
     robot_path: &std::path::Path,
     config: &RobotConfig,
 ) -> Result<()> {
-    let dir = robot_path.parent().unwrap_or(std::path::Path::new("."));
-    let inputs = std::iter::once(robot_path.to_owned()).chain(
-        crate::model::PartKind::ALL
-            .into_iter()
-            .map(|k| dir.join(config.mesh_path(k))),
-    );
-    for input in inputs {
-        if crate::output::same_file(out, &input) {
-            return Err(Usage::from_msg(format!(
-                "--out {} is an input of this run ({}); write to a new file",
-                out.display(),
-                input.display()
-            )));
-        }
-    }
-    Ok(())
+    Ok(robot_inputs(robot_path, config).check_with_sidecar(out)?)
 }
 
 /// A usage error found after parsing: one `error:` line and exit 2, like clap's own.

@@ -54,6 +54,7 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
         shard,
         out_dir: args.out.clone(),
     };
+    refuse_sweep_outputs_over_inputs(&plan)?;
     let stop = stop_flag();
     let bar = if args.quiet {
         indicatif::ProgressBar::hidden()
@@ -114,6 +115,22 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
         return Ok(ExitCode::from(130));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Every file a sweep writes into its folder, through the output policy: none may be a link, a
+/// device or one of the robot's inputs (a mesh that happens to be named `fig12.png` there).
+fn refuse_sweep_outputs_over_inputs(plan: &crate::run::sweep_run::SweepPlan) -> Result<()> {
+    let config = RobotConfig::load_with(&plan.robot_path, &plan.overrides)?;
+    let inputs = super::robot_inputs(&plan.robot_path, &config);
+    let table = plan.out_dir.join(plan.shard.file_name());
+    inputs.check_with_sidecar(&table)?;
+    let mut lock = table.file_name().unwrap_or_default().to_os_string();
+    lock.push(".lock");
+    for name in ["sweep.log", "fig12.png", "heatmap.png", "ensemble.csv"] {
+        inputs.check_with_sidecar(&plan.out_dir.join(name))?;
+    }
+    inputs.check(&table.with_file_name(lock))?;
+    Ok(())
 }
 
 /// A flag that a swept axis would silently override: `--t1-ms` or `--sigma` with `--param t1_ms`
@@ -326,6 +343,11 @@ fn draw_sweep_charts(
 }
 
 pub(super) fn merge(args: MergeArgs) -> Result<ExitCode> {
+    let inputs = crate::output::policy::Inputs::new(args.inputs.clone());
+    inputs.check_with_sidecar(&args.out)?;
+    if let Some(chart) = &args.chart {
+        inputs.check(chart)?;
+    }
     let outcome = crate::run::merge::merge_shards(&args.inputs, &args.out)?;
     for note in &outcome.notes {
         eprintln!("note: {note}");

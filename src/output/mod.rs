@@ -6,6 +6,7 @@ pub mod charts;
 pub mod clip;
 pub mod mjcf;
 mod mjcf_custom;
+pub mod policy;
 pub mod run_csv;
 pub mod urdf;
 

@@ -91,14 +91,15 @@ fn export_refuses_bad_input_in_one_line() {
     let dir = tempfile::tempdir().expect("tempdir");
     let config = quadgait::model::RobotConfig::default_path();
     let o = quadgait(&["export", "--mjcf", &config.to_string_lossy()]);
-    assert_clean_failure(&o, 2, "refusing to overwrite");
+    assert_clean_failure(&o, 2, "is an input of this command");
     let out = dir.path().join("r.xml").to_string_lossy().into_owned();
     let o = quadgait(&["export", "--mjcf", &out, "--set", "body.wings=2"]);
     assert_clean_failure(&o, 2, "unknown config key");
     let o = quadgait(&["export", "--mjcf", &out, "--controller", "tegotae"]);
     assert_clean_failure(&o, 2, "cannot export");
+    // A folder where the model would go: refused by the output policy before anything is written.
     let o = quadgait(&["export", "--mjcf", &dir.path().to_string_lossy()]);
-    assert_clean_failure(&o, 1, "cannot write");
+    assert_clean_failure(&o, 2, "not a regular file");
     let o = quadgait(&["export"]);
     assert_clean_failure(&o, 2, "--mjcf");
 }

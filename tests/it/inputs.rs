@@ -19,7 +19,7 @@ fn run_refuses_to_write_over_its_robot_config() {
     std::fs::write(&config, &text).expect("write");
     let c = config.to_str().expect("utf-8");
     let o = quadgait(&["run", "--robot", c, "--duration-s", "1", "--out", c]);
-    assert_clean_failure(&o, 2, "is an input of this run");
+    assert_clean_failure(&o, 2, "is an input of this command");
     assert_eq!(std::fs::read_to_string(&config).expect("config"), text);
 }
 
@@ -388,7 +388,7 @@ fn plot_refuses_to_write_over_the_csv_it_plots() {
             .success()
     );
     let before = std::fs::read(&csv).expect("csv");
-    assert_clean_failure(&quadgait(&["plot", c, "--out", c]), 2, "being plotted");
+    assert_clean_failure(&quadgait(&["plot", c, "--out", c]), 2, "is an input");
     assert_eq!(std::fs::read(&csv).expect("csv"), before);
 }
 
@@ -405,7 +405,7 @@ fn a_chart_is_never_written_over_a_link_or_a_device_and_leaves_no_temp_file() {
     let link = dir.path().join("full.png");
     std::os::unix::fs::symlink("/dev/full", &link).expect("symlink");
     let o = quadgait(&["plot", c, "--out", link.to_str().expect("utf-8")]);
-    assert_clean_failure(&o, 1, "not a regular file");
+    assert_clean_failure(&o, 2, "symbolic link");
     assert!(
         std::fs::symlink_metadata(&link)
             .expect("link")

@@ -22,6 +22,7 @@ mod kinematics;
 mod mass;
 mod mujoco;
 mod multibody_mass;
+mod outputs;
 mod perturb;
 mod premise;
 mod provenance;

@@ -182,7 +182,7 @@ fn merge_refuses_other_settings_and_its_own_input_and_reports_missing_conditions
     assert_clean_failure(
         &quadgait(&["merge", sa_s, "--out", sa_s]),
         2,
-        "one of the inputs",
+        "is an input of this command",
     );
     let o = quadgait(&["merge", sa_s, "--out", m_s]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -214,7 +214,7 @@ fn a_table_is_never_renamed_over_a_link_or_a_device() {
         "--out",
         link.to_str().expect("utf-8"),
     ]);
-    assert_clean_failure(&o, 1, "not a regular file");
+    assert_clean_failure(&o, 2, "symbolic link");
     assert!(
         std::fs::symlink_metadata(&link)
             .expect("link")

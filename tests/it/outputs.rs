@@ -1,0 +1,138 @@
+//! The output policy (src/output/policy.rs), driven through every command that writes a file:
+//! an output that is an input, an input's sidecar, a hard link or a symbolic link to an input, a
+//! FIFO or a folder is refused with exit 2, and no input changes.
+
+use std::path::{Path, PathBuf};
+
+use crate::common::{assert_clean_failure, quadgait};
+
+/// The ways an output path can stand for something that must not be written.
+const KINDS: [&str; 6] = ["input", "sidecar", "hard link", "symlink", "fifo", "folder"];
+
+/// A bad output path of `kind` for `input`, made in `dir`.
+fn bad_output(dir: &Path, input: &Path, kind: &str, n: usize) -> PathBuf {
+    let fresh = dir.join(format!("out{n}.dat"));
+    match kind {
+        "input" => input.to_owned(),
+        "sidecar" => {
+            let mut name = input.file_name().expect("name").to_os_string();
+            name.push(".meta.toml");
+            input.with_file_name(name)
+        }
+        "hard link" => {
+            std::fs::hard_link(input, &fresh).expect("hard link");
+            fresh
+        }
+        "symlink" => {
+            std::os::unix::fs::symlink(input, &fresh).expect("symlink");
+            fresh
+        }
+        "fifo" => {
+            let made = std::process::Command::new("mkfifo").arg(&fresh).status();
+            assert!(
+                made.is_ok_and(|s| s.success()),
+                "mkfifo (coreutils) makes a FIFO"
+            );
+            fresh
+        }
+        "folder" => {
+            std::fs::create_dir(&fresh).expect("folder");
+            fresh
+        }
+        _ => unreachable!("{kind}"),
+    }
+}
+
+fn ok(args: &[&str]) {
+    let o = quadgait(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn no_command_writes_over_an_input_its_sidecar_a_link_a_fifo_or_a_folder() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let s = |p: &Path| p.to_string_lossy().into_owned();
+    let robot_dir = d.join("robot");
+    ok(&["robot", "--write", &s(&robot_dir)]);
+    let config = robot_dir.join("robot.toml");
+    std::fs::write(robot_dir.join("robot.toml.meta.toml"), "# a sidecar\n").expect("sidecar");
+    let run_csv = d.join("r.csv");
+    ok(&["run", "--duration-s", "2", "--out", &s(&run_csv)]);
+    let sweep_dir = d.join("sweep");
+    ok(&[
+        "sweep",
+        "--from-deg",
+        "1",
+        "--to-deg",
+        "1",
+        "--duration-s",
+        "1",
+        "--quiet",
+        "--out",
+        &s(&sweep_dir),
+    ]);
+    let table = sweep_dir.join("sweep.csv");
+    let mut n = 0;
+    for kind in KINDS {
+        // (input, the command line with OUT where the output goes)
+        let commands: [(&Path, Vec<String>); 5] = [
+            (
+                &config,
+                vec!["run", "--duration-s", "1", "--robot", &s(&config), "--out"]
+                    .into_iter()
+                    .map(String::from)
+                    .collect(),
+            ),
+            (
+                &config,
+                vec!["export", "--robot", &s(&config), "--mjcf"]
+                    .into_iter()
+                    .map(String::from)
+                    .collect(),
+            ),
+            (
+                &run_csv,
+                vec!["plot", &s(&run_csv), "--out"]
+                    .into_iter()
+                    .map(String::from)
+                    .collect(),
+            ),
+            (
+                &run_csv,
+                vec!["summarize", "--theta-deg", "1", &s(&run_csv), "--out"]
+                    .into_iter()
+                    .map(String::from)
+                    .collect(),
+            ),
+            (
+                &table,
+                vec!["merge", &s(&table), "--out"]
+                    .into_iter()
+                    .map(String::from)
+                    .collect(),
+            ),
+        ];
+        for (input, command) in commands {
+            n += 1;
+            let out = bad_output(d, input, kind, n);
+            let sidecar = bad_output(d, input, "sidecar", 0);
+            let before = (std::fs::read(input).ok(), std::fs::read(&sidecar).ok());
+            let mut args: Vec<String> = command.clone();
+            args.push(s(&out));
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            let o = quadgait(&args);
+            assert_clean_failure(&o, 2, &out.file_name().expect("name").to_string_lossy());
+            let after = (std::fs::read(input).ok(), std::fs::read(&sidecar).ok());
+            assert!(
+                before == after,
+                "{kind}: {args:?} changed {}",
+                input.display()
+            );
+        }
+    }
+}
