@@ -194,6 +194,9 @@ fn insert_optional_defaults(table: &mut toml::Table) {
             .entry("start_seed")
             .or_insert(toml::Value::Integer(0));
         controller
+            .entry("force_filter_ms")
+            .or_insert(toml::Value::Float(0.0));
+        controller
             .entry("kind")
             .or_insert_with(|| toml::Value::String(ControllerKind::default().name().to_owned()));
     }

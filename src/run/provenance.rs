@@ -56,6 +56,9 @@ impl Provenance {
     pub fn new(kind: &str) -> Self {
         let mut settings = toml::Table::new();
         settings.insert("table".into(), kind.into());
+        // The engine decides the rows as much as the robot does: tables from another engine
+        // (the published rapier3d, a later patch) neither resume nor merge with these.
+        settings.insert("engine".into(), crate::sim::PHYSICS_ENGINE.into());
         let mut origin = toml::Table::new();
         origin.insert("quadgait_version".into(), env!("CARGO_PKG_VERSION").into());
         origin.insert("git_commit".into(), GIT_COMMIT.into());

@@ -43,6 +43,11 @@ pub enum SimError {
     },
 }
 
+/// The physics engine every run steps: rapier3d 0.36.1 as vendored in `vendor/rapier3d`, whose
+/// multibody mass matrix is built from the tree's structure (docs/performance.md). Recorded in
+/// every table's settings.
+pub const PHYSICS_ENGINE: &str = "rapier3d 0.36.1 + vendor/rapier3d.patch (tree mass matrix)";
+
 /// What one step produced, as plain data: the row of a run's CSV.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepSample {

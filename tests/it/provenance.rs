@@ -366,3 +366,45 @@ fn sweeps_killed_at_random_points_resume_to_the_uninterrupted_table() {
         );
     }
 }
+
+/// The physics engine is a setting: a table another engine made (the published rapier3d, a
+/// later patch) is not resumed, and the sidecar names the engine.
+#[test]
+fn a_table_from_another_physics_engine_is_not_resumed() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let o = small_sweep(dir.path(), "1", &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let sidecar = dir.path().join("sweep.csv.meta.toml");
+    let text = std::fs::read_to_string(&sidecar).expect("sidecar");
+    let engine = format!("engine = \"{}\"", quadgait::sim::PHYSICS_ENGINE);
+    assert!(text.contains(&engine), "{text}");
+    std::fs::write(
+        &sidecar,
+        text.replace(&engine, "engine = \"rapier3d 0.36.1\""),
+    )
+    .expect("edit");
+    let o = small_sweep(dir.path(), "1", &[]);
+    assert_clean_failure(&o, 2, "engine");
+}
+
+/// A key the config schema knows is settable whether or not the file spells it out (the shipped
+/// robot.toml leaves `controller.force_filter_ms` to its default).
+#[test]
+fn a_key_the_file_leaves_to_its_default_can_be_set() {
+    let o = quadgait(&[
+        "run",
+        "--duration-s",
+        "1",
+        "--set",
+        "controller.force_filter_ms=20",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = quadgait(&[
+        "run",
+        "--duration-s",
+        "1",
+        "--set",
+        "controller.force_filter_mss=20",
+    ]);
+    assert_clean_failure(&o, 2, "unknown config key");
+}
