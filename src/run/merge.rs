@@ -81,11 +81,13 @@ pub fn merge_shards(inputs: &[PathBuf], out: &Path) -> Result<MergeOutcome, Merg
     let provenance = first.ok_or_else(|| Input("no input tables".into()))?;
     let (header, rows) = merge_tables(inputs).map_err(Input)?;
     let have: BTreeSet<String> = rows.iter().map(SweepRow::key).collect();
-    let missing = planned_keys(&provenance)
-        .map_err(Input)?
-        .into_iter()
-        .filter(|k| !have.contains(k))
-        .collect();
+    let planned = planned_keys(&provenance).map_err(Input)?;
+    if let Some(stray) = have.iter().find(|k| !planned.contains(*k)) {
+        return Err(Input(format!(
+            "condition {stray} is not in the plan the inputs' sidecars record; it is not merged"
+        )));
+    }
+    let missing = planned.into_iter().filter(|k| !have.contains(k)).collect();
     write_table(out, &header, &rows).map_err(Failed)?;
     provenance
         .write_for(out)

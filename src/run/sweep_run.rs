@@ -372,6 +372,19 @@ fn existing_rows(
     if h != head {
         return Err(refuse("other columns".into()));
     }
+    // Two different rows for one condition cannot both be what the plan computes.
+    let mut seen: std::collections::BTreeMap<String, &SweepRow> = Default::default();
+    for r in &existing {
+        if let Some(other) = seen.insert(r.key(), r)
+            && other != r
+        {
+            return Err(format!(
+                "{} holds two different rows for condition {}; remove one, or use another --out",
+                table.display(),
+                r.key()
+            ));
+        }
+    }
     let mut wanted: BTreeSet<String> = mine.iter().map(Condition::key).collect();
     let rows: Vec<SweepRow> = existing
         .into_iter()

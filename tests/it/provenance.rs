@@ -408,3 +408,35 @@ fn a_key_the_file_leaves_to_its_default_can_be_set() {
     ]);
     assert_clean_failure(&o, 2, "unknown config key");
 }
+
+/// A table holding two different rows for one condition is refused on resume (one of them is
+/// not what the plan computes), and a merge refuses a row its inputs' plan does not hold.
+#[test]
+fn conflicting_or_stray_rows_are_refused_not_kept() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let o = small_sweep(dir.path(), "1", &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = dir.path().join("sweep.csv");
+    let text = std::fs::read_to_string(&table).expect("table");
+    let row = text.lines().nth(1).expect("a row").to_owned();
+    // The same condition again, with another LF cycle count.
+    let mut cells: Vec<String> = row.split(',').map(str::to_owned).collect();
+    let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
+    let cycles = header
+        .iter()
+        .position(|h| *h == "lf_cycles")
+        .expect("lf_cycles");
+    cells[cycles] = "999".into();
+    std::fs::write(&table, format!("{text}{}\n", cells.join(","))).expect("append");
+    let o = small_sweep(dir.path(), "1", &[]);
+    assert_clean_failure(&o, 2, "two different rows");
+    // A row of a θ' the plan never had, in a table a merge reads.
+    let mut stray: Vec<String> = row.split(',').map(str::to_owned).collect();
+    stray[0] = "9.99".into();
+    std::fs::write(&table, format!("{text}{}\n", stray.join(","))).expect("append");
+    let merged = dir.path().join("m.csv");
+    let (t, m) = (table.to_string_lossy(), merged.to_string_lossy());
+    let o = quadgait(&["merge", &t, "--out", &m]);
+    assert_clean_failure(&o, 2, "not in the plan");
+    assert!(!merged.exists(), "nothing written");
+}
