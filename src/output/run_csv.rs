@@ -244,7 +244,9 @@ impl RunCsvColumns {
 /// [`RUN_CSV_FORCE_COLUMNS`] (quadgait's runs) and [`RUN_CSV_POSE_COLUMNS`] (written by
 /// `tools/mujoco_check.py`); without the pose the samples' body stays at the origin, level,
 /// heading +x. Returns which optional columns were there.
-/// A malformed last line (a run killed mid-write) is skipped; one anywhere else is an error.
+/// Every row must be whole and in the schema: a malformed or non-UTF-8 row, a time that goes
+/// back, or a phase outside [0, 2π) is an error naming its line, never dropped. (Rows reach
+/// the file whole, so a cut last line is damage, not an interrupted run.)
 pub fn for_each_run_sample(
     path: &Path,
     mut each: impl FnMut(&StepSample, [f64; 3]),
@@ -265,33 +267,30 @@ pub fn for_each_run_sample(
             RUN_CSV_POSE_COLUMNS.join(",")
         )));
     };
-    let mut pending: Option<String> = None;
     let mut rec = csv::StringRecord::new();
     let mut rows = 0_u64;
+    let mut last_t_s = f64::NEG_INFINITY;
     loop {
         let line = rdr.position().line();
         match rdr.read_record(&mut rec) {
             Ok(false) => break,
             Ok(true) => {
-                if let Some(why) = pending.take() {
-                    return Err(err(why));
-                }
                 let line = rec.position().map_or(line, |p| p.line());
-                match parse_run_record(&rec, columns) {
-                    Ok((sample, dphi)) => {
-                        rows += 1;
-                        each(&sample, dphi);
-                    }
-                    Err(why) => pending = Some(format!("line {line}: {why}")),
+                let (sample, dphi) = parse_run_record(&rec, columns)
+                    .map_err(|why| err(format!("line {line}: {why}")))?;
+                // Written rounded to the CSV's precision, so equal is allowed; earlier is not.
+                if sample.t_s < last_t_s {
+                    return Err(err(format!(
+                        "line {line}: t_s {} goes back in time (the row before: {last_t_s})",
+                        sample.t_s
+                    )));
                 }
+                last_t_s = sample.t_s;
+                rows += 1;
+                each(&sample, dphi);
             }
             Err(e) if e.is_io_error() => return Err(err(e.to_string())),
-            Err(e) => {
-                if let Some(why) = pending.take() {
-                    return Err(err(why));
-                }
-                pending = Some(e.to_string());
-            }
+            Err(e) => return Err(err(format!("line {line}: {e}"))),
         }
     }
     // Every reader of a run CSV (plot, summarize, the app's import) refuses an empty one alike,
@@ -320,6 +319,13 @@ fn parse_run_record(
             .ok()
             .filter(|x| x.is_finite())
             .ok_or_else(|| format!("{} '{cell}' is not a finite number", columns.name(i)))?;
+        // Phases and phase differences (columns 2-8) are angles in [0, 2π), written rounded.
+        if (1..=7).contains(&i) && !(0.0..=std::f64::consts::TAU + 1e-3).contains(&x) {
+            return Err(format!(
+                "{} {x} is not an angle in [0, 2π)",
+                columns.name(i)
+            ));
+        }
         v.push(x);
     }
     let mut next = 12;

@@ -517,15 +517,46 @@ fn marks_are_dashed_lines_where_their_times_are() {
 fn run_csv_problems() {
     let dir = tempfile::tempdir().expect("tempdir");
     let csv = dir.path().join("run.csv");
-    // A run killed mid-write: the partial last line is skipped.
-    let mut text = trot_csv(1.0);
-    text.push_str("1.00,0.1,0.2");
-    std::fs::write(&csv, &text).expect("csv");
+    // Rows reach the file whole: a cut last line is damage, an error naming its line.
+    let whole = trot_csv(1.0);
+    std::fs::write(&csv, &whole).expect("csv");
     let trace = read_run_csv(&csv, 0.5).expect("read");
     assert_eq!(trace.t_s.len(), 100);
     assert!(trace.episodes.is_empty());
+    let mut text = whole.clone();
+    text.push_str("1.00,0.1,0.2");
+    std::fs::write(&csv, &text).expect("csv");
+    let msg = read_run_csv(&csv, 0.5).expect_err("cut").to_string();
+    assert!(msg.contains("line 102"), "{msg}");
+    // Time going back, a phase that is not an angle, a line that is not UTF-8: each an error.
+    let rows: Vec<&str> = whole.lines().collect();
+    let back = rows[..=3]
+        .iter()
+        .chain(&rows[2..=2])
+        .copied()
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&csv, back + "\n").expect("csv");
+    let msg = read_run_csv(&csv, 0.5).expect_err("back").to_string();
+    assert!(
+        msg.contains("line 5") && msg.contains("back in time"),
+        "{msg}"
+    );
+    let mut cells: Vec<&str> = rows[1].split(',').collect();
+    cells[1] = "99";
+    std::fs::write(&csv, format!("{}\n{}\n", rows[0], cells.join(","))).expect("csv");
+    let msg = read_run_csv(&csv, 0.5).expect_err("angle").to_string();
+    assert!(
+        msg.contains("line 2") && msg.contains("phase_lf 99"),
+        "{msg}"
+    );
+    let mut bytes = format!("{whole}").into_bytes();
+    bytes.extend_from_slice(b"1.00,\xff\xfe,0\n");
+    std::fs::write(&csv, bytes).expect("csv");
+    let msg = read_run_csv(&csv, 0.5).expect_err("utf-8").to_string();
+    assert!(msg.contains("line 102"), "{msg}");
     // A corrupt line in the middle is an error naming the file and the line.
-    let mut lines: Vec<&str> = text.lines().collect();
+    let mut lines: Vec<&str> = whole.lines().collect();
     lines[5] = "0.04,x,1,1,1,1,1,1,1,1,1,1,none";
     std::fs::write(&csv, lines.join("\n")).expect("csv");
     let e = read_run_csv(&csv, 0.5).expect_err("corrupt");
