@@ -550,7 +550,7 @@ fn run_csv_problems() {
         msg.contains("line 2") && msg.contains("phase_lf 99"),
         "{msg}"
     );
-    let mut bytes = format!("{whole}").into_bytes();
+    let mut bytes = whole.clone().into_bytes();
     bytes.extend_from_slice(b"1.00,\xff\xfe,0\n");
     std::fs::write(&csv, bytes).expect("csv");
     let msg = read_run_csv(&csv, 0.5).expect_err("utf-8").to_string();
