@@ -30,6 +30,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from qg import add_search_args, import_optuna  # noqa: E402
 from worst_case_search import REFINEMENTS, suggest  # noqa: E402
 
 LEGS = ("lf", "lh", "rf", "rh")
@@ -86,14 +87,18 @@ def premise_of(rows):
     }
 
 
-def objective(args, trial):
-    sets, flags = choices(trial, args)
-    work = os.path.join(args.work, f"trial_{trial.number:04d}")
+def measured(args, work, sets, flags):
+    """The premise statistics of one body's sweep in `work`, removed after unless `--keep`."""
     try:
-        found = premise_of(run_sweep(args, work, sets, flags))
+        return premise_of(run_sweep(args, work, sets, flags))
     finally:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
+
+
+def objective(args, trial):
+    sets, flags = choices(trial, args)
+    found = measured(args, os.path.join(args.work, f"trial_{trial.number:04d}"), sets, flags)
     for key, value in found.items():
         trial.set_user_attr(key, value)
     return found["worst_swing_n"]
@@ -112,12 +117,7 @@ def refine(args, study, n):
                 continue
             sets, flags = choices(optuna.trial.FixedTrial(t.params, number=t.number), args)
             sets.update(dict(s.split("=", 1) for s in extra))
-            work = os.path.join(args.work, f"refine_{t.number:04d}_{name}")
-            try:
-                found = premise_of(run_sweep(args, work, sets, flags))
-            finally:
-                if not args.keep:
-                    shutil.rmtree(work, ignore_errors=True)
+            found = measured(args, os.path.join(args.work, f"refine_{t.number:04d}_{name}"), sets, flags)
             study.set_user_attr(key, found)
             print(f"trial {t.number} {name}: worst swing {found['worst_swing_n']:.2f} N", flush=True)
 
@@ -178,20 +178,9 @@ def main():
     ap.add_argument("--duration-s", type=float, help="simulated time per condition (default 120)")
     ap.add_argument("--sigma-range", help="also search sigma' in LO,HI ms/N (outside the paper's "
                     "8.0: what item 8 asks would be needed)")
-    ap.add_argument("--work", default="premise-work", help="where the trials' sweeps run")
-    ap.add_argument("--keep", action="store_true", help="keep each trial's sweep folders")
-    ap.add_argument("--quadgait", default=None)
-    ap.add_argument("--jobs", type=int, default=None)
-    ap.add_argument("--seed", type=int, default=1)
+    add_search_args(ap, work="premise-work")
     args = ap.parse_args()
-    try:
-        import optuna
-    except ImportError:
-        sys.exit("error: this search needs Optuna: pip install optuna")
-    if args.quadgait is None:
-        here = os.path.dirname(os.path.abspath(__file__))
-        args.quadgait = os.path.join(here, "..", "target", "release", "quadgait")
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    optuna = import_optuna(args)
     storage = f"sqlite:///{os.path.abspath(args.storage)}"
     done = 0
     if args.study in optuna.get_all_study_names(storage):

@@ -32,6 +32,9 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from qg import add_search_args, import_optuna  # noqa: E402
+
 REFINEMENTS = {
     "shipped": [],
     "iterations_x2": ["physics.solver_iterations=8"],
@@ -183,22 +186,11 @@ def main():
     ap.add_argument("--high", default="1.4,1.6", help="theta' of the high band, degrees")
     ap.add_argument("--ensemble", type=int, default=5)
     ap.add_argument("--duration-s", type=float, default=600.0)
-    ap.add_argument("--work", default="search-work", help="where the trials' sweeps run")
-    ap.add_argument("--keep", action="store_true", help="keep each trial's sweep folders")
-    ap.add_argument("--quadgait", default=None)
-    ap.add_argument("--jobs", type=int, default=None)
-    ap.add_argument("--seed", type=int, default=1)
+    add_search_args(ap, work="search-work")
     args = ap.parse_args()
-    try:
-        import optuna
-    except ImportError:
-        sys.exit("error: this search needs Optuna: pip install optuna")
+    optuna = import_optuna(args)
     args.low = [float(v) for v in args.low.split(",")]
     args.high = [float(v) for v in args.high.split(",")]
-    if args.quadgait is None:
-        here = os.path.dirname(os.path.abspath(__file__))
-        args.quadgait = os.path.join(here, "..", "target", "release", "quadgait")
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
     storage = f"sqlite:///{os.path.abspath(args.storage)}"
     # The sampler is seeded by the trials already in the study, so a resumed search draws new
     # trials rather than repeating the first call's.
