@@ -210,6 +210,8 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
         sayln!("  {line}");
     }
     if let Some(out) = &args.out {
+        let _lock =
+            crate::run::sweep_run::lock_if_a_sweep_writes(out).map_err(anyhow::Error::msg)?;
         crate::run::sweep::write_table(out, &head, &rows).map_err(anyhow::Error::msg)?;
         sayln!("wrote {}", out.display());
     }

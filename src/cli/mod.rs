@@ -228,6 +228,13 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     if let Some(why) = args.script.problem(&robot, params, end_s) {
         return usage_error(&why);
     }
+    // A sweep writing the same table holds its lock; this run holds it too while it writes.
+    let _sweep_lock = match &args.out {
+        Some(path) => {
+            crate::run::sweep_run::lock_if_a_sweep_writes(path).map_err(anyhow::Error::msg)?
+        }
+        None => None,
+    };
     let mut writer = match &args.out {
         Some(path) => {
             let robot_path = args.params.robot_path();

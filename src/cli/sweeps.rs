@@ -348,6 +348,8 @@ pub(super) fn merge(args: MergeArgs) -> Result<ExitCode> {
     if let Some(chart) = &args.chart {
         inputs.check(chart)?;
     }
+    let _lock =
+        crate::run::sweep_run::lock_if_a_sweep_writes(&args.out).map_err(anyhow::Error::msg)?;
     let outcome = crate::run::merge::merge_shards(&args.inputs, &args.out)?;
     for note in &outcome.notes {
         eprintln!("note: {note}");

@@ -306,27 +306,54 @@ fn check_plan(plan: &SweepPlan) -> Result<(), String> {
 
 /// Takes the advisory lock of `table` (a `.lock` file beside it, holding the writer's process
 /// id), so a second sweep into the same table fails at once instead of interleaving rows.
-/// Released when the returned file is dropped (or the process dies).
+/// Released when the returned file is dropped (or the process dies). The lock file is opened
+/// without following a link, so a link planted there is never truncated.
 fn lock_table(table: &Path) -> Result<std::fs::File, String> {
-    let mut name = table.file_name().unwrap_or_default().to_os_string();
-    name.push(".lock");
-    let path = table.with_file_name(name);
-    let mut file = std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
+    let path = lock_path(table);
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true).write(true).create(true).truncate(false);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW);
+    }
+    let mut file = options
         .open(&path)
         .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+    try_lock(&mut file, &path, table)?;
+    file.set_len(0)
+        .and_then(|()| writeln!(file, "{}", std::process::id()))
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(file)
+}
+
+/// For a writer of a whole table (`merge --out`, `summarize --out`, `run --out`) into a place a
+/// sweep may be writing: where `out` has a sweep's lock file beside it, takes that lock for the
+/// write (returned, released on drop), or fails naming the sweep that holds it.
+pub fn lock_if_a_sweep_writes(out: &Path) -> Result<Option<std::fs::File>, String> {
+    let path = lock_path(out);
+    if std::fs::symlink_metadata(&path).is_err() {
+        return Ok(None);
+    }
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .open(&path)
+        .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+    try_lock(&mut file, &path, out)?;
+    Ok(Some(file))
+}
+
+fn lock_path(table: &Path) -> PathBuf {
+    let mut name = table.file_name().unwrap_or_default().to_os_string();
+    name.push(".lock");
+    table.with_file_name(name)
+}
+
+fn try_lock(file: &mut std::fs::File, path: &Path, table: &Path) -> Result<(), String> {
     match file.try_lock() {
-        Ok(()) => {
-            file.set_len(0)
-                .and_then(|()| writeln!(file, "{}", std::process::id()))
-                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-            Ok(file)
-        }
+        Ok(()) => Ok(()),
         Err(std::fs::TryLockError::WouldBlock) => {
-            let holder = std::fs::read_to_string(&path).unwrap_or_default();
+            let holder = std::fs::read_to_string(path).unwrap_or_default();
             Err(format!(
                 "another quadgait (pid {}) is writing {}; wait for it, or use another --out",
                 holder.trim(),

@@ -136,3 +136,17 @@ fn no_command_writes_over_an_input_its_sidecar_a_link_a_fifo_or_a_folder() {
         }
     }
 }
+
+/// A link planted as a sweep's lock file is neither followed nor truncated.
+#[test]
+fn a_symlinked_lock_file_is_refused_and_its_target_kept() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let target = dir.path().join("target.txt");
+    std::fs::write(&target, "keep\n").expect("target");
+    let out = dir.path().join("s");
+    std::fs::create_dir(&out).expect("folder");
+    std::os::unix::fs::symlink(&target, out.join("sweep.csv.lock")).expect("symlink");
+    let o = crate::common::small_sweep(&out, "1", &[]);
+    assert_clean_failure(&o, 2, "sweep.csv.lock");
+    assert_eq!(std::fs::read_to_string(&target).expect("target"), "keep\n");
+}

@@ -140,9 +140,26 @@ fn a_second_sweep_into_a_table_being_written_fails_at_once_naming_the_holder() {
         std::thread::yield_now();
     }
     let o = small_sweep(dir.path(), "100000", &[]);
+    // Every other writer of that table waits its turn too: merge, summarize and run.
+    let table = dir.path().join("sweep.csv").to_string_lossy().into_owned();
+    let other = tempfile::tempdir().expect("tempdir");
+    let run_csv = other.path().join("r.csv").to_string_lossy().into_owned();
+    let ran = quadgait(&["run", "--duration-s", "1", "--out", &run_csv]);
+    let shard = other.path().join("s");
+    let shard_out = small_sweep(&shard, "1", &[]);
+    let shard_table = shard.join("sweep.csv").to_string_lossy().into_owned();
+    let writers = [
+        quadgait(&["merge", &shard_table, "--out", &table]),
+        quadgait(&["summarize", "--theta-deg", "1", &run_csv, "--out", &table]),
+        quadgait(&["run", "--duration-s", "1", "--out", &table]),
+    ];
     let _ = first.kill();
     let _ = first.wait();
     assert_clean_failure(&o, 1, &format!("another quadgait (pid {pid})"));
+    assert!(ran.status.success() && shard_out.status.success());
+    for w in &writers {
+        assert_clean_failure(w, 1, &format!("another quadgait (pid {pid})"));
+    }
 }
 
 #[test]
