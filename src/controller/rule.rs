@@ -129,8 +129,9 @@ impl RuleParam {
             Ok(v)
         } else {
             Err(format!(
-                "{} = {v} {} must be in {} ({})",
+                "{} = {} {} must be in {} ({})",
                 self.ascii,
+                crate::model::config::show_number(v),
                 self.unit,
                 self.range_text(),
                 self.source
@@ -188,8 +189,10 @@ pub static PAPER_RULE: RuleDescription = RuleDescription {
             label: "T1",
             ascii: "T1",
             unit: "ms",
-            min: 0.0,
-            min_inclusive: false,
+            // A period shorter than 0.1 ms is no period a servo or a 10 ms control clock can
+            // show; values like 1e-300 were accepted and printed with 300 digits.
+            min: 0.1,
+            min_inclusive: true,
             max: 10_000.0,
             slider: 5.0..=60.0,
             slider_step: 0.5,

@@ -92,6 +92,7 @@ fn bad_parameters_are_usage_errors() {
         (vec!["run", "--theta-deg", "1e9"], "theta"),
         (vec!["run", "--theta-deg", "abc"], "not a number"),
         (vec!["run", "--t1-ms", "-5"], "T1"),
+        (vec!["run", "--t1-ms", "1e-300"], "[0.1, 10000]"),
         (vec!["run", "--sigma", "-1"], "sigma"),
         (vec!["run", "--duration-s", "0"], "duration"),
         (vec!["run", "--duration-s", "-10"], "duration"),

@@ -151,7 +151,7 @@ fn change_syntax() {
         ("1:theta_deg", "expected AT_S:KEY=VALUE"),
         ("1:theta_deg=abc", "not a number"),
         ("1:theta_deg=0", "theta' = 0 deg must be in (0, 30]"),
-        ("1:t1_ms=-5", "T1 = -5 ms must be in (0, 10000]"),
+        ("1:t1_ms=-5", "T1 = -5 ms must be in [0.1, 10000]"),
         ("1:sigma=-1", "sigma' = -1 ms/N must be in [0, 10000]"),
         ("1:sigma=nan", "not a number"),
         ("1:theta_deg=1,theta_deg=2", "given twice"),
