@@ -52,8 +52,15 @@ pub const FLUSH_EVERY_ROWS: u64 = 100;
 pub struct RunCsvWriter {
     path: PathBuf,
     /// Rows go in whole (one `write_all` of a line each), so every write the buffer passes to the
-    /// file ends at a row boundary: a killed run leaves whole rows only.
-    out: BufWriter<File>,
+    /// file ends at a row boundary: a killed run leaves whole rows only. `None` once a write
+    /// failed: the buffer is then dropped unwritten and the file cut back to whole rows.
+    out: Option<BufWriter<File>>,
+    /// Bytes in the file at the last successful flush: whole rows.
+    flushed_bytes: u64,
+    /// Bytes of whole rows written since.
+    pending_bytes: u64,
+    /// Why the first failed write failed, repeated by every later call.
+    first_failure: Option<String>,
     rows: u64,
     tolerance_rad: f64,
 }
@@ -67,14 +74,17 @@ impl RunCsvWriter {
             source,
         };
         let file = File::create(path).map_err(io)?;
-        let mut out = BufWriter::new(file);
-        writeln!(out, "{}", run_csv_columns().join(",")).map_err(io)?;
-        Ok(RunCsvWriter {
+        let mut w = RunCsvWriter {
             path: path.to_owned(),
-            out,
+            out: Some(BufWriter::new(file)),
+            flushed_bytes: 0,
+            pending_bytes: 0,
+            first_failure: None,
             rows: 0,
             tolerance_rad,
-        })
+        };
+        w.write_line(format!("{}\n", run_csv_columns().join(",")))?;
+        Ok(w)
     }
 
     /// Appends one sample's row.
@@ -89,9 +99,7 @@ impl RunCsvWriter {
         row.extend(s.external_force_n.to_array().map(|f| format!("{f:.4}")));
         let mut line = row.join(",");
         line.push('\n');
-        self.out
-            .write_all(line.as_bytes())
-            .map_err(|e| self.io(e))?;
+        self.write_line(line)?;
         self.rows += 1;
         if self.rows.is_multiple_of(FLUSH_EVERY_ROWS) {
             self.flush()?;
@@ -99,9 +107,33 @@ impl RunCsvWriter {
         Ok(())
     }
 
+    fn write_line(&mut self, line: String) -> Result<(), OutputError> {
+        let written = match &mut self.out {
+            Some(out) => out.write_all(line.as_bytes()),
+            None => Err(self.earlier_failure()),
+        };
+        match written {
+            Ok(()) => {
+                self.pending_bytes += line.len() as u64;
+                Ok(())
+            }
+            Err(e) => Err(self.failed(e)),
+        }
+    }
+
     /// Pushes everything written so far to the file.
     pub fn flush(&mut self) -> Result<(), OutputError> {
-        self.out.flush().map_err(|e| self.io(e))
+        let flushed = match &mut self.out {
+            Some(out) => out.flush(),
+            None => Err(self.earlier_failure()),
+        };
+        match flushed {
+            Ok(()) => {
+                self.flushed_bytes += std::mem::take(&mut self.pending_bytes);
+                Ok(())
+            }
+            Err(e) => Err(self.failed(e)),
+        }
     }
 
     /// Rows written.
@@ -109,7 +141,22 @@ impl RunCsvWriter {
         self.rows
     }
 
-    fn io(&self, source: std::io::Error) -> OutputError {
+    fn earlier_failure(&self) -> std::io::Error {
+        let why = self
+            .first_failure
+            .as_deref()
+            .unwrap_or("an earlier write failed");
+        std::io::Error::other(format!("{why}; the file keeps the rows written before"))
+    }
+
+    /// After a failed write (a full disk): drops the buffer unwritten and cuts the file back to
+    /// the rows known whole, so no row is left half written.
+    fn failed(&mut self, source: std::io::Error) -> OutputError {
+        self.first_failure.get_or_insert_with(|| source.to_string());
+        if let Some(out) = self.out.take() {
+            let (file, _unwritten) = out.into_parts();
+            let _ = file.set_len(self.flushed_bytes);
+        }
         OutputError::Io {
             path: self.path.clone(),
             source,
@@ -120,7 +167,9 @@ impl RunCsvWriter {
 impl Drop for RunCsvWriter {
     fn drop(&mut self) {
         // Keep what was computed even when the run ends in an error.
-        let _ = self.out.flush();
+        if self.out.is_some() {
+            let _ = self.flush();
+        }
     }
 }
 

@@ -150,3 +150,31 @@ fn a_symlinked_lock_file_is_refused_and_its_target_kept() {
     assert_clean_failure(&o, 2, "sweep.csv.lock");
     assert_eq!(std::fs::read_to_string(&target).expect("target"), "keep\n");
 }
+
+/// A run whose output fills up (here a file-size limit: `ulimit -f`, with SIGXFSZ ignored so the
+/// write fails with EFBIG, as a full disk fails with ENOSPC) exits 1 and leaves whole rows only:
+/// every reader takes the file as it is.
+#[test]
+fn a_run_csv_that_cannot_grow_keeps_whole_rows_and_fails() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = dir.path().join("r.csv");
+    let script = format!(
+        "trap '' XFSZ; ulimit -f 64; exec '{}' run --duration-s 30 --out '{}'",
+        env!("CARGO_BIN_EXE_quadgait"),
+        csv.display()
+    );
+    let o = std::process::Command::new("sh")
+        .args(["-c", &script])
+        .output()
+        .expect("sh runs");
+    assert_clean_failure(&o, 1, "cannot write");
+    let size = std::fs::metadata(&csv)
+        .expect("the rows before are kept")
+        .len();
+    assert!(size > 1000 && size <= 64 * 1024, "{size} bytes");
+    let text = std::fs::read_to_string(&csv).expect("utf-8");
+    assert!(text.ends_with('\n'), "a cut row at the end");
+    let c = csv.to_string_lossy();
+    let o = quadgait(&["summarize", "--theta-deg", "0.99", &c]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
