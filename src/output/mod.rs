@@ -86,11 +86,8 @@ pub fn temp_beside(path: &Path, suffix: &str) -> PathBuf {
     path.with_file_name(format!(".{name}.tmp-{}{suffix}", std::process::id()))
 }
 
-/// Whether `a` and `b` name the same file (after resolving links), or the same path where
-/// either does not exist yet: an output must never be written over an input.
+/// Whether `a` and `b` name the same file, as the output policy tells it: by device and inode
+/// where they exist (links and hard links included), else by resolved folder and name.
 pub fn same_file(a: &Path, b: &Path) -> bool {
-    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => a == b,
-    }
+    policy::same_file(a, b)
 }

@@ -50,8 +50,7 @@ impl Inputs {
                 return Err(refuse("exists and is not a regular file".into()));
             }
         }
-        let ours = identity(out);
-        match self.paths.iter().find(|input| identity(input) == ours) {
+        match self.paths.iter().find(|input| same_file(input, out)) {
             Some(input) => Err(refuse(format!(
                 "is an input of this command ({}); write to a new file",
                 input.display()
@@ -65,6 +64,12 @@ impl Inputs {
         self.check(out)?;
         self.check(&sidecar_of(out))
     }
+}
+
+/// Whether `a` and `b` name one file: the same device and inode where both exist, else the same
+/// resolved folder and name.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    identity(a) == identity(b)
 }
 
 /// What a path names: its device and inode where it exists, else its resolved folder and name.

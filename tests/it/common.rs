@@ -83,3 +83,31 @@ pub fn temp_files(dir: &std::path::Path) -> Vec<String> {
         .filter(|n| n.contains(".tmp"))
         .collect()
 }
+
+/// Runs `quadgait` with `args` and asserts it succeeded (its stderr in the message).
+pub fn succeeds(args: &[&str]) -> Output {
+    let o = quadgait(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+/// A one-condition sweep (θ' 1°, 1 s) into `out`, which must succeed; its table is
+/// `out/sweep.csv`.
+pub fn one_condition_sweep(out: &std::path::Path) {
+    let out = out.to_str().expect("utf-8 path");
+    let args = [
+        "sweep",
+        "--from-deg",
+        "1",
+        "--to-deg",
+        "1",
+        "--duration-s",
+        "1",
+        "--quiet",
+    ];
+    succeeds(&[&args[..], &["--out", out]].concat());
+}

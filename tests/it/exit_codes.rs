@@ -2,7 +2,7 @@
 //! each class exits 2, a run that cannot write its output exits 1, each with one `error:` line
 //! naming the problem.
 
-use crate::common::{assert_clean_failure, quadgait};
+use crate::common::{assert_clean_failure, one_condition_sweep, quadgait, succeeds};
 
 /// A config key that does not exist: the same `--set` error for every command that builds the
 /// robot.
@@ -103,21 +103,9 @@ fn a_missing_or_unreadable_input_file_exits_2() {
 fn an_output_that_cannot_be_written_exits_1() {
     let dir = tempfile::tempdir().expect("tempdir");
     let run_csv = dir.path().join("r.csv").to_string_lossy().into_owned();
-    let o = quadgait(&["run", "--duration-s", "2", "--out", &run_csv]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    succeeds(&["run", "--duration-s", "2", "--out", &run_csv]);
     let table_dir = dir.path().join("s").to_string_lossy().into_owned();
-    let o = quadgait(&[
-        "sweep",
-        "--from-deg",
-        "1",
-        "--to-deg",
-        "1",
-        "--duration-s",
-        "1",
-        "--out",
-        &table_dir,
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    one_condition_sweep(std::path::Path::new(&table_dir));
     let table = format!("{table_dir}/sweep.csv");
     // Under a regular file: no folder can be made there, not even by root.
     let nowhere = |name: &str| format!("{run_csv}/{name}");

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::common::{assert_clean_failure, quadgait};
+use crate::common::{assert_clean_failure, one_condition_sweep, quadgait, succeeds};
 
 /// The ways an output path can stand for something that must not be written.
 const KINDS: [&str; 6] = ["input", "sidecar", "hard link", "symlink", "fifo", "folder"];
@@ -43,39 +43,19 @@ fn bad_output(dir: &Path, input: &Path, kind: &str, n: usize) -> PathBuf {
     }
 }
 
-fn ok(args: &[&str]) {
-    let o = quadgait(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
-
 #[test]
 fn no_command_writes_over_an_input_its_sidecar_a_link_a_fifo_or_a_folder() {
     let dir = tempfile::tempdir().expect("tempdir");
     let d = dir.path();
     let s = |p: &Path| p.to_string_lossy().into_owned();
     let robot_dir = d.join("robot");
-    ok(&["robot", "--write", &s(&robot_dir)]);
+    succeeds(&["robot", "--write", &s(&robot_dir)]);
     let config = robot_dir.join("robot.toml");
     std::fs::write(robot_dir.join("robot.toml.meta.toml"), "# a sidecar\n").expect("sidecar");
     let run_csv = d.join("r.csv");
-    ok(&["run", "--duration-s", "2", "--out", &s(&run_csv)]);
+    succeeds(&["run", "--duration-s", "2", "--out", &s(&run_csv)]);
     let sweep_dir = d.join("sweep");
-    ok(&[
-        "sweep",
-        "--from-deg",
-        "1",
-        "--to-deg",
-        "1",
-        "--duration-s",
-        "1",
-        "--quiet",
-        "--out",
-        &s(&sweep_dir),
-    ]);
+    one_condition_sweep(&sweep_dir);
     let table = sweep_dir.join("sweep.csv");
     let mut n = 0;
     for kind in KINDS {
