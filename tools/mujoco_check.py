@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Cross-engine check: the paper's gait rule on quadgait's robot, in MuJoCo.
 
-Loads the model `quadgait export --mjcf FILE` wrote and runs the rule of src/controller/paper.rs
+Loads the model `quadgait export --mjcf FILE` wrote and runs the rule of crates/quadgait-core/src/controller/paper.rs
 on it, line for line: each leg's joints step by theta' toward the next target point once per
 T' = T1 + N*sigma', N that toe's normal force sensed at the start of the step, the next actuation
 due T' after the previous due time (carry-over), all legs starting at mid-stance with every
@@ -41,7 +41,7 @@ TAU = 2.0 * math.pi
 MAX_ACTUATIONS_PER_STEP = 64
 TIME_EPS_S = 1e-9
 TOLERANCE_RAD = math.pi / 6.0
-# Ideal lags of LH, RF, RH behind LF, in cycles (src/analysis/mod.rs, same order).
+# Ideal lags of LH, RF, RH behind LF, in cycles (crates/quadgait-core/src/analysis/mod.rs, same order).
 GAITS = [
     ("walk", (0.75, 0.5, 0.25)),
     ("trot", (0.5, 0.5, 0.0)),
@@ -76,7 +76,7 @@ def classify(dphi):
 
 
 class LegRule:
-    """src/controller/paper.rs LegRule: command, target index, next due time, period."""
+    """crates/quadgait-core/src/controller/paper.rs LegRule: command, target index, next due time, period."""
 
     def __init__(self, points, target, command):
         self.points = points  # [(phase_rad, hip_rad, knee_rad)]

@@ -6,11 +6,11 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 
-use crate::controller::GaitParams;
-use crate::model::config::ControllerKind;
-use crate::model::{ConfigOverride, Robot, RobotConfig};
-use crate::output::run_csv::TimeMark;
-use crate::run::sweep::{Shard, SweepAxis};
+use quadgait_core::controller::GaitParams;
+use quadgait_core::model::config::ControllerKind;
+use quadgait_core::model::{ConfigOverride, Robot, RobotConfig};
+use quadgait_run::output::run_csv::TimeMark;
+use quadgait_run::run::sweep::{Shard, SweepAxis};
 
 /// quadgait: gaits that emerge from T' = T1 + N·σ' (Takei et al.), simulated and analysed.
 /// With no subcommand, opens the interactive app.
@@ -155,7 +155,7 @@ impl ParamArgs {
     pub fn robot_path(&self) -> std::path::PathBuf {
         self.robot
             .clone()
-            .unwrap_or_else(crate::model::RobotConfig::default_path)
+            .unwrap_or_else(quadgait_core::model::RobotConfig::default_path)
     }
 
     /// As the rule's parameters; θ' is the paper's walk condition unless given.
@@ -263,7 +263,7 @@ pub struct EnsembleArgs {
     #[arg(long = "ensemble", value_name = "K", value_parser = clap::value_parser!(u32).range(2..=1000))]
     pub members: Option<u32>,
     /// The ensemble's start perturbation, radians.
-    #[arg(long, default_value_t = crate::run::ensemble::DEFAULT_JITTER_RAD, value_parser = parse_jitter_rad, requires = "members")]
+    #[arg(long, default_value_t = quadgait_run::run::ensemble::DEFAULT_JITTER_RAD, value_parser = parse_jitter_rad, requires = "members")]
     pub jitter_rad: f64,
 }
 
@@ -392,11 +392,11 @@ fn parse_f64(s: &str) -> Result<f64, String> {
     }
 }
 
-/// A value of the rule parameter `key` ([`crate::controller::rule_param`]), checked against the
+/// A value of the rule parameter `key` ([`quadgait_core::controller::rule_param`]), checked against the
 /// range the rule itself checks.
 fn parse_rule_param(s: &str, key: &str) -> Result<f64, String> {
-    let param =
-        crate::controller::rule_param(key).ok_or_else(|| format!("no rule parameter {key}"))?;
+    let param = quadgait_core::controller::rule_param(key)
+        .ok_or_else(|| format!("no rule parameter {key}"))?;
     param.check(parse_f64(s)?)
 }
 

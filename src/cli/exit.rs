@@ -11,14 +11,14 @@
 
 use std::process::ExitCode;
 
-use crate::model::{ConfigError, MeshError, RobotError};
-use crate::output::OutputError;
-use crate::output::mjcf::ExportError;
-use crate::output::policy::Refused;
-use crate::run::merge::MergeError;
-use crate::run::provenance::ProvenanceError;
-use crate::run::sweep::SweepFileError;
-use crate::run::sweep_run::SweepError;
+use quadgait_core::model::{ConfigError, MeshError, RobotError};
+use quadgait_run::output::OutputError;
+use quadgait_run::output::mjcf::ExportError;
+use quadgait_run::output::policy::Refused;
+use quadgait_run::run::merge::MergeError;
+use quadgait_run::run::provenance::ProvenanceError;
+use quadgait_run::run::sweep::SweepFileError;
+use quadgait_run::run::sweep_run::SweepError;
 
 /// The input was wrong (exit 2): an error found after parsing, in what the user typed or
 /// configured.

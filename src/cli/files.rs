@@ -4,9 +4,9 @@
 use super::*;
 
 pub(super) fn plot(args: PlotArgs) -> Result<ExitCode> {
-    use crate::output::charts::run_chart;
-    use crate::output::run_csv::read_run_csv;
-    crate::output::policy::Inputs::new([args.run_csv.clone()]).check(&args.out)?;
+    use quadgait_run::output::charts::run_chart;
+    use quadgait_run::output::run_csv::read_run_csv;
+    quadgait_run::output::policy::Inputs::new([args.run_csv.clone()]).check(&args.out)?;
     let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;
     trace.marks = args.marks.clone();
     trace.marks.extend(recorded_marks(&args.run_csv, &trace)?);
@@ -48,12 +48,12 @@ pub(super) fn plot(args: PlotArgs) -> Result<ExitCode> {
 /// where the gait broke and where a gait was maintained again.
 fn recorded_marks(
     run_csv: &std::path::Path,
-    trace: &crate::output::run_csv::RunTrace,
-) -> Result<Vec<crate::output::run_csv::TimeMark>> {
-    use crate::analysis::recovery::Recovery;
-    use crate::output::run_csv::TimeMark;
-    use crate::run::script::{RunEvent, Script};
-    let Some(p) = crate::run::provenance::Provenance::read_for(run_csv)? else {
+    trace: &quadgait_run::output::run_csv::RunTrace,
+) -> Result<Vec<quadgait_run::output::run_csv::TimeMark>> {
+    use quadgait_core::analysis::recovery::Recovery;
+    use quadgait_run::output::run_csv::TimeMark;
+    use quadgait_run::run::script::{RunEvent, Script};
+    let Some(p) = quadgait_run::run::provenance::Provenance::read_for(run_csv)? else {
         return Ok(Vec::new());
     };
     let mut marks = Vec::new();
@@ -92,13 +92,13 @@ pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
         .unwrap_or_else(RobotConfig::default_path);
     let dir = config_path.parent().unwrap_or(std::path::Path::new("."));
     let mut inputs = vec![config_path.clone()];
-    inputs.extend(crate::model::PartKind::ALL.map(|k| dir.join(robot.config.mesh_path(k))));
+    inputs.extend(quadgait_core::model::PartKind::ALL.map(|k| dir.join(robot.config.mesh_path(k))));
     let policy = super::robot_inputs(&config_path, &robot.config);
     for out in args.mjcf.iter().chain(&args.urdf) {
         policy.check(out)?;
     }
     if let (Some(mjcf), Some(urdf)) = (&args.mjcf, &args.urdf)
-        && (mjcf == urdf || crate::output::same_file(mjcf, urdf))
+        && (mjcf == urdf || quadgait_run::output::same_file(mjcf, urdf))
     {
         return usage_error(&format!(
             "--mjcf and --urdf name one file ({}): give each its own",
@@ -106,20 +106,20 @@ pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
         ));
     }
     if let Some(urdf) = &args.urdf {
-        let meshes = crate::output::urdf::write_urdf(&robot, params, urdf, &inputs)?;
+        let meshes = quadgait_run::output::urdf::write_urdf(&robot, params, urdf, &inputs)?;
         sayln!("wrote {} and {} hull meshes", urdf.display(), meshes.len());
     }
     let Some(mjcf) = &args.mjcf else {
         return Ok(ExitCode::SUCCESS);
     };
-    let e = crate::output::mjcf::write_mjcf(&robot, params, mjcf, &inputs)?;
+    let e = quadgait_run::output::mjcf::write_mjcf(&robot, params, mjcf, &inputs)?;
     let dt_s = robot.config.physics.dt_ms * 1e-3;
     let s = e.solref;
     sayln!(
         "wrote {} and {} hull meshes in {}: total mass {:.4} kg (rapier's)",
         e.mjcf_path.display(),
         e.mesh_paths.len(),
-        crate::output::mjcf::mesh_dir_of(mjcf).display(),
+        quadgait_run::output::mjcf::mesh_dir_of(mjcf).display(),
         e.total_mass_kg
     );
     sayln!(
@@ -139,7 +139,7 @@ pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
 
 /// Each run CSV through the analysis `quadgait run` and `sweep` use, as a sweep row.
 pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
-    use crate::run::sweep::{SweepRow, header, summary_lines};
+    use quadgait_run::run::sweep::{SweepRow, header, summary_lines};
     if args.theta_deg.len() != args.runs.len() {
         return usage_error(&format!(
             "{} runs but {} --theta-deg values: give one per run, in order",
@@ -148,13 +148,13 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
         ));
     }
     if let Some(out) = &args.out {
-        crate::output::policy::Inputs::new(args.runs.clone()).check_with_sidecar(out)?;
+        quadgait_run::output::policy::Inputs::new(args.runs.clone()).check_with_sidecar(out)?;
     }
     let mut rows = Vec::new();
     for (path, &theta_deg) in args.runs.iter().zip(&args.theta_deg) {
         let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, args.contact_threshold_n);
         let mut last_t_s = 0.0;
-        let has_pose = crate::output::run_csv::for_each_run_sample(path, |s, _| {
+        let has_pose = quadgait_run::output::run_csv::for_each_run_sample(path, |s, _| {
             analyzer.push(s);
             last_t_s = s.t_s;
         })?
@@ -210,9 +210,9 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
         sayln!("  {line}");
     }
     if let Some(out) = &args.out {
-        let _lock =
-            crate::run::sweep_run::lock_if_a_sweep_writes(out).map_err(anyhow::Error::msg)?;
-        crate::run::sweep::write_table(out, &head, &rows).map_err(anyhow::Error::msg)?;
+        let _lock = quadgait_run::run::sweep_run::lock_if_a_sweep_writes(out)
+            .map_err(anyhow::Error::msg)?;
+        quadgait_run::run::sweep::write_table(out, &head, &rows).map_err(anyhow::Error::msg)?;
         sayln!("wrote {}", out.display());
     }
     Ok(ExitCode::SUCCESS)

@@ -6,8 +6,8 @@ use std::process::ExitCode;
 use anyhow::Result;
 
 use super::{AppArgs, CaptureArgs, Usage, refuse_overwriting_inputs, usage_error};
-use crate::app::capture::{CaptureSpec, capture_times};
-use crate::run::provenance::Provenance;
+use quadgait_gui::app::capture::{CaptureSpec, capture_times};
+use quadgait_run::run::provenance::Provenance;
 
 /// Most frames one `capture` writes (20 minutes at 30 frames per second).
 const MAX_CAPTURE_FRAMES: usize = 36_000;
@@ -23,11 +23,11 @@ pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
     }
     let mut record = Provenance::new("app run");
     record.set_robot(&args.params.robot_path(), &args.params.config_overrides())?;
-    crate::app::run(
+    quadgait_gui::app::run(
         robot,
-        crate::app::AppOptions {
+        quadgait_gui::app::AppOptions {
             params,
-            start: crate::app::worker::WorkerStart {
+            start: quadgait_gui::app::worker::WorkerStart {
                 paused: args.paused,
                 speed: args.speed,
                 script: args.script.script(),
@@ -114,7 +114,7 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
         fps,
         plot_span_s: (args.plot_span_s > 0.0).then_some(args.plot_span_s),
     };
-    let written = crate::app::capture::capture(&robot, params, &script, &spec)?;
+    let written = quadgait_gui::app::capture::capture(&robot, params, &script, &spec)?;
     let frames = spec.times_s.len();
     match written.as_slice() {
         [one] if frames > 1 => super::say(&format!(

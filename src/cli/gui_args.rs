@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::args::{ParamArgs, parse_checked, parse_duration_s, parse_size};
-use crate::render::CameraPreset;
+use quadgait_gui::render::CameraPreset;
 
 /// The app (`quadgait` with no subcommand).
 #[derive(Debug, Args)]
@@ -27,7 +27,7 @@ pub struct AppArgs {
     pub ui_scale: f32,
     /// Start speed: a real-time factor (0.25, 1, 4, …) or `max`.
     #[arg(long, default_value = "1", value_parser = parse_speed)]
-    pub speed: crate::app::worker::Speed,
+    pub speed: quadgait_gui::app::worker::Speed,
     /// Window size, WIDTHxHEIGHT (logical pixels).
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
     pub size: (u32, u32),
@@ -44,16 +44,16 @@ fn parse_ui_scale(s: &str) -> Result<f32, String> {
     parse_checked(s, |v| (0.5..=3.0).contains(&v), "UI scale must be 0.5 to 3").map(|v| v as f32)
 }
 
-fn parse_speed(s: &str) -> Result<crate::app::worker::Speed, String> {
+fn parse_speed(s: &str) -> Result<quadgait_gui::app::worker::Speed, String> {
     if s.eq_ignore_ascii_case("max") {
-        return Ok(crate::app::worker::Speed::Max);
+        return Ok(quadgait_gui::app::worker::Speed::Max);
     }
     parse_checked(
         s,
         |v| v > 0.0 && v <= 1000.0,
         "speed must be in (0, 1000] or `max`",
     )
-    .map(crate::app::worker::Speed::RealTime)
+    .map(quadgait_gui::app::worker::Speed::RealTime)
 }
 
 /// `quadgait capture`: frames drawn offscreen.

@@ -13,14 +13,14 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Parser;
 
-use crate::analysis::{DEFAULT_TOLERANCE_RAD, Gait, GaitAnalyzer};
-use crate::controller::GaitParams;
-use crate::model::{Leg, Robot, RobotConfig};
-use crate::output::RunCsvWriter;
-use crate::run::experiment::{
+use quadgait_core::analysis::{DEFAULT_TOLERANCE_RAD, Gait, GaitAnalyzer};
+use quadgait_core::controller::GaitParams;
+use quadgait_core::model::{Leg, Robot, RobotConfig};
+use quadgait_run::output::RunCsvWriter;
+use quadgait_run::run::experiment::{
     ConditionResult, Ending, RobotWeight, run_condition, run_condition_scheduled,
 };
-use crate::run::sweep::{Shard, SweepAxis};
+use quadgait_run::run::sweep::{Shard, SweepAxis};
 
 mod args;
 mod exit;
@@ -152,7 +152,7 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
 
 /// `quadgait robot --write DIR`: the embedded robots and meshes, never over existing files.
 fn write_shipped_robots(dir: &std::path::Path) -> Result<ExitCode> {
-    use crate::model::assets::SHIPPED;
+    use quadgait_core::model::assets::SHIPPED;
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     if let Some((name, _)) = SHIPPED.iter().find(|(name, _)| dir.join(name).exists()) {
         return Err(Usage::from_msg(format!(
@@ -160,7 +160,7 @@ fn write_shipped_robots(dir: &std::path::Path) -> Result<ExitCode> {
             dir.join(name).display()
         )));
     }
-    let nothing_read = crate::output::policy::Inputs::default();
+    let nothing_read = quadgait_run::output::policy::Inputs::default();
     for (name, _) in &SHIPPED {
         // A dangling link in DIR would otherwise be followed out of it.
         nothing_read.check(&dir.join(name))?;
@@ -179,15 +179,15 @@ fn write_shipped_robots(dir: &std::path::Path) -> Result<ExitCode> {
 }
 
 /// The robot's input files: its config and the meshes it names (with their sidecars, as
-/// [`crate::output::policy::Inputs`] holds them).
+/// [`quadgait_run::output::policy::Inputs`] holds them).
 fn robot_inputs(
     robot_path: &std::path::Path,
     config: &RobotConfig,
-) -> crate::output::policy::Inputs {
+) -> quadgait_run::output::policy::Inputs {
     let dir = robot_path.parent().unwrap_or(std::path::Path::new("."));
-    crate::output::policy::Inputs::new(
+    quadgait_run::output::policy::Inputs::new(
         std::iter::once(robot_path.to_owned()).chain(
-            crate::model::PartKind::ALL
+            quadgait_core::model::PartKind::ALL
                 .into_iter()
                 .map(|k| dir.join(config.mesh_path(k))),
         ),
@@ -230,16 +230,15 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     }
     // A sweep writing the same table holds its lock; this run holds it too while it writes.
     let _sweep_lock = match &args.out {
-        Some(path) => {
-            crate::run::sweep_run::lock_if_a_sweep_writes(path).map_err(anyhow::Error::msg)?
-        }
+        Some(path) => quadgait_run::run::sweep_run::lock_if_a_sweep_writes(path)
+            .map_err(anyhow::Error::msg)?,
         None => None,
     };
     let mut writer = match &args.out {
         Some(path) => {
             let robot_path = args.params.robot_path();
             refuse_overwriting_inputs(path, &robot_path, &robot.config)?;
-            let mut p = crate::run::provenance::Provenance::new("run");
+            let mut p = quadgait_run::run::provenance::Provenance::new("run");
             p.set_robot(&robot_path, &args.params.config_overrides())?;
             p.set("theta_deg", params.theta_deg);
             p.set("t1_ms", params.t1_ms);
@@ -326,15 +325,15 @@ fn bench_render(
     size: (u32, u32),
     frames: u32,
 ) -> Result<ExitCode> {
-    let b = crate::app::capture::bench_render(robot, params, size, frames)?;
+    let b = quadgait_gui::app::capture::bench_render(robot, params, size, frames)?;
     let ms = &b.ms_per_frame;
     sayln!(
         "bench --render: {} frames of {}x{} (shadow map {}², {}x MSAA), draw + readback, on {}",
         ms.len(),
         size.0,
         size.1,
-        crate::render::SHADOW_MAP_SIZE,
-        crate::render::SAMPLE_COUNT,
+        quadgait_gui::render::SHADOW_MAP_SIZE,
+        quadgait_gui::render::SAMPLE_COUNT,
         b.adapter
     );
     sayln!(
@@ -394,7 +393,7 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
         quarter_kg,
         c.contact.friction
     );
-    if c.servo.model == crate::model::config::ServoModel::PositionLoop {
+    if c.servo.model == quadgait_core::model::config::ServoModel::PositionLoop {
         let l = c.servo.position_loop();
         sayln!(
             "servo: position loop, target speed P (q* - q) / h with P {}, h {} ms ({:.0} /s, lag \
@@ -424,9 +423,9 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
         c.physics.solver_iterations
     );
     let weight_n = c.total_mass_kg() * c.physics.gravity_m_s2;
-    let paper = crate::controller::GaitParams::PAPER_WALK;
+    let paper = quadgait_core::controller::GaitParams::PAPER_WALK;
     for leg in [Leg::LF, Leg::LH] {
-        let t = crate::controller::Trajectory::of(c, leg)?;
+        let t = quadgait_core::controller::Trajectory::of(c, leg)?;
         let (swing, stance) = t.joint_travel_rad();
         sayln!(
             "{} legs ({}): joint travel swing {:.1} deg, stance {:.1} deg; phase duty with \
@@ -464,13 +463,16 @@ mod tests {
         let app = Cli::try_parse_from(["quadgait"]).expect("parses");
         assert!(app.command.is_none());
         let p = app.app.params.params();
-        assert_eq!(p, crate::controller::GaitParams::PAPER_WALK);
+        assert_eq!(p, quadgait_core::controller::GaitParams::PAPER_WALK);
         let given = Cli::try_parse_from(["quadgait", "--theta-deg", "1.2"]).expect("parses");
         assert_eq!(given.app.params.params().theta_deg, 1.2);
         let run = Cli::try_parse_from(["quadgait", "run"]).expect("parses");
         let Some(Command::Run(r)) = run.command else {
             panic!("not run: {:?}", run.command);
         };
-        assert_eq!(r.params.params(), crate::controller::GaitParams::PAPER_WALK);
+        assert_eq!(
+            r.params.params(),
+            quadgait_core::controller::GaitParams::PAPER_WALK
+        );
     }
 }

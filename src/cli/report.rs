@@ -1,12 +1,14 @@
 //! The end-of-run report `quadgait run` prints: the parameters, the maintained gaits, duty
 //! factors, speed and wall time.
 
-use crate::analysis::premise::{Premise, UNLOADED_SWING_MAX_N, UNLOADED_SWING_MAX_TOUCHING};
-use crate::analysis::recovery::Recovery;
-use crate::analysis::{Gait, GaitAnalyzer, gait_name};
-use crate::model::config::ControllerKind;
-use crate::model::{Leg, RobotConfig};
-use crate::run::experiment::ConditionResult;
+use quadgait_core::analysis::premise::{
+    Premise, UNLOADED_SWING_MAX_N, UNLOADED_SWING_MAX_TOUCHING,
+};
+use quadgait_core::analysis::recovery::Recovery;
+use quadgait_core::analysis::{Gait, GaitAnalyzer, gait_name};
+use quadgait_core::model::config::ControllerKind;
+use quadgait_core::model::{Leg, RobotConfig};
+use quadgait_run::run::experiment::ConditionResult;
 
 /// The end-of-run report of the paper's rule: its parameters, then [`summary_body`].
 pub fn summary(result: &ConditionResult, wall_s: f64) -> String {
@@ -151,7 +153,7 @@ pub fn summary_body(result: &ConditionResult, wall_s: f64) -> String {
     out
 }
 
-/// What the premise diagnostics say ([`crate::analysis::premise`]): each swing's load, touching
+/// What the premise diagnostics say ([`quadgait_core::analysis::premise`]): each swing's load, touching
 /// and clearance, the supports, the slip, and what the gait cost.
 fn premise_lines(p: &Premise) -> String {
     let per_leg = |f: &dyn Fn(usize) -> String| -> String {

@@ -3,12 +3,12 @@
 
 use clap::Args;
 
-use crate::controller::GaitParams;
-use crate::model::Robot;
-use crate::model::config::ControllerKind;
-use crate::run::experiment::ParamChange;
-use crate::run::script::{RunEvent, Script};
-use crate::sim::Push;
+use quadgait_core::controller::GaitParams;
+use quadgait_core::model::Robot;
+use quadgait_core::model::config::ControllerKind;
+use quadgait_core::sim::Push;
+use quadgait_run::run::experiment::ParamChange;
+use quadgait_run::run::script::{RunEvent, Script};
 
 /// What happens to the run besides stepping.
 #[derive(Debug, Args, Clone, Default)]

@@ -2,10 +2,10 @@
 //! (shards into one table), and the charts drawn from a finished table.
 
 use super::*;
-use crate::model::ConfigOverride;
+use quadgait_core::model::ConfigOverride;
 
 pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
-    use crate::run::sweep_run::{SweepPlan, append_log, run_sweep};
+    use quadgait_run::run::sweep_run::{SweepPlan, append_log, run_sweep};
     if args.params.theta_deg.is_some() {
         return usage_error(
             "sweep takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg",
@@ -93,7 +93,7 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
         wall.elapsed().as_secs_f64(),
         jobs
     );
-    for line in crate::run::sweep::summary_lines(&outcome.rows) {
+    for line in quadgait_run::run::sweep::summary_lines(&outcome.rows) {
         sayln!("  {line}");
     }
     if args.ensemble.members.is_some() && shard.count == 1 {
@@ -119,7 +119,7 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
 
 /// Every file a sweep writes into its folder, through the output policy: none may be a link, a
 /// device or one of the robot's inputs (a mesh that happens to be named `fig12.png` there).
-fn refuse_sweep_outputs_over_inputs(plan: &crate::run::sweep_run::SweepPlan) -> Result<()> {
+fn refuse_sweep_outputs_over_inputs(plan: &quadgait_run::run::sweep_run::SweepPlan) -> Result<()> {
     let config = RobotConfig::load_with(&plan.robot_path, &plan.overrides)?;
     let inputs = super::robot_inputs(&plan.robot_path, &config);
     let table = plan.out_dir.join(plan.shard.file_name());
@@ -138,7 +138,8 @@ fn refuse_sweep_outputs_over_inputs(plan: &crate::run::sweep_run::SweepPlan) -> 
 fn overridden_by_an_axis(params: &ParamArgs, axes: &[SweepAxis]) -> Option<String> {
     let swept = |key: &str| {
         axes.iter().find(|a| {
-            a.key == key || crate::controller::rule_param(&a.key).is_some_and(|p| p.is_named(key))
+            a.key == key
+                || quadgait_core::controller::rule_param(&a.key).is_some_and(|p| p.is_named(key))
         })
     };
     let flags = [
@@ -164,13 +165,13 @@ fn overridden_by_an_axis(params: &ParamArgs, axes: &[SweepAxis]) -> Option<Strin
 }
 
 /// The sweep's axes and config overrides with `--ensemble K`'s: one more axis numbering the
-/// members ([`crate::run::ensemble::SEED_KEY`] 0..K−1) and the start perturbation.
+/// members ([`quadgait_run::run::ensemble::SEED_KEY`] 0..K−1) and the start perturbation.
 fn ensemble_plan(
     ensemble: EnsembleArgs,
     mut axes: Vec<SweepAxis>,
     mut overrides: Vec<ConfigOverride>,
 ) -> Result<(Vec<SweepAxis>, Vec<ConfigOverride>), String> {
-    use crate::run::ensemble::{JITTER_KEY, SEED_KEY};
+    use quadgait_run::run::ensemble::{JITTER_KEY, SEED_KEY};
     let Some(members) = ensemble.members else {
         return Ok((axes, overrides));
     };
@@ -203,10 +204,10 @@ fn ensemble_plan(
 /// `ensemble.csv` beside the sweep table: each condition's probability of each gait over its
 /// members, with the sweep's provenance (`table = "ensemble"`); its lines on stdout.
 fn write_ensemble_table(
-    plan: &crate::run::sweep_run::SweepPlan,
-    rows: &[crate::run::sweep::SweepRow],
+    plan: &quadgait_run::run::sweep_run::SweepPlan,
+    rows: &[quadgait_run::run::sweep::SweepRow],
 ) -> Result<()> {
-    use crate::run::ensemble::{ensembles, header};
+    use quadgait_run::run::ensemble::{ensembles, header};
     let conditions = ensembles(rows);
     for c in &conditions {
         sayln!("  {}", c.describe());
@@ -216,7 +217,7 @@ fn write_ensemble_table(
     for c in &conditions {
         text += &(c.to_record().join(",") + "\n");
     }
-    crate::output::write_text_atomic(&path, &text)?;
+    quadgait_run::output::write_text_atomic(&path, &text)?;
     let mut provenance = plan.provenance().map_err(anyhow::Error::msg)?;
     provenance.set("table", "ensemble");
     provenance.write_for(&path)?;
@@ -225,8 +226,8 @@ fn write_ensemble_table(
 }
 
 pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
-    use crate::run::convergence::{compare, refinements, report_lines, sweep_dir};
-    use crate::run::sweep_run::{SweepPlan, append_log, run_sweep};
+    use quadgait_run::run::convergence::{compare, refinements, report_lines, sweep_dir};
+    use quadgait_run::run::sweep_run::{SweepPlan, append_log, run_sweep};
     if args.params.theta_deg.is_some() {
         return usage_error(
             "convergence takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg",
@@ -288,7 +289,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
         tables.push(outcome.rows);
     }
     let lines = match args.ensemble.members {
-        Some(_) => crate::run::convergence::ensemble_report_lines(&settings, &tables),
+        Some(_) => quadgait_run::run::convergence::ensemble_report_lines(&settings, &tables),
         None => report_lines(&settings, &compare(&tables)),
     };
     let text = format!(
@@ -312,9 +313,9 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
 fn draw_sweep_charts(
     dir: &std::path::Path,
     keys: &[String],
-    rows: &[crate::run::sweep::SweepRow],
+    rows: &[quadgait_run::run::sweep::SweepRow],
 ) -> Result<()> {
-    use crate::output::charts::{fig12_chart, heatmap_chart};
+    use quadgait_run::output::charts::{fig12_chart, heatmap_chart};
     if rows.is_empty() {
         return Ok(());
     }
@@ -343,14 +344,14 @@ fn draw_sweep_charts(
 }
 
 pub(super) fn merge(args: MergeArgs) -> Result<ExitCode> {
-    let inputs = crate::output::policy::Inputs::new(args.inputs.clone());
+    let inputs = quadgait_run::output::policy::Inputs::new(args.inputs.clone());
     inputs.check_with_sidecar(&args.out)?;
     if let Some(chart) = &args.chart {
         inputs.check(chart)?;
     }
-    let _lock =
-        crate::run::sweep_run::lock_if_a_sweep_writes(&args.out).map_err(anyhow::Error::msg)?;
-    let outcome = crate::run::merge::merge_shards(&args.inputs, &args.out)?;
+    let _lock = quadgait_run::run::sweep_run::lock_if_a_sweep_writes(&args.out)
+        .map_err(anyhow::Error::msg)?;
+    let outcome = quadgait_run::run::merge::merge_shards(&args.inputs, &args.out)?;
     for note in &outcome.notes {
         eprintln!("note: {note}");
     }
@@ -368,11 +369,11 @@ pub(super) fn merge(args: MergeArgs) -> Result<ExitCode> {
             outcome.missing[0]
         );
     }
-    for line in crate::run::sweep::summary_lines(&rows) {
+    for line in quadgait_run::run::sweep::summary_lines(&rows) {
         sayln!("  {line}");
     }
     if let Some(chart) = &args.chart {
-        crate::output::charts::fig12_chart(
+        quadgait_run::output::charts::fig12_chart(
             chart,
             &rows,
             "Gaits maintained (> 5 LF cycles) vs unloaded angular velocity",

@@ -15,7 +15,6 @@ mod emergence;
 mod ensemble;
 mod exit_codes;
 mod export;
-mod features;
 mod fuzz;
 mod inputs;
 mod kinematics;

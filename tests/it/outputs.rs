@@ -1,4 +1,4 @@
-//! The output policy (src/output/policy.rs), driven through every command that writes a file:
+//! The output policy (crates/quadgait-run/src/output/policy.rs), driven through every command that writes a file:
 //! an output that is an input, an input's sidecar, a hard link or a symbolic link to an input, a
 //! FIFO or a folder is refused with exit 2, and no input changes.
 

@@ -1,0 +1,489 @@
+//! The interactive app: a winit window whose wgpu surface shows the egui panels of [`crate::app::ui`]
+//! around the 3D scene, with the simulation on a [`Worker`] thread. This module owns only the
+//! window glue — events, the surface and its recovery (resize, minimise to 0×0, lost/outdated
+//! surface), turning UI actions into worker commands — and never steps the physics itself.
+
+pub mod capture;
+pub mod record;
+pub mod ui;
+pub mod worker;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use winit::application::ApplicationHandler;
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
+use winit::window::{Window, WindowId};
+
+use crate::app::ui::compose::{Compositor, EguiFrame};
+use crate::app::ui::{Action, UiState};
+use crate::app::worker::{Command, Worker, WorkerStart};
+use crate::render::offscreen::{Gpu, OffscreenTarget};
+use quadgait_core::controller::GaitParams;
+use quadgait_core::model::Robot;
+
+/// How the app starts.
+#[derive(Clone, Debug)]
+pub struct AppOptions {
+    /// The sliders' start values.
+    pub params: GaitParams,
+    /// Paused or not, the speed, the warm start and script, the export's robot record.
+    pub start: WorkerStart,
+    /// Window size in logical pixels.
+    pub size: (u32, u32),
+    /// Open fullscreen (F11 toggles).
+    pub fullscreen: bool,
+    /// The panels' zoom factor (egui's `zoom_factor`): 1.25–1.5 reads from the back of a room.
+    pub ui_scale: f32,
+    /// Quit after this many frames (tests, demos).
+    pub exit_after_frames: Option<u64>,
+    /// Write the last composited frame here on exit.
+    pub screenshot: Option<PathBuf>,
+}
+
+#[derive(Debug)]
+enum UserEvent {
+    /// The worker published telemetry.
+    Telemetry,
+}
+
+struct Gfx {
+    window: Arc<Window>,
+    gpu: Gpu,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    compositor: Compositor,
+    egui_state: egui_winit::State,
+}
+
+struct App {
+    robot: Robot,
+    options: AppOptions,
+    proxy: EventLoopProxy<UserEvent>,
+    worker: Option<Worker>,
+    ui: UiState,
+    ctx: egui::Context,
+    gfx: Option<Gfx>,
+    frames: u64,
+    last_frame: Option<Instant>,
+    screenshot_requested: bool,
+    error: Option<anyhow::Error>,
+    /// Every frame's wall time, ms, for the summary printed on exit.
+    frame_times_ms: Vec<f64>,
+    /// The clip being recorded.
+    recorder: Option<record::Recorder>,
+}
+
+/// Runs the app until the window closes (or `exit_after_frames`). No display → an error that
+/// says what to do instead.
+pub fn run(robot: Robot, options: AppOptions) -> Result<()> {
+    let event_loop = EventLoop::<UserEvent>::with_user_event()
+        .build()
+        .map_err(|e| {
+            // winit's text starts with the source location of the failure; keep only the reason.
+            let text = e.to_string();
+            let why = text
+                .rsplit_once(": ")
+                .map_or(text.as_str(), |(_, why)| why)
+                .trim_end_matches(['.', ')']);
+            anyhow::anyhow!(
+                "cannot open a window ({why}); without a display use `quadgait run` or \
+             `quadgait capture`, or a virtual display: `xvfb-run quadgait`"
+            )
+        })?;
+    let proxy = event_loop.create_proxy();
+    let mut ui = UiState::new(options.params, robot.config.controller.contact_threshold_n);
+    ui.set_robot(&robot.config);
+    let ctx = egui::Context::default();
+    crate::app::ui::install_fonts(&ctx);
+    let mut app = App {
+        robot,
+        options,
+        proxy,
+        worker: None,
+        ui,
+        ctx,
+        gfx: None,
+        frames: 0,
+        last_frame: None,
+        screenshot_requested: false,
+        error: None,
+        frame_times_ms: Vec::new(),
+        recorder: None,
+    };
+    app.ui.ui_scale = app.options.ui_scale;
+    event_loop
+        .run_app(&mut app)
+        .context("the window's event loop failed")?;
+    // Joins the simulation thread before returning; a clip being recorded is finished.
+    drop(app.worker.take());
+    if let Some(r) = app.recorder.take() {
+        println!("{}", r.finish());
+    }
+    if app.options.exit_after_frames.is_some() {
+        println!("{}", app.summary());
+    }
+    match app.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+impl App {
+    /// One line for scripted runs: frame times and what the simulation did meanwhile.
+    fn summary(&self) -> String {
+        let mut ms = self.frame_times_ms.clone();
+        ms.sort_by(f64::total_cmp);
+        let median = ms.get(ms.len() / 2).copied().unwrap_or(0.0);
+        let (w, h) = self
+            .gfx
+            .as_ref()
+            .map_or((0, 0), |g| (g.config.width, g.config.height));
+        format!(
+            "app: {} frames at {w}x{h}, frame time median {median:.1} ms; simulation at {:.2}x real time, {:.0} steps/s, t = {:.2} s",
+            self.frames,
+            self.ui.real_time_factor,
+            self.ui.steps_per_s,
+            self.ui.snapshot.as_ref().map_or(0.0, |s| s.t_s)
+        )
+    }
+
+    fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        let (w, h) = self.options.size;
+        let window = Arc::new(
+            event_loop
+                .create_window(
+                    Window::default_attributes()
+                        .with_title("quadgait — gaits from T′ = T1 + N·σ′")
+                        .with_inner_size(winit::dpi::LogicalSize::new(w, h))
+                        .with_fullscreen(
+                            self.options
+                                .fullscreen
+                                .then_some(winit::window::Fullscreen::Borderless(None)),
+                        ),
+                )
+                .context("cannot create the window")?,
+        );
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends: crate::render::offscreen::default_backends(),
+            ..wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
+                event_loop.owned_display_handle(),
+            ))
+        });
+        let surface = instance
+            .create_surface(window.clone())
+            .context("cannot create a drawing surface for the window")?;
+        let gpu = Gpu::from_instance(instance, Some(&surface))?;
+        let caps = surface.get_capabilities(&gpu.adapter);
+        // An sRGB format, so egui's and the scene's colours come out as on the offscreen path.
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(wgpu::TextureFormat::is_srgb)
+            .or(caps.formats.first().copied())
+            .context("the surface supports no format")?;
+        let size = window.inner_size();
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: present_mode(&caps, &gpu),
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps
+                .alpha_modes
+                .first()
+                .copied()
+                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: vec![],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        if size.width > 0 && size.height > 0 {
+            surface.configure(&gpu.device, &config);
+        }
+        let compositor = Compositor::new(&gpu.device, format, &self.robot);
+        let egui_state = egui_winit::State::new(
+            self.ctx.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(gpu.device.limits().max_texture_dimension_2d as usize),
+        );
+        let proxy = self.proxy.clone();
+        let worker = Worker::spawn(
+            self.robot.clone(),
+            self.options.params,
+            self.options.start.clone(),
+            move || {
+                let _ = proxy.send_event(UserEvent::Telemetry);
+            },
+        )?;
+        self.ui.paused = self.options.start.paused;
+        self.ui.speed = self.options.start.speed;
+        self.worker = Some(worker);
+        self.gfx = Some(Gfx {
+            window,
+            gpu,
+            surface,
+            config,
+            compositor,
+            egui_state,
+        });
+        Ok(())
+    }
+
+    fn apply(&mut self, action: Action) {
+        let Some(worker) = &self.worker else { return };
+        match action {
+            Action::SetParams(p) => worker.send(Command::SetParams(p)),
+            Action::Pause => worker.send(Command::Pause),
+            Action::Resume => worker.send(Command::Resume),
+            Action::Step => worker.send(Command::Step),
+            Action::Reset => worker.send(Command::Reset),
+            Action::SetSpeed(s) => worker.send(Command::SetSpeed(s)),
+            Action::SetTegotae(p) => worker.send(Command::SetTegotae(p)),
+            Action::ExportCsv => {
+                let t = self.ui.snapshot.as_ref().map_or(0.0, |s| s.t_s);
+                worker.send(Command::ExportCsv(PathBuf::from(format!(
+                    "quadgait-run-{:.2}deg-{t:.0}s.csv",
+                    self.ui.params.theta_deg
+                ))));
+            }
+            Action::Screenshot => self.screenshot_requested = true,
+            Action::Push(p) => worker.send(Command::Push(p)),
+            Action::Grab(ray) => worker.send(Command::Grab(ray)),
+            Action::DragTo(ray) => worker.send(Command::DragTo(ray)),
+            Action::Release => worker.send(Command::Release),
+            Action::FastForward => worker.send(Command::FastForward),
+            Action::ToggleFullscreen => {
+                if let Some(gfx) = &self.gfx {
+                    let full = gfx.window.fullscreen().is_some();
+                    gfx.window.set_fullscreen(
+                        (!full).then_some(winit::window::Fullscreen::Borderless(None)),
+                    );
+                }
+            }
+            Action::ToggleRecord => self.toggle_record(),
+            Action::Restart(r) => self.restart(r),
+        }
+    }
+
+    fn redraw(&mut self, event_loop: &ActiveEventLoop) {
+        let now = Instant::now();
+        if let Some(last) = self.last_frame {
+            let ms = now.duration_since(last).as_secs_f64() * 1e3;
+            self.frame_times_ms.push(ms);
+            self.ui.frame_ms = if self.ui.frame_ms == 0.0 {
+                ms
+            } else {
+                0.9 * self.ui.frame_ms + 0.1 * ms
+            };
+        }
+        self.last_frame = Some(now);
+        if let Some(t) = self.worker.as_ref().and_then(Worker::take) {
+            self.ui.absorb(t);
+        }
+        let Some(gfx) = &mut self.gfx else { return };
+        let size_px = (gfx.config.width, gfx.config.height);
+        let raw = gfx.egui_state.take_egui_input(&gfx.window);
+        let (frame, actions, platform) =
+            gfx.compositor
+                .prepare_frame(&gfx.gpu, &self.ctx, raw, &mut self.ui, size_px);
+        gfx.egui_state.handle_platform_output(&gfx.window, platform);
+        self.present(&frame);
+        self.record_frame(&frame);
+        for a in actions {
+            self.apply(a);
+        }
+        self.frames += 1;
+        let last = self
+            .options
+            .exit_after_frames
+            .is_some_and(|n| self.frames >= n);
+        if self.screenshot_requested || (last && self.options.screenshot.is_some()) {
+            let path = match (&self.options.screenshot, self.screenshot_requested) {
+                (Some(p), false) => p.clone(),
+                _ => PathBuf::from(format!("quadgait-{}.png", self.frames)),
+            };
+            self.screenshot_requested = false;
+            let msg = match self.screenshot(&frame, &path) {
+                Ok(()) => format!("wrote {}", path.display()),
+                Err(e) => format!("screenshot failed: {e:#}"),
+            };
+            if last && let Err(e) = self.screenshot_result(&msg) {
+                self.error = Some(e);
+            }
+            self.ui.notices.push(msg);
+        }
+        if let Some(gfx) = &mut self.gfx {
+            gfx.compositor.finish(frame);
+        }
+        if last {
+            event_loop.exit();
+        } else if self.options.exit_after_frames.is_some() {
+            // Demos and tests draw continuously rather than waiting for telemetry.
+            if let Some(gfx) = &self.gfx {
+                gfx.window.request_redraw();
+            }
+        }
+    }
+
+    /// A new run on the robot at `r.robot`, with its parameters and warm start.
+    fn restart(&mut self, r: crate::app::ui::Restart) {
+        let Some(worker) = &self.worker else { return };
+        let robot = match quadgait_core::model::Robot::load(&r.robot) {
+            Ok(robot) => robot,
+            Err(e) => {
+                self.ui.notices.push(format!("cannot load robot: {e}"));
+                return;
+            }
+        };
+        self.ui.set_robot(&robot.config);
+        let mut record = quadgait_run::run::provenance::Provenance::new("app run");
+        if let Err(e) = record.set_robot(&r.robot, &[]) {
+            self.ui
+                .notices
+                .push(format!("the export will not record the robot: {e}"));
+        }
+        let params = r.params.unwrap_or(self.ui.params);
+        self.ui.params = params;
+        self.ui.notices.push(if r.warm_start_s > 0.0 {
+            format!(
+                "robot {}, simulating {:.0} s first…",
+                r.robot.display(),
+                r.warm_start_s
+            )
+        } else {
+            format!("robot {}", r.robot.display())
+        });
+        worker.send(Command::LoadRobot {
+            robot: Box::new(robot.clone()),
+            record: Box::new(record),
+            params,
+            script: quadgait_run::run::script::Script {
+                events: Vec::new(),
+                warm_start_s: r.warm_start_s,
+            },
+        });
+        self.robot = robot;
+    }
+
+    fn screenshot_result(&self, msg: &str) -> Result<()> {
+        if msg.starts_with("wrote") {
+            Ok(())
+        } else {
+            Err(anyhow::anyhow!("{msg}"))
+        }
+    }
+
+    /// Paints the frame to the window's surface, recovering from a lost or outdated surface and
+    /// skipping a minimised (0×0) window.
+    fn present(&mut self, frame: &EguiFrame) {
+        let Some(gfx) = &mut self.gfx else { return };
+        if gfx.config.width == 0 || gfx.config.height == 0 {
+            return;
+        }
+        let texture = match gfx.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                gfx.surface.configure(&gfx.gpu.device, &gfx.config);
+                gfx.window.request_redraw();
+                return;
+            }
+            _ => {
+                gfx.window.request_redraw();
+                return;
+            }
+        };
+        let view = texture
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        gfx.compositor
+            .paint(&gfx.gpu.device, &gfx.gpu.queue, &view, frame);
+        gfx.window.pre_present_notify();
+        gfx.gpu.queue.present(texture);
+    }
+
+    /// Paints the same frame into an offscreen twin of the surface (same format, same egui
+    /// renderer) and writes it as PNG: exactly what the window shows.
+    fn screenshot(&mut self, frame: &EguiFrame, path: &std::path::Path) -> Result<()> {
+        self.read_frame(frame)?.save_png(path)?;
+        Ok(())
+    }
+
+    /// The frame as the window shows it, read back through an offscreen twin of the surface.
+    fn read_frame(&mut self, frame: &EguiFrame) -> Result<crate::render::offscreen::Image> {
+        let gfx = self.gfx.as_mut().context("no window")?;
+        let target =
+            OffscreenTarget::with_format(&gfx.gpu.device, frame.size_px, gfx.config.format)
+                .with_context(|| format!("screenshots of a {:?} surface", gfx.config.format))?;
+        Ok(gfx.compositor.paint_and_read(&gfx.gpu, &target, frame))
+    }
+}
+
+/// On a software adapter (lavapipe, typically under Xvfb, with no vsync to wait for) Immediate:
+/// FIFO and Mailbox there both made frames take 150–160 ms instead of 85 ms at 1280×720.
+/// Otherwise Mailbox where offered (no tearing, never blocks), else FIFO (vsync).
+fn present_mode(caps: &wgpu::SurfaceCapabilities, gpu: &Gpu) -> wgpu::PresentMode {
+    let has = |m| caps.present_modes.contains(&m);
+    let software = gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+    if software && has(wgpu::PresentMode::Immediate) {
+        wgpu::PresentMode::Immediate
+    } else if has(wgpu::PresentMode::Mailbox) {
+        wgpu::PresentMode::Mailbox
+    } else {
+        wgpu::PresentMode::Fifo
+    }
+}
+
+impl ApplicationHandler<UserEvent> for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gfx.is_some() {
+            return;
+        }
+        event_loop.set_control_flow(ControlFlow::Wait);
+        if let Err(e) = self.init(event_loop) {
+            self.error = Some(e);
+            event_loop.exit();
+            return;
+        }
+        if let Some(gfx) = &self.gfx {
+            gfx.window.request_redraw();
+        }
+    }
+
+    fn user_event(&mut self, _: &ActiveEventLoop, _: UserEvent) {
+        if let Some(gfx) = &self.gfx {
+            gfx.window.request_redraw();
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        let Some(gfx) = &mut self.gfx else { return };
+        let response = gfx.egui_state.on_window_event(&gfx.window, &event);
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                gfx.config.width = size.width;
+                gfx.config.height = size.height;
+                // Minimised: keep the old surface until the window has an area again.
+                if size.width > 0 && size.height > 0 {
+                    gfx.surface.configure(&gfx.gpu.device, &gfx.config);
+                }
+                gfx.window.request_redraw();
+            }
+            WindowEvent::RedrawRequested => self.redraw(event_loop),
+            _ => {
+                if response.repaint {
+                    gfx.window.request_redraw();
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,260 @@
+//! Composites a frame: the 3D scene rendered into a texture that egui shows in its central panel,
+//! then egui's panels painted over any target view — the window's surface or an offscreen texture.
+//! The app, its screenshots and `quadgait capture` (without `--no-ui`) all go through here, so a
+//! screenshot is the frame the window shows.
+
+use crate::render::offscreen::{Gpu, Image, OFFSCREEN_FORMAT, OffscreenTarget};
+use crate::render::{Frame, Renderer};
+use quadgait_core::model::Robot;
+
+use super::{Action, UiState};
+
+/// The scene renderer and egui's renderer, for one output format.
+pub struct Compositor {
+    /// egui's wgpu renderer.
+    pub egui: egui_wgpu::Renderer,
+    /// The robot scene.
+    pub scene: Renderer,
+    scene_target: Option<OffscreenTarget>,
+    scene_texture: Option<egui::TextureId>,
+}
+
+/// One frame of egui, ready to paint.
+pub struct EguiFrame {
+    /// Triangles.
+    pub primitives: Vec<egui::ClippedPrimitive>,
+    /// Texture changes.
+    pub textures: egui::TexturesDelta,
+    /// Size in physical pixels.
+    pub size_px: (u32, u32),
+    /// Pixels per point.
+    pub pixels_per_point: f32,
+}
+
+impl Compositor {
+    /// Renderers for views of `output_format`.
+    pub fn new(device: &wgpu::Device, output_format: wgpu::TextureFormat, robot: &Robot) -> Self {
+        Compositor {
+            egui: egui_wgpu::Renderer::new(
+                device,
+                output_format,
+                egui_wgpu::RendererOptions {
+                    msaa_samples: 1,
+                    depth_stencil_format: None,
+                    dithering: true,
+                    predictable_texture_filtering: false,
+                },
+            ),
+            scene: Renderer::new(device, OFFSCREEN_FORMAT, robot),
+            scene_target: None,
+            scene_texture: None,
+        }
+    }
+
+    /// The egui texture the 3D view shows (after the first [`Compositor::render_scene`]).
+    pub fn scene_texture(&self) -> Option<egui::TextureId> {
+        self.scene_texture
+    }
+
+    /// Renders the scene at `size_px` into the texture egui shows.
+    pub fn render_scene(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        size_px: (u32, u32),
+        frame: &Frame<'_>,
+    ) {
+        let size_px = (size_px.0.max(1), size_px.1.max(1));
+        if self
+            .scene_target
+            .as_ref()
+            .is_none_or(|t| t.size() != size_px)
+        {
+            let target = OffscreenTarget::new(device, size_px);
+            match self.scene_texture {
+                Some(id) => self.egui.update_egui_texture_from_wgpu_texture(
+                    device,
+                    target.view(),
+                    wgpu::FilterMode::Linear,
+                    id,
+                ),
+                None => {
+                    self.scene_texture = Some(self.egui.register_native_texture(
+                        device,
+                        target.view(),
+                        wgpu::FilterMode::Linear,
+                    ))
+                }
+            }
+            self.scene_target = Some(target);
+        }
+        let Some(target) = &self.scene_target else {
+            return;
+        };
+        self.scene.draw_to(device, queue, target, frame, false);
+    }
+
+    /// Runs the panels for one frame at `size_px`, renders the 3D scene at the size they gave
+    /// its view, and uploads the frame's textures: the frame sequence of the window and of the
+    /// offscreen capture alike. Paint the frame (any number of times), then [`Self::finish`] it.
+    pub fn prepare_frame(
+        &mut self,
+        gpu: &Gpu,
+        ctx: &egui::Context,
+        raw: egui::RawInput,
+        state: &mut UiState,
+        size_px: (u32, u32),
+    ) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
+        let (frame, actions, platform) = run_ui(ctx, raw, state, self.scene_texture(), size_px);
+        if let Some(snapshot) = state.snapshot.clone() {
+            let scene = Frame {
+                snapshot: &snapshot,
+                camera: state.camera,
+            };
+            self.render_scene(&gpu.device, &gpu.queue, state.view_px, &scene);
+        }
+        self.upload_textures(&gpu.device, &gpu.queue, &frame);
+        (frame, actions, platform)
+    }
+
+    /// Paints `frame` into `target` and reads it back: a screenshot of exactly that frame.
+    pub fn paint_and_read(
+        &mut self,
+        gpu: &Gpu,
+        target: &OffscreenTarget,
+        frame: &EguiFrame,
+    ) -> Image {
+        self.paint(&gpu.device, &gpu.queue, target.view(), frame);
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("readback"),
+            });
+        target.copy_to_readback(&mut encoder);
+        gpu.queue.submit([encoder.finish()]);
+        target.read(&gpu.device)
+    }
+
+    /// Uploads the frame's texture changes (fonts, images). Call once per frame, before painting
+    /// it, even when it is not painted (a minimised window), so no change is lost.
+    pub fn upload_textures(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &EguiFrame,
+    ) {
+        for (id, deltas) in &frame.textures.set {
+            for delta in deltas {
+                self.egui.update_texture(device, queue, *id, delta);
+            }
+        }
+    }
+
+    /// Paints `frame` (textures uploaded) into `view`, cleared first; may be called more than
+    /// once per frame (the window, then its screenshot twin).
+    pub fn paint(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        view: &wgpu::TextureView,
+        frame: &EguiFrame,
+    ) {
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [frame.size_px.0, frame.size_px.1],
+            pixels_per_point: frame.pixels_per_point,
+        };
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("egui"),
+        });
+        let extra =
+            self.egui
+                .update_buffers(device, queue, &mut encoder, &frame.primitives, &screen);
+        {
+            let mut pass = encoder
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("egui pass"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                })
+                .forget_lifetime();
+            self.egui.render(&mut pass, &frame.primitives, &screen);
+        }
+        queue.submit(extra.into_iter().chain([encoder.finish()]));
+    }
+
+    /// Ends a frame: frees the textures egui no longer needs, and marks its changes handled.
+    pub fn finish(&mut self, mut frame: EguiFrame) {
+        for id in &frame.textures.free {
+            self.egui.free_texture(id);
+        }
+        frame.textures.clear();
+    }
+}
+
+/// Runs one egui pass of the panels at `size_px` and returns it tessellated, with the actions.
+pub fn run_ui(
+    ctx: &egui::Context,
+    raw: egui::RawInput,
+    state: &mut UiState,
+    scene: Option<egui::TextureId>,
+    size_px: (u32, u32),
+) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
+    let mut actions = Vec::new();
+    let output = ctx.run_ui(raw, |ui| actions = state.show(ui, scene));
+    let ppp = output.pixels_per_point;
+    let primitives = ctx.tessellate(output.shapes, ppp);
+    (
+        EguiFrame {
+            primitives,
+            textures: output.textures_delta,
+            size_px,
+            pixels_per_point: ppp,
+        },
+        actions,
+        output.platform_output,
+    )
+}
+
+/// A headless raw input for a screen of `size_px` at 1 pixel per point.
+pub fn headless_input(size_px: (u32, u32), time_s: f64) -> egui::RawInput {
+    egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(size_px.0 as f32, size_px.1 as f32),
+        )),
+        time: Some(time_s),
+        ..Default::default()
+    }
+}
+
+/// Draws the whole app frame (panels and 3D view) for `state` offscreen and reads it back:
+/// `quadgait capture` without `--no-ui`. Two egui passes: the first lays the panels out and
+/// tells the 3D view its size.
+pub fn draw_ui_offscreen(
+    gpu: &Gpu,
+    compositor: &mut Compositor,
+    ctx: &egui::Context,
+    state: &mut UiState,
+    size_px: (u32, u32),
+) -> Image {
+    let target = OffscreenTarget::new(&gpu.device, size_px);
+    let (first, _, _) =
+        compositor.prepare_frame(gpu, ctx, headless_input(size_px, 0.0), state, size_px);
+    compositor.finish(first);
+    let (frame, _, _) =
+        compositor.prepare_frame(gpu, ctx, headless_input(size_px, 0.1), state, size_px);
+    let image = compositor.paint_and_read(gpu, &target, &frame);
+    compositor.finish(frame);
+    image
+}

@@ -1,0 +1,496 @@
+//! The app's panels, in egui and nothing else (no winit, no wgpu): the parameter sliders, the
+//! live plots of phase differences, toe forces and footfalls, the gait badge and the status line.
+//! [`UiState::show`] draws a frame and returns the [`Action`]s the user asked for; the app (or a
+//! headless capture, or a test) decides what they do. The 3D view is an egui image of a texture
+//! the app renders the scene into.
+
+pub mod compose;
+mod perturb;
+mod plots;
+mod premise;
+mod rule;
+
+pub use perturb::{ARROW_M_PER_N, PUSH_IMPULSE_RANGE_NS};
+
+pub use plots::{History, LEG_COLOURS, MAX_HISTORY, MAX_PLOT_POINTS, SPANS_S};
+
+use egui::{Color32, RichText};
+
+use crate::app::worker::{Ray, SPEEDS, Speed, Status, Telemetry};
+use crate::render::{Camera, CameraPreset};
+use quadgait_core::analysis::CurrentGait;
+use quadgait_core::analysis::Cycle;
+use quadgait_core::analysis::premise::PremiseStats;
+use quadgait_core::analysis::{MAINTAINED_MIN_CYCLES, gait_name};
+use quadgait_core::controller::GaitParams;
+use quadgait_core::sim::{Snapshot, StepSample};
+use quadgait_run::run::script::RunEvent;
+
+/// Adds the shipped DejaVu Sans as the fallback of egui's fonts: the panels write θ′, σ′, ω0,
+/// ¾ and →, which egui's own fonts lack. Call once per context.
+pub fn install_fonts(ctx: &egui::Context) {
+    ctx.add_font(egui::epaint::text::FontInsert {
+        name: "DejaVuSans".into(),
+        data: egui::FontData::from_static(quadgait_run::style::DEJAVU_SANS),
+        families: [egui::FontFamily::Proportional, egui::FontFamily::Monospace]
+            .into_iter()
+            .map(|family| egui::epaint::text::InsertFontFamily {
+                family,
+                priority: egui::epaint::text::FontPriority::Lowest,
+            })
+            .collect(),
+    });
+}
+
+/// What the user asked for in one frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// The sliders changed.
+    SetParams(GaitParams),
+    /// Space, or the button.
+    Pause,
+    /// Space again.
+    Resume,
+    /// → while paused.
+    Step,
+    /// Backspace.
+    Reset,
+    /// The speed box.
+    SetSpeed(Speed),
+    /// Save the composited frame as PNG.
+    Screenshot,
+    /// Save the run so far as CSV.
+    ExportCsv,
+    /// Restart on a robot config (the robot and condition buttons).
+    Restart(Restart),
+    /// The Tegotae sliders changed (`controller.kind = "tegotae"`).
+    SetTegotae(quadgait_core::controller::tegotae::TegotaeParams),
+    /// A push button (the push's `at_s` is the worker's to set).
+    Push(quadgait_core::sim::Push),
+    /// Ctrl+drag or right-drag began on the 3D view: grab what is under the pointer.
+    Grab(Ray),
+    /// The pull's pointer moved.
+    DragTo(Ray),
+    /// The pull ended.
+    Release,
+    /// Run flat out until the gait is maintained.
+    FastForward,
+    /// F11.
+    ToggleFullscreen,
+    /// Start or stop recording a clip of the window.
+    ToggleRecord,
+}
+
+/// A new run from the robot and condition buttons.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Restart {
+    /// The robot config.
+    pub robot: std::path::PathBuf,
+    /// New parameters, or the sliders' current ones.
+    pub params: Option<GaitParams>,
+    /// Simulated seconds before the first frame (the gait already held).
+    pub warm_start_s: f64,
+}
+
+/// Everything the panels show and edit.
+pub struct UiState {
+    /// Which gait rule runs: the rule's sliders are shown, the other's are not.
+    pub rule: quadgait_core::model::config::ControllerKind,
+    /// The Tegotae sliders' values (sent to the worker when they change).
+    pub tegotae: quadgait_core::controller::tegotae::TegotaeParams,
+    /// Shown on top of the panel when the robot's gaits are not converged
+    /// ([`quadgait_core::model::RobotConfig::numerics_caveat`]).
+    pub numerics_caveat: Option<String>,
+    /// The sliders' values (sent to the worker when they change).
+    pub params: GaitParams,
+    /// Paused (as the worker last said, or as just asked).
+    pub paused: bool,
+    /// Speed asked for.
+    pub speed: Speed,
+    /// The 3D camera.
+    pub camera: Camera,
+    /// Plot span (`None`: whole run).
+    pub span_s: Option<f64>,
+    /// The plots' data.
+    pub history: History,
+    /// The latest snapshot.
+    pub snapshot: Option<Snapshot>,
+    /// The worker's status.
+    pub status: Status,
+    /// The current gait.
+    pub gait: CurrentGait,
+    /// Sim time / wall time.
+    pub real_time_factor: f64,
+    /// Steps per second of the worker.
+    pub steps_per_s: f64,
+    /// The app's frame time, ms (shown in the status line).
+    pub frame_ms: f64,
+    /// The last messages (exports, screenshots).
+    pub notices: Vec<String>,
+    /// Drawn by `quadgait capture`, not a live window: the status bar says so instead of showing
+    /// rates that do not exist there.
+    pub offscreen: bool,
+    /// The size in physical pixels the 3D view had in the last frame: the app renders the scene
+    /// at this size.
+    pub view_px: (u32, u32),
+    /// The run's classified LF cycles: the gait band under the Δφ plot.
+    pub cycles: Vec<Cycle>,
+    /// What happened to the run (slider moves, pushes): the plots' marks.
+    pub events: Vec<RunEvent>,
+    /// The push buttons' impulse, N·s.
+    pub push_impulse_ns: f64,
+    /// A pull (Ctrl+drag) is under way.
+    pub pulling: bool,
+    /// The worker is fast-forwarding to a maintained gait.
+    pub fast_forward: bool,
+    /// The app is recording a clip.
+    pub recording: bool,
+    /// The panels' zoom factor.
+    pub ui_scale: f32,
+    run_id: u64,
+    contact_threshold_n: f64,
+    /// Whether the swings of this run have been in the air (the rule's premise), from every
+    /// sample the panel was given.
+    premise: PremiseStats,
+}
+
+impl UiState {
+    /// Sliders preset to `params`.
+    pub fn new(params: GaitParams, contact_threshold_n: f64) -> Self {
+        UiState {
+            params,
+            paused: false,
+            speed: Speed::RealTime(1.0),
+            camera: Camera::preset(CameraPreset::ThreeQuarter, glam::Vec3::ZERO),
+            span_s: Some(20.0),
+            history: History::default(),
+            snapshot: None,
+            status: Status::Running,
+            gait: CurrentGait {
+                gait: None,
+                cycles: 0,
+            },
+            real_time_factor: 0.0,
+            steps_per_s: 0.0,
+            frame_ms: 0.0,
+            notices: Vec::new(),
+            offscreen: false,
+            view_px: (640, 480),
+            cycles: Vec::new(),
+            events: Vec::new(),
+            push_impulse_ns: 0.3,
+            pulling: false,
+            fast_forward: false,
+            recording: false,
+            ui_scale: 1.0,
+            run_id: 0,
+            contact_threshold_n,
+            premise: PremiseStats::new(contact_threshold_n),
+            numerics_caveat: None,
+            rule: quadgait_core::model::config::ControllerKind::Paper,
+            tegotae: quadgait_core::controller::tegotae::TegotaeParams::of(
+                &quadgait_core::model::config::TegotaeConfig::DEFAULT,
+            ),
+        }
+    }
+
+    /// Takes the rule, its parameters and the caveat of the robot the simulation runs.
+    pub fn set_robot(&mut self, config: &quadgait_core::model::RobotConfig) {
+        self.rule = config.controller.kind;
+        self.tegotae = quadgait_core::controller::tegotae::TegotaeParams::of(&config.tegotae);
+        self.numerics_caveat = config.numerics_caveat();
+    }
+
+    /// Takes in what the worker published.
+    pub fn absorb(&mut self, t: Telemetry) {
+        if t.run_id != self.run_id {
+            self.history = History::default();
+            self.premise = PremiseStats::new(self.contact_threshold_n);
+            self.cycles.clear();
+            self.events.clear();
+            self.run_id = t.run_id;
+        }
+        self.cycles.extend(t.cycles);
+        self.events.extend(t.events);
+        self.fast_forward = t.fast_forward;
+        self.history.extend(&t.samples, self.contact_threshold_n);
+        t.samples.iter().for_each(|s| self.premise.push(s));
+        self.camera.track(t.snapshot.body_position_m);
+        self.snapshot = Some(t.snapshot);
+        self.paused = matches!(t.status, Status::Paused);
+        self.status = t.status;
+        self.speed = t.speed;
+        self.gait = t.gait;
+        self.real_time_factor = t.real_time_factor;
+        self.steps_per_s = t.steps_per_s;
+        self.notices.extend(t.notices);
+    }
+
+    /// Takes in samples and a snapshot directly (headless captures, no worker).
+    pub fn absorb_samples(&mut self, samples: &[StepSample], snapshot: Snapshot) {
+        self.history.extend(samples, self.contact_threshold_n);
+        samples.iter().for_each(|s| self.premise.push(s));
+        self.camera.track(snapshot.body_position_m);
+        self.snapshot = Some(snapshot);
+    }
+
+    /// Draws one frame of the panels around a central 3D view showing `scene` (a texture of the
+    /// size asked for in [`UiState::view_px`]). Returns what the user did.
+    pub fn show(&mut self, ui: &mut egui::Ui, scene: Option<egui::TextureId>) -> Vec<Action> {
+        let mut actions = Vec::new();
+        if ui.ctx().zoom_factor() != self.ui_scale {
+            ui.ctx().set_zoom_factor(self.ui_scale);
+        }
+        self.shortcuts(ui.ctx(), &mut actions);
+        egui::Panel::top("status").show(ui, |ui| self.status_bar(ui));
+        egui::Panel::right("controls")
+            .resizable(false)
+            .exact_size(300.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui, &mut actions))
+            });
+        egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(330.0)
+            .min_size(200.0)
+            .show(ui, |ui| self.plots(ui));
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| self.view(ui, scene, &mut actions));
+        actions
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let (space, right, back, f11) = ctx.input(|i| {
+            (
+                i.key_pressed(egui::Key::Space),
+                i.key_pressed(egui::Key::ArrowRight),
+                i.key_pressed(egui::Key::Backspace),
+                i.key_pressed(egui::Key::F11),
+            )
+        });
+        if f11 {
+            actions.push(Action::ToggleFullscreen);
+        }
+        if space {
+            actions.push(self.toggle_pause());
+        }
+        if right && self.paused {
+            actions.push(Action::Step);
+        }
+        if back {
+            actions.push(Action::Reset);
+        }
+    }
+
+    fn toggle_pause(&mut self) -> Action {
+        self.paused = !self.paused;
+        if self.paused {
+            Action::Pause
+        } else {
+            Action::Resume
+        }
+    }
+
+    fn status_bar(&self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            let t = self.snapshot.as_ref().map_or(0.0, |s| s.t_s);
+            ui.label(RichText::new(format!("t = {t:8.2} s")).monospace());
+            ui.separator();
+            if self.offscreen {
+                ui.label("offscreen capture (quadgait capture)");
+                return;
+            }
+            ui.label(format!("{:.2}× real time", self.real_time_factor));
+            ui.separator();
+            ui.label(format!("{:.0} steps/s", self.steps_per_s));
+            ui.separator();
+            ui.label(format!("frame {:.1} ms", self.frame_ms));
+            ui.separator();
+            match &self.status {
+                Status::Running => {
+                    ui.label(RichText::new("running").color(Color32::from_rgb(40, 150, 60)))
+                }
+                Status::Paused => {
+                    ui.label(RichText::new("paused").color(Color32::from_rgb(200, 140, 20)))
+                }
+                Status::Faulted(why) => ui.label(
+                    RichText::new(format!("simulation failed: {why} — Backspace resets"))
+                        .color(Color32::from_rgb(220, 50, 40))
+                        .strong(),
+                ),
+            };
+        });
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        if let Some(caveat) = &self.numerics_caveat {
+            let [r, g, b] = quadgait_run::style::CAUTION_RGB;
+            ui.label(RichText::new(caveat).color(Color32::from_rgb(r, g, b)));
+            ui.separator();
+        }
+        ui.heading("Gait");
+        let gait = gait_name(self.gait.gait);
+        ui.horizontal(|ui| {
+            ui.label(RichText::new(gait).size(22.0).strong());
+            if self.gait.gait.is_some() {
+                ui.label(format!("{} cycles", self.gait.cycles));
+                if self.gait.cycles >= MAINTAINED_MIN_CYCLES {
+                    egui::Frame::new()
+                        .fill(Color32::from_rgb(40, 150, 60))
+                        .corner_radius(4.0)
+                        .inner_margin(egui::Margin::symmetric(6, 2))
+                        .show(ui, |ui| {
+                            ui.label(RichText::new("maintained").color(Color32::WHITE).strong())
+                        });
+                }
+            }
+        });
+        self.premise_line(ui);
+        ui.separator();
+        self.rule_controls(ui, actions);
+        ui.separator();
+        ui.heading("Simulation");
+        ui.horizontal(|ui| {
+            let label = if self.paused { "resume" } else { "pause" };
+            if ui.button(label).on_hover_text("Space").clicked() {
+                actions.push(self.toggle_pause());
+            }
+            if ui
+                .add_enabled(self.paused, egui::Button::new("step"))
+                .on_hover_text("→")
+                .clicked()
+            {
+                actions.push(Action::Step);
+            }
+            if ui.button("reset").on_hover_text("Backspace").clicked() {
+                actions.push(Action::Reset);
+            }
+        });
+        let ff = if self.fast_forward {
+            "fast-forwarding…"
+        } else {
+            "▶▶ to a maintained gait"
+        };
+        if ui
+            .add_enabled(!self.fast_forward, egui::Button::new(ff))
+            .on_hover_text("run at max speed until the gait label says maintained, then return")
+            .clicked()
+        {
+            actions.push(Action::FastForward);
+        }
+        egui::ComboBox::from_label("speed")
+            .selected_text(self.speed.label())
+            .show_ui(ui, |ui| {
+                for s in SPEEDS {
+                    if ui.selectable_label(self.speed == s, s.label()).clicked() {
+                        self.speed = s;
+                        actions.push(Action::SetSpeed(s));
+                    }
+                }
+            });
+        ui.separator();
+        self.push_controls(ui, actions);
+        ui.separator();
+        ui.heading("View");
+        ui.checkbox(&mut self.camera.follow, "camera follows the robot");
+        ui.horizontal_wrapped(|ui| {
+            for (name, p) in [
+                ("side", CameraPreset::Side),
+                ("front", CameraPreset::Front),
+                ("top", CameraPreset::Top),
+                ("¾", CameraPreset::ThreeQuarter),
+            ] {
+                if ui.button(name).clicked() {
+                    let follow = self.camera.follow;
+                    self.camera = Camera::preset(p, self.camera.target_m);
+                    self.camera.follow = follow;
+                }
+            }
+        });
+        ui.label(RichText::new("drag: orbit · scroll: zoom").weak());
+        ui.horizontal(|ui| {
+            ui.add(egui::Slider::new(&mut self.ui_scale, 0.75..=2.0).text("UI scale"));
+            if ui
+                .button("fullscreen")
+                .on_hover_text("fullscreen (F11)")
+                .clicked()
+            {
+                actions.push(Action::ToggleFullscreen);
+            }
+        });
+        ui.separator();
+        ui.horizontal(|ui| {
+            if ui.button("screenshot").clicked() {
+                actions.push(Action::Screenshot);
+            }
+            if ui.button("export CSV").clicked() {
+                actions.push(Action::ExportCsv);
+            }
+            let record = if self.recording {
+                "■ stop recording"
+            } else {
+                "● record"
+            };
+            if ui
+                .button(record)
+                .on_hover_text("write the window as an animated GIF")
+                .clicked()
+            {
+                actions.push(Action::ToggleRecord);
+            }
+        });
+        for n in self.notices.iter().rev().take(3) {
+            ui.label(RichText::new(n).small());
+        }
+        ui.separator();
+        ui.label(
+            RichText::new("Space pause/resume · → step · Backspace reset · F11 fullscreen")
+                .small()
+                .weak(),
+        );
+    }
+
+    fn view(
+        &mut self,
+        ui: &mut egui::Ui,
+        scene: Option<egui::TextureId>,
+        actions: &mut Vec<Action>,
+    ) {
+        let rect = ui.available_rect_before_wrap();
+        let ppp = ui.ctx().pixels_per_point();
+        self.view_px = (
+            (rect.width() * ppp).round().max(1.0) as u32,
+            (rect.height() * ppp).round().max(1.0) as u32,
+        );
+        let response = ui.allocate_rect(rect, egui::Sense::drag());
+        if let Some(id) = scene {
+            ui.painter().image(
+                id,
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                Color32::WHITE,
+            );
+        }
+        if let Some(snapshot) = &self.snapshot {
+            let view_proj = self.camera.view_proj(rect.aspect_ratio());
+            perturb::draw_force_arrows(ui.painter(), rect, view_proj, snapshot);
+        }
+        if self.pull(ui, &response, rect, actions) {
+            return;
+        }
+        if response.dragged() {
+            let d = response.drag_delta();
+            self.camera.orbit(-d.x * 0.4, d.y * 0.3);
+        }
+        if response.hovered() {
+            let scroll = ui.ctx().input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.camera.zoom((-scroll * 0.002).exp());
+            }
+        }
+    }
+}

@@ -1,0 +1,147 @@
+//! The panel of the gait rule that runs: the paper's θ′, T1, σ′ (Eq. 5–6) or Tegotae's ω, σ
+//! (dφ/dt = ω − σ·N·cos φ), never the sliders of a rule that is not running; the condition
+//! buttons and the robot buttons.
+
+use super::{Action, Restart, UiState};
+use quadgait_core::controller::{GaitParams, RuleValues};
+use quadgait_core::model::RobotConfig;
+use quadgait_core::model::config::ControllerKind;
+
+impl UiState {
+    /// The running rule's sliders, then the robot buttons.
+    pub(super) fn rule_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        match self.rule {
+            ControllerKind::Paper => self.paper_controls(ui, actions),
+            ControllerKind::Tegotae => self.tegotae_controls(ui, actions),
+        }
+        robot_buttons(ui, actions);
+    }
+
+    fn paper_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let before = self.params;
+        rule_sliders(ui, &mut self.params);
+        ui.label(format!(
+            "unloaded ω0 = θ′/T1 = {:.1} deg/s",
+            self.params.omega0_deg_s()
+        ));
+        ui.horizontal(|ui| {
+            if ui.button("paper: walk 0.99°").clicked() {
+                self.params = GaitParams::PAPER_WALK;
+            }
+            if ui.button("trot 1.09°").clicked() {
+                self.params = GaitParams::PAPER_TROT;
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            for demo in DEMOS {
+                if ui.button(demo.label).on_hover_text(demo.hint).clicked() {
+                    self.params = GaitParams {
+                        theta_deg: demo.theta_deg,
+                        ..GaitParams::PAPER_WALK
+                    };
+                    actions.push(Action::Restart(Restart {
+                        robot: (demo.robot)(),
+                        params: Some(self.params),
+                        warm_start_s: demo.warm_start_s,
+                    }));
+                }
+            }
+        });
+        let restarting = actions.iter().any(|a| matches!(a, Action::Restart(_)));
+        if self.params != before && self.params.validate().is_ok() && !restarting {
+            actions.push(Action::SetParams(self.params));
+        }
+    }
+
+    fn tegotae_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let before = self.tegotae;
+        rule_sliders(ui, &mut self.tegotae);
+        ui.label(format!(
+            "unloaded: one cycle in {:.2} s (Owaki & Ishiguro's Tegotae rule)",
+            std::f64::consts::TAU / self.tegotae.omega_rad_s
+        ));
+        if self.tegotae != before && self.tegotae.validate().is_ok() {
+            actions.push(Action::SetTegotae(self.tegotae));
+        }
+    }
+}
+
+/// A condition the app can open in with its gait already held: a robot, θ' (the paper's T1 and
+/// σ'), and the warm start after which the gait is maintained (docs/reproduction.md).
+struct Demo {
+    label: &'static str,
+    hint: &'static str,
+    robot: fn() -> std::path::PathBuf,
+    theta_deg: f64,
+    warm_start_s: f64,
+}
+
+/// The two demos: the walk that exists on the one-iteration variant (from ≈ 66 s at 0.38°) and
+/// the default robot's converged trot (from ≈ 7 s at 1.40°).
+const DEMOS: [Demo; 2] = [
+    Demo {
+        label: "walk, held (1-it. robot 0.38°)",
+        hint: "restart on assets/robot-one-iteration.toml at 0.38°, 120 s simulated first: its \
+               walk (from ≈ 66 s) exists only at rapier's one-iteration solve",
+        robot: RobotConfig::one_iteration_path,
+        theta_deg: GaitParams::LOW_BAND_THETA_DEG,
+        warm_start_s: 120.0,
+    },
+    Demo {
+        label: "trot, held (1.40°)",
+        hint: "restart on the default robot at 1.40°, 60 s simulated first: its converged trot \
+               forms within ≈ 7 s",
+        robot: RobotConfig::default_path,
+        theta_deg: GaitParams::HIGH_BAND_THETA_DEG,
+        warm_start_s: 60.0,
+    },
+];
+
+/// Restart on the default robot or on the one-iteration variant.
+/// The rule's heading and one slider per parameter of its description, in its units.
+fn rule_sliders(ui: &mut egui::Ui, values: &mut impl RuleValues) {
+    let rule = values.description();
+    ui.heading(format!("Rule {}", rule.equation));
+    for p in rule.params {
+        let Some(v) = values.value_mut(p.key) else {
+            continue;
+        };
+        let mut slider = egui::Slider::new(v, p.slider.clone())
+            .step_by(p.slider_step)
+            .text(format!("{} ({})", p.label, p.unit));
+        if let Some(decimals) = p.slider_decimals {
+            slider = slider.fixed_decimals(decimals);
+        }
+        ui.add(slider);
+    }
+}
+
+fn robot_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+    ui.horizontal(|ui| {
+        if ui
+            .button("default robot")
+            .on_hover_text("assets/robot.toml: 4 solver iterations; trots, never walks")
+            .clicked()
+        {
+            actions.push(Action::Restart(Restart {
+                robot: RobotConfig::default_path(),
+                params: None,
+                warm_start_s: 0.0,
+            }));
+        }
+        if ui
+            .button("1-iteration robot")
+            .on_hover_text(
+                "assets/robot-one-iteration.toml: its walk exists only at rapier's \
+                 one-iteration solve; not converged",
+            )
+            .clicked()
+        {
+            actions.push(Action::Restart(Restart {
+                robot: RobotConfig::one_iteration_path(),
+                params: None,
+                warm_start_s: 0.0,
+            }));
+        }
+    });
+}

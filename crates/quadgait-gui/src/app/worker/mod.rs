@@ -1,0 +1,483 @@
+//! The simulation on its own thread, for the app. The UI sends [`Command`]s over a channel; the
+//! worker publishes [`Telemetry`] into a latest-wins slot (the newest snapshot replaces the old;
+//! the samples since the UI last looked are appended, bounded) and calls a waker so the UI
+//! redraws. Neither side waits for the other: a paused worker blocks on its channel, a running one
+//! steps to its wall-clock schedule (or flat out at `Speed::Max`) and only ever `try_lock`s the slot
+//! for as long as a copy takes.
+//!
+//! The worker owns the whole run's samples, so "export CSV" writes exactly what `quadgait run`
+//! would have written for the same steps.
+
+mod export;
+mod interact;
+mod protocol;
+
+pub use protocol::{
+    Command, HISTORY_CAP, MAX_PENDING_SAMPLES, Probe, Ray, SPEEDS, Speed, Status, Telemetry,
+    WorkerStart,
+};
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, TryRecvError};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use quadgait_core::analysis::{CurrentGait, DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
+use quadgait_core::controller::Controller;
+use quadgait_core::controller::GaitParams;
+use quadgait_core::controller::tegotae::TegotaeParams;
+use quadgait_core::model::Robot;
+use quadgait_core::sim::{Simulation, StepSample};
+use quadgait_run::run::provenance::Provenance;
+use quadgait_run::run::script::{RunEvent, Script, ScriptCursor};
+
+type Waker = Box<dyn Fn() + Send>;
+
+/// The handle the UI holds. Dropping it stops and joins the thread.
+pub struct Worker {
+    commands: Sender<Command>,
+    slot: Arc<Mutex<Option<Telemetry>>>,
+    thread: Option<JoinHandle<()>>,
+    alive: Arc<AtomicBool>,
+}
+
+impl Worker {
+    /// Starts a worker running `params` on `robot` as `start` says; `wake` is called (from the
+    /// worker thread) whenever new telemetry is waiting. The warm start runs on the worker's
+    /// thread before its first telemetry, so the first frame already shows the gait it formed.
+    pub fn spawn(
+        robot: Robot,
+        params: GaitParams,
+        start: WorkerStart,
+        wake: impl Fn() + Send + 'static,
+    ) -> Result<Worker, quadgait_core::model::ConfigError> {
+        let sim = Simulation::new(&robot, params)?;
+        let (tx, rx) = std::sync::mpsc::channel();
+        let slot = Arc::new(Mutex::new(None));
+        let alive = Arc::new(AtomicBool::new(true));
+        let mut state = WorkerState::new(robot, sim, rx, slot.clone(), Box::new(wake));
+        state.paused = start.paused;
+        state.speed = start.speed;
+        state.cursor = start.script.cursor(state.sim.dt_s());
+        state.script = start.script;
+        state.record = start.record;
+        state.start_params = params;
+        let alive_t = alive.clone();
+        let thread = std::thread::Builder::new()
+            .name("quadgait-sim".into())
+            .spawn(move || {
+                state.warm_start();
+                state.run();
+                alive_t.store(false, Ordering::SeqCst);
+            })
+            .ok();
+        Ok(Worker {
+            commands: tx,
+            slot,
+            thread,
+            alive,
+        })
+    }
+
+    /// Sends a command; a worker that has gone is not an error (nothing to tell).
+    pub fn send(&self, c: Command) {
+        let _ = self.commands.send(c);
+    }
+
+    /// Takes the telemetry published since the last call, if any.
+    pub fn take(&self) -> Option<Telemetry> {
+        self.slot.lock().ok()?.take()
+    }
+
+    /// Whether the thread is still running.
+    pub fn is_alive(&self) -> bool {
+        self.alive.load(Ordering::SeqCst)
+    }
+
+    /// A flag that turns false when the thread ends (for tests of `Drop`).
+    pub fn alive_flag(&self) -> Arc<AtomicBool> {
+        self.alive.clone()
+    }
+}
+
+impl Drop for Worker {
+    fn drop(&mut self) {
+        // Closing the channel is the shutdown signal; the thread ends at its next check.
+        let (dead, _) = std::sync::mpsc::channel();
+        self.commands = dead;
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+struct WorkerState {
+    robot: Robot,
+    sim: Simulation,
+    commands: Receiver<Command>,
+    slot: Arc<Mutex<Option<Telemetry>>>,
+    wake: Waker,
+    run_id: u64,
+    paused: bool,
+    speed: Speed,
+    fault: Option<String>,
+    analyzer: GaitAnalyzer,
+    /// The run's samples, the newest [`HISTORY_CAP`] of them.
+    history: std::collections::VecDeque<StepSample>,
+    pending: Vec<StepSample>,
+    notices: Vec<String>,
+    /// Wall time and simulated time at the last (re)start of the schedule.
+    schedule: (Instant, f64),
+    rate_window: (Instant, u64),
+    rates: (f64, f64),
+    /// The Tegotae sliders' ω, σ once moved (re-applied after a reset).
+    tegotae: Option<TegotaeParams>,
+    /// The start's script (replayed by a reset) and where the run is in it.
+    script: Script,
+    cursor: ScriptCursor,
+    /// Everything that happened to this run, for the export's sidecar.
+    events: Vec<RunEvent>,
+    /// What happened since the last publish.
+    new_events: Vec<RunEvent>,
+    /// The analyzer's cycles already published.
+    cycles_published: usize,
+    /// The speed to return to once fast-forwarding has reached a maintained gait.
+    fast_forward_from: Option<Speed>,
+    /// How far along the camera ray the grabbed point was, metres.
+    grab_depth_m: Option<f64>,
+    /// The export sidecar's robot record.
+    record: Provenance,
+    /// The parameters the run started with (a reset starts again from the current ones).
+    start_params: GaitParams,
+}
+
+/// How long the worker steps flat out before it looks at its channel and publishes.
+const MAX_BATCH: Duration = Duration::from_millis(8);
+
+impl WorkerState {
+    fn new(
+        robot: Robot,
+        sim: Simulation,
+        commands: Receiver<Command>,
+        slot: Arc<Mutex<Option<Telemetry>>>,
+        wake: Waker,
+    ) -> Self {
+        let analyzer = GaitAnalyzer::new(
+            DEFAULT_TOLERANCE_RAD,
+            robot.config.controller.contact_threshold_n,
+        );
+        let now = Instant::now();
+        WorkerState {
+            robot,
+            sim,
+            commands,
+            slot,
+            wake,
+            run_id: 0,
+            paused: false,
+            speed: Speed::RealTime(1.0),
+            fault: None,
+            analyzer,
+            history: std::collections::VecDeque::new(),
+            pending: Vec::new(),
+            notices: Vec::new(),
+            schedule: (now, 0.0),
+            rate_window: (now, 0),
+            rates: (0.0, 0.0),
+            tegotae: None,
+            script: Script::default(),
+            cursor: Script::default().cursor(1.0),
+            events: Vec::new(),
+            new_events: Vec::new(),
+            cycles_published: 0,
+            fast_forward_from: None,
+            grab_depth_m: None,
+            record: Provenance::new("app run"),
+            start_params: GaitParams::PAPER_WALK,
+        }
+    }
+
+    /// Steps through the start's warm start (no publishing, no waiting).
+    fn warm_start(&mut self) {
+        let steps = (self.script.warm_start_s / self.sim.dt_s()).round() as u64;
+        while self.sim.step_index() < steps && self.fault.is_none() {
+            self.step_once();
+        }
+    }
+
+    fn running(&self) -> bool {
+        !self.paused && self.fault.is_none()
+    }
+
+    fn run(&mut self) {
+        self.publish();
+        loop {
+            // Paused or failed: sleep on the channel until told something.
+            if !self.running() {
+                match self.commands.recv() {
+                    Ok(c) => self.handle(c),
+                    Err(_) => return,
+                }
+            }
+            loop {
+                match self.commands.try_recv() {
+                    Ok(c) => self.handle(c),
+                    Err(TryRecvError::Empty) => break,
+                    Err(TryRecvError::Disconnected) => return,
+                }
+            }
+            if self.running() {
+                let wait = self.advance();
+                self.publish();
+                if let Some(wait) = wait {
+                    match self.commands.recv_timeout(wait) {
+                        Ok(c) => self.handle(c),
+                        Err(RecvTimeoutError::Timeout) => {}
+                        Err(RecvTimeoutError::Disconnected) => return,
+                    }
+                }
+            }
+        }
+    }
+
+    fn restart_schedule(&mut self) {
+        self.schedule = (Instant::now(), self.sim.time_s());
+    }
+
+    /// Steps toward the schedule's time (at most [`MAX_BATCH`] of wall time); returns how long
+    /// to wait before the next step is due, if it is not due now.
+    fn advance(&mut self) -> Option<Duration> {
+        let start = Instant::now();
+        let dt = self.sim.dt_s();
+        loop {
+            if let Speed::RealTime(f) = self.speed {
+                let due_s = self.schedule.1 + self.schedule.0.elapsed().as_secs_f64() * f;
+                let ahead_s = self.sim.time_s() + dt - due_s;
+                if ahead_s > 0.0 {
+                    return Some(Duration::from_secs_f64((ahead_s / f).min(0.1)));
+                }
+            }
+            self.step_once();
+            if !self.running() || start.elapsed() >= MAX_BATCH {
+                // Fallen behind the wall clock by more than a batch (a slow machine at 16×):
+                // run as fast as possible without trying to catch up on lost time.
+                if let Speed::RealTime(f) = self.speed {
+                    let due_s = self.schedule.1 + self.schedule.0.elapsed().as_secs_f64() * f;
+                    if due_s - self.sim.time_s() > 0.25 * f {
+                        self.restart_schedule();
+                    }
+                }
+                return None;
+            }
+        }
+    }
+
+    fn step_once(&mut self) {
+        let due = self.cursor.apply_due(&mut self.sim);
+        self.log(due);
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.sim.step()));
+        match result {
+            Ok(Ok(s)) => {
+                self.analyzer.push(&s);
+                if self.history.len() == HISTORY_CAP {
+                    self.history.pop_front();
+                }
+                self.history.push_back(s);
+                if self.pending.len() >= MAX_PENDING_SAMPLES {
+                    // A long warm start: the UI's plots get the newest samples.
+                    self.pending.drain(..MAX_PENDING_SAMPLES / 2);
+                }
+                self.pending.push(s);
+            }
+            Ok(Err(e)) => self.fault = Some(e.to_string()),
+            Err(p) => self.fault = Some(format!("the simulation panicked: {}", panic_text(&p))),
+        }
+    }
+
+    /// The Tegotae sliders' values, on the running rule if it is Tegotae.
+    fn apply_tegotae(&mut self) {
+        if let (Some(p), Controller::Tegotae(c)) = (self.tegotae, self.sim.controller_mut()) {
+            c.set_tegotae_params(p);
+        }
+    }
+
+    fn reset(&mut self) {
+        let params = self.sim.params();
+        self.start_params = params;
+        match Simulation::new(&self.robot, params) {
+            Ok(sim) => {
+                self.sim = sim;
+                self.fault = None;
+                self.apply_tegotae();
+            }
+            Err(e) => self.fault = Some(e.to_string()),
+        }
+        self.run_id += 1;
+        self.analyzer = GaitAnalyzer::new(
+            DEFAULT_TOLERANCE_RAD,
+            self.robot.config.controller.contact_threshold_n,
+        );
+        self.history.clear();
+        self.pending.clear();
+        self.events.clear();
+        self.new_events.clear();
+        self.cycles_published = 0;
+        self.grab_depth_m = None;
+        self.cursor = self.script.cursor(self.sim.dt_s());
+        self.warm_start();
+        self.restart_schedule();
+    }
+
+    /// Records events that happened to the run.
+    fn log(&mut self, events: Vec<RunEvent>) {
+        self.events.extend(&events);
+        self.new_events.extend(events);
+    }
+
+    fn handle(&mut self, c: Command) {
+        match c {
+            Command::SetParams(p) => {
+                if p.validate().is_ok() {
+                    let change = export::change_between(self.sim.time_s(), self.sim.params(), p);
+                    self.sim.set_params(p);
+                    self.log(change.map(RunEvent::Change).into_iter().collect());
+                }
+            }
+            Command::Push(p) => self.push(p),
+            Command::Grab(ray) => self.grab(ray),
+            Command::DragTo(ray) => self.drag_to(ray),
+            Command::Release => self.release(),
+            Command::FastForward => self.fast_forward(),
+            Command::Pause => self.paused = true,
+            Command::Resume => {
+                self.paused = false;
+                self.restart_schedule();
+            }
+            Command::Step => {
+                if self.fault.is_none() {
+                    self.step_once();
+                }
+            }
+            Command::Reset => self.reset(),
+            Command::LoadRobot {
+                robot,
+                record,
+                params,
+                script,
+            } => {
+                self.robot = *robot;
+                self.record = *record;
+                self.script = script;
+                self.tegotae = None;
+                if params.validate().is_ok() {
+                    self.sim.set_params(params);
+                }
+                self.reset();
+            }
+            Command::SetTegotae(p) => {
+                if p.validate().is_ok() {
+                    self.tegotae = Some(p);
+                    self.apply_tegotae();
+                }
+            }
+            Command::SetSpeed(s) => {
+                self.speed = s;
+                self.fast_forward_from = None;
+                self.restart_schedule();
+            }
+            Command::ExportCsv(path) => {
+                let msg = match self.export(&path) {
+                    Ok(rows) if self.sim.step_index() > rows => format!(
+                        "wrote {} ({rows} rows: the last {:.0} s of the run)",
+                        path.display(),
+                        rows as f64 * self.sim.dt_s()
+                    ),
+                    Ok(rows) => format!("wrote {} ({rows} rows)", path.display()),
+                    Err(e) => format!("export failed: {e}"),
+                };
+                self.notices.push(msg);
+            }
+            Command::Probe(f) => {
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(&mut self.sim)));
+                if let Err(p) = r {
+                    self.fault = Some(format!("the simulation panicked: {}", panic_text(&p)));
+                }
+            }
+        }
+        // Every command is answered by fresh telemetry, even while paused.
+        self.publish();
+    }
+
+    fn current_gait(&self) -> CurrentGait {
+        CurrentGait::of(&self.analyzer)
+    }
+
+    fn publish(&mut self) {
+        let now = Instant::now();
+        let window = now.duration_since(self.rate_window.0).as_secs_f64();
+        if window >= 0.5 {
+            let steps = self.sim.step_index() - self.rate_window.1;
+            let sps = steps as f64 / window;
+            self.rates = (sps * self.sim.dt_s(), sps);
+            self.rate_window = (now, self.sim.step_index());
+        }
+        let status = match (&self.fault, self.paused) {
+            (Some(f), _) => Status::Faulted(f.clone()),
+            (None, true) => Status::Paused,
+            (None, false) => Status::Running,
+        };
+        self.check_fast_forward();
+        let Ok(mut slot) = self.slot.lock() else {
+            return;
+        };
+        let mut samples = std::mem::take(&mut self.pending);
+        let mut notices = std::mem::take(&mut self.notices);
+        let mut events = std::mem::take(&mut self.new_events);
+        let mut cycles = self.analyzer.cycles()[self.cycles_published..].to_vec();
+        self.cycles_published = self.analyzer.cycles().len();
+        if let Some(old) = slot.take()
+            && old.run_id == self.run_id
+        {
+            // The UI has not looked since: keep what it has not seen.
+            let mut kept = old.samples;
+            kept.append(&mut samples);
+            let excess = kept.len().saturating_sub(MAX_PENDING_SAMPLES);
+            kept.drain(..excess);
+            samples = kept;
+            let mut n = old.notices;
+            n.append(&mut notices);
+            notices = n;
+            let mut e = old.events;
+            e.append(&mut events);
+            events = e;
+            let mut c = old.cycles;
+            c.append(&mut cycles);
+            cycles = c;
+        }
+        *slot = Some(Telemetry {
+            run_id: self.run_id,
+            snapshot: self.sim.snapshot(),
+            samples,
+            params: self.sim.params(),
+            status,
+            speed: self.speed,
+            real_time_factor: if self.running() { self.rates.0 } else { 0.0 },
+            steps_per_s: if self.running() { self.rates.1 } else { 0.0 },
+            gait: self.current_gait(),
+            notices,
+            cycles,
+            events,
+            fast_forward: self.fast_forward_from.is_some(),
+        });
+        drop(slot);
+        (self.wake)();
+    }
+}
+
+fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}

@@ -1,0 +1,209 @@
+//! What made a table: a sidecar `FILE.meta.toml` beside every sweep table and run CSV. Its
+//! `[settings]` hold everything that decides the rows — the resolved robot config (after
+//! `--set`, every default written out), a SHA-256 of each mesh, the rule's fixed parameters, the
+//! duration, the plan's conditions; its `[origin]` says which quadgait (version, git commit) read
+//! which config file. Resume and merge compare `[settings]` and refuse a difference in one line
+//! naming the first differing key; a different origin is reported, not refused (a rebuilt binary
+//! or a moved config file changes no setting, and each table says what wrote it).
+//!
+//! The CSV itself stays plain (pandas: `pd.read_csv("sweep.csv")`); the sidecar is TOML
+//! (`tomllib.load(open("sweep.csv.meta.toml", "rb"))`).
+
+use std::path::{Path, PathBuf};
+
+use sha2::{Digest, Sha256};
+
+use quadgait_core::model::{ConfigOverride, PartKind, RobotConfig};
+
+/// The commit this binary was built from (`build.rs`; "unknown" outside a git checkout).
+pub const GIT_COMMIT: &str = env!("QUADGAIT_GIT_COMMIT");
+
+/// A table's provenance: the settings that decide its rows and the origin that wrote it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Provenance {
+    /// What decides the rows; compared on resume and merge.
+    pub settings: toml::Table,
+    /// Which quadgait wrote it (version, commit); reported, not compared.
+    pub origin: toml::Table,
+}
+
+/// Errors reading, writing or comparing a sidecar; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum ProvenanceError {
+    /// The sidecar could not be read or parsed.
+    #[error("cannot read {path}: {why}")]
+    Read {
+        /// The sidecar.
+        path: PathBuf,
+        /// Why.
+        why: String,
+    },
+    /// The sidecar could not be written.
+    #[error("cannot write {path}: {why}")]
+    Write {
+        /// The sidecar.
+        path: PathBuf,
+        /// Why.
+        why: String,
+    },
+    /// The robot config or a mesh could not be read for the record.
+    #[error("{0}")]
+    Robot(String),
+}
+
+impl Provenance {
+    /// Empty settings, with this binary as the origin; `kind` says what the table is ("sweep", "run").
+    pub fn new(kind: &str) -> Self {
+        let mut settings = toml::Table::new();
+        settings.insert("table".into(), kind.into());
+        // The engine decides the rows as much as the robot does: tables from another engine
+        // (the published rapier3d, a later patch) neither resume nor merge with these.
+        settings.insert("engine".into(), quadgait_core::sim::PHYSICS_ENGINE.into());
+        let mut origin = toml::Table::new();
+        origin.insert("quadgait_version".into(), env!("CARGO_PKG_VERSION").into());
+        origin.insert("git_commit".into(), GIT_COMMIT.into());
+        Provenance { settings, origin }
+    }
+
+    /// Records one setting.
+    pub fn set(&mut self, key: &str, value: impl Into<toml::Value>) {
+        self.settings.insert(key.into(), value.into());
+    }
+
+    /// Records the robot: the config at `path` resolved with `overrides` (every value the run
+    /// reads, the shipped defaults included) as `[settings.robot]`, a SHA-256 of each mesh file
+    /// as `[settings.meshes]`, and the path it came from in `[origin]`.
+    pub fn set_robot(
+        &mut self,
+        path: &Path,
+        overrides: &[ConfigOverride],
+    ) -> Result<(), ProvenanceError> {
+        let robot = |e: String| ProvenanceError::Robot(e);
+        let table =
+            RobotConfig::resolved_table(path, overrides).map_err(|e| robot(e.to_string()))?;
+        let config = RobotConfig::load_with(path, overrides).map_err(|e| robot(e.to_string()))?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let mut meshes = toml::Table::new();
+        for kind in PartKind::ALL {
+            let file = dir.join(config.mesh_path(kind));
+            let bytes = std::fs::read(&file)
+                .map_err(|e| robot(format!("cannot read {}: {e}", file.display())))?;
+            let digest = Sha256::digest(&bytes);
+            let hex: String = digest.iter().map(|b| format!("{b:02x}")).collect();
+            meshes.insert(kind.name().into(), format!("sha256:{hex}").into());
+        }
+        self.origin
+            .insert("robot_path".into(), path.display().to_string().into());
+        self.set("robot", toml::Value::Table(table));
+        self.set("meshes", toml::Value::Table(meshes));
+        Ok(())
+    }
+
+    /// The sidecar of `table`: `FILE.meta.toml` beside it.
+    pub fn sidecar_of(table: &Path) -> PathBuf {
+        let mut name = table.file_name().unwrap_or_default().to_os_string();
+        name.push(".meta.toml");
+        table.with_file_name(name)
+    }
+
+    /// The sidecar's text: a comment naming the table, `[settings]`, `[origin]`.
+    pub fn to_text(&self, table: &Path) -> String {
+        let mut doc = toml::Table::new();
+        doc.insert("settings".into(), toml::Value::Table(self.settings.clone()));
+        doc.insert("origin".into(), toml::Value::Table(self.origin.clone()));
+        let name = table.file_name().unwrap_or_default().to_string_lossy();
+        format!(
+            "# What made {name}: quadgait's provenance sidecar. Resume and merge compare\n\
+             # [settings] and refuse any difference; [origin] is reported.\n{}",
+            toml::to_string(&doc).unwrap_or_default()
+        )
+    }
+
+    /// Writes the sidecar of `table` (via a temp file renamed over it, so it is never torn).
+    pub fn write_for(&self, table: &Path) -> Result<(), ProvenanceError> {
+        let path = Self::sidecar_of(table);
+        crate::output::write_text_atomic(&path, &self.to_text(table)).map_err(|e| {
+            ProvenanceError::Write {
+                path: path.clone(),
+                why: e.to_string(),
+            }
+        })
+    }
+
+    /// Reads the sidecar of `table`; `Ok(None)` when there is none.
+    pub fn read_for(table: &Path) -> Result<Option<Self>, ProvenanceError> {
+        let path = Self::sidecar_of(table);
+        let text = match quadgait_core::model::input::read_input_text(
+            &path,
+            quadgait_core::model::input::MAX_CONFIG_BYTES,
+        ) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => {
+                return Err(ProvenanceError::Read {
+                    path,
+                    why: e.to_string(),
+                });
+            }
+        };
+        let err = |why: String| ProvenanceError::Read {
+            path: path.clone(),
+            why,
+        };
+        let mut doc: toml::Table = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
+        let mut section = |name: &str| match doc.remove(name) {
+            Some(toml::Value::Table(t)) => Ok(t),
+            _ => Err(err(format!("no [{name}] table"))),
+        };
+        Ok(Some(Provenance {
+            settings: section("settings")?,
+            origin: section("origin")?,
+        }))
+    }
+
+    /// The first setting that differs from `other`'s, as "KEY: A here, B there", if any.
+    pub fn first_difference(&self, other: &Provenance) -> Option<String> {
+        first_difference("", &self.settings, &other.settings)
+    }
+
+    /// How the origin differs from `other`'s, if it does ("written by quadgait 0.1.0 abc, now 0.1.0 def").
+    pub fn origin_difference(&self, other: &Provenance) -> Option<String> {
+        (self.origin != other.origin).then(|| {
+            let show = |b: &toml::Table| {
+                let get = |k: &str| b.get(k).and_then(|v| v.as_str()).unwrap_or("?").to_owned();
+                format!("{} {}", get("quadgait_version"), get("git_commit"))
+            };
+            format!(
+                "written by quadgait {}, now {}",
+                show(&other.origin),
+                show(&self.origin)
+            )
+        })
+    }
+}
+
+fn first_difference(prefix: &str, a: &toml::Table, b: &toml::Table) -> Option<String> {
+    let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    for key in keys {
+        let name = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        match (a.get(key), b.get(key)) {
+            (Some(toml::Value::Table(x)), Some(toml::Value::Table(y))) => {
+                if let Some(d) = first_difference(&name, x, y) {
+                    return Some(d);
+                }
+            }
+            (x, y) if x != y => {
+                let show = |v: Option<&toml::Value>| v.map_or("(absent)".into(), |v| v.to_string());
+                return Some(format!("{name}: {} now, {} in the table", show(x), show(y)));
+            }
+            _ => {}
+        }
+    }
+    None
+}

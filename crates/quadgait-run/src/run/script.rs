@@ -1,0 +1,180 @@
+//! What happens to a run besides stepping: the slider moves ([`ParamChange`], `--change`) and the
+//! pushes ([`Push`], `--push`), each at a time, and a warm start. One [`RunEvent`] type carries
+//! them everywhere: `run`'s and `capture`'s scripts, the app's log of what the presenter did, the
+//! run CSV's sidecar (in the flags' own syntax, so `plot` reads them back) and the plots' marks.
+
+use crate::run::experiment::ParamChange;
+use quadgait_core::sim::{Push, Simulation};
+
+/// One thing that happened to a run at a moment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RunEvent {
+    /// θ', T1 and/or σ' changed (a slider, `--change`).
+    Change(ParamChange),
+    /// The body was pushed (the push button, `--push`).
+    Push(Push),
+}
+
+impl RunEvent {
+    /// When it happened, seconds of simulated time.
+    pub fn at_s(&self) -> f64 {
+        match self {
+            RunEvent::Change(c) => c.at_s,
+            RunEvent::Push(p) => p.at_s,
+        }
+    }
+
+    /// A short label for a plot mark: "θ′ 1.50°", "push 0.30 N·s".
+    pub fn label(&self) -> String {
+        match self {
+            RunEvent::Change(c) => c.short_label(),
+            RunEvent::Push(p) => format!("push {:.2} N·s", p.impulse_ns().length()),
+        }
+    }
+
+    /// The event in its flag's syntax (`--change 300:theta_deg=1.5`, `--push 100:3,0,0:0.1`),
+    /// which [`RunEvent::parse`] reads back exactly.
+    pub fn to_arg(&self) -> String {
+        match self {
+            RunEvent::Change(c) => c.to_arg(),
+            RunEvent::Push(p) => p.to_arg(),
+        }
+    }
+
+    /// Reads what [`RunEvent::to_arg`] wrote, given which kind it is (`"change"` or `"push"`).
+    pub fn parse(kind: &str, arg: &str) -> Result<Self, String> {
+        match kind {
+            "change" => ParamChange::parse(arg).map(RunEvent::Change),
+            "push" => Push::parse(arg).map(RunEvent::Push),
+            other => Err(format!("unknown event kind '{other}'")),
+        }
+    }
+
+    /// `"change"` or `"push"`: the sidecar's key.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            RunEvent::Change(_) => "change",
+            RunEvent::Push(_) => "push",
+        }
+    }
+
+    /// The one-line description the run summary prints.
+    pub fn describe(&self) -> String {
+        match self {
+            RunEvent::Change(c) => c.describe(),
+            RunEvent::Push(p) => p.describe(),
+        }
+    }
+}
+
+/// Each event kind and the sidecar key that lists its events.
+const SIDECAR_KEYS: [(&str, &str); 2] = [("change", "changes"), ("push", "pushes")];
+
+/// A run's script: its events (any order) and how long to simulate before recording starts.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Script {
+    /// Changes and pushes.
+    pub events: Vec<RunEvent>,
+    /// Simulated seconds run before the first recorded step (`--warm-start-s`): the run starts
+    /// in the gait it has formed by then. Events before it still apply.
+    pub warm_start_s: f64,
+}
+
+impl Script {
+    /// A script of changes only.
+    pub fn changes(changes: &[ParamChange]) -> Self {
+        Script {
+            events: changes.iter().copied().map(RunEvent::Change).collect(),
+            warm_start_s: 0.0,
+        }
+    }
+
+    /// The events in time order, each with the step before which it applies: the first step
+    /// that starts at or after its time.
+    pub fn cursor(&self, dt_s: f64) -> ScriptCursor {
+        let mut due: Vec<(u64, RunEvent)> = self
+            .events
+            .iter()
+            .map(|e| (((e.at_s() / dt_s) - 1e-9).ceil().max(0.0) as u64, *e))
+            .collect();
+        due.sort_by_key(|(step, _)| *step);
+        ScriptCursor { due, next: 0 }
+    }
+
+    /// The events as the sidecar records them: `change = [...]`, `push = [...]` in the flags'
+    /// syntax, and the warm start.
+    pub fn record(&self, p: &mut crate::run::provenance::Provenance) {
+        for (kind, key) in SIDECAR_KEYS {
+            let args: Vec<String> = self
+                .events
+                .iter()
+                .filter(|e| e.kind() == kind)
+                .map(RunEvent::to_arg)
+                .collect();
+            p.set(key, args);
+        }
+        p.set("warm_start_s", self.warm_start_s);
+    }
+
+    /// The events a sidecar recorded (see [`Script::record`]); unreadable entries are skipped.
+    pub fn events_of(settings: &toml::Table) -> Vec<RunEvent> {
+        let mut events = Vec::new();
+        for (kind, key) in SIDECAR_KEYS {
+            let Some(toml::Value::Array(args)) = settings.get(key) else {
+                continue;
+            };
+            events.extend(
+                args.iter()
+                    .filter_map(|a| a.as_str())
+                    .filter_map(|a| RunEvent::parse(kind, a).ok()),
+            );
+        }
+        events.sort_by(|a, b| a.at_s().total_cmp(&b.at_s()));
+        events
+    }
+}
+
+/// Walks a script's events as a simulation steps.
+#[derive(Clone, Debug)]
+pub struct ScriptCursor {
+    due: Vec<(u64, RunEvent)>,
+    next: usize,
+}
+
+impl ScriptCursor {
+    /// Applies to `sim` every event due before its next step, returning them as applied: on
+    /// the step grid, a push at the step it starts on for its whole steps, so every report
+    /// (the summary, the plot's marks) says what the physics got rather than what was asked.
+    pub fn apply_due(&mut self, sim: &mut Simulation) -> Vec<RunEvent> {
+        let step = sim.step_index();
+        let mut applied = Vec::new();
+        while let Some(&(at_step, event)) = self.due.get(self.next) {
+            if at_step > step {
+                break;
+            }
+            let event = match event {
+                RunEvent::Push(p) => RunEvent::Push(p.on_grid(step, sim.dt_s())),
+                RunEvent::Change(c) => RunEvent::Change(ParamChange {
+                    at_s: step as f64 * sim.dt_s(),
+                    ..c
+                }),
+            };
+            apply(sim, &event);
+            applied.push(event);
+            self.next += 1;
+        }
+        applied
+    }
+}
+
+/// What an event does to a running simulation: a change through the same
+/// [`Simulation::set_params`] the app's sliders use, a push through [`Simulation::start_push`].
+pub fn apply(sim: &mut Simulation, event: &RunEvent) {
+    match event {
+        RunEvent::Change(c) => {
+            let params = c.apply(sim.params());
+            sim.set_params(params);
+        }
+        RunEvent::Push(p) => sim.start_push(p),
+    }
+}

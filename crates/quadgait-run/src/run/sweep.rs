@@ -1,0 +1,483 @@
+//! Sweeps: many independent conditions (θ' like the paper's Fig. 12, or any config key in one or
+//! two dimensions), one result row each, appended to `sweep.csv` as soon as a condition finishes,
+//! so an interrupted sweep resumes where it stopped and shards merge into the same table.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::run::experiment::{ConditionResult, Ending};
+use crate::run::premise_columns::{premise_cells, premise_from_cells, premise_header};
+use quadgait_core::analysis::Gait;
+use quadgait_core::analysis::premise::Premise;
+
+pub use super::plan::{Condition, Shard, SweepAxis, conditions};
+
+/// The result of one condition, as a row of `sweep.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepRow {
+    /// θ' of the condition.
+    pub theta_deg: f64,
+    /// Values of the other swept keys, in axis order (empty for a θ'-only sweep).
+    pub params: Vec<(String, f64)>,
+    /// ω0 = θ'/T1, Fig. 12's x axis.
+    pub omega0_deg_s: f64,
+    /// Gaits maintained (> 5 LF cycles) at any time in the run.
+    pub gaits: Vec<Gait>,
+    /// Per gait: start of its first maintained episode and its longest maintained episode.
+    pub episodes: BTreeMap<Gait, GaitStats>,
+    /// Mean forward speed along the heading.
+    pub mean_speed_m_s: f64,
+    /// Did the robot tip over (or the simulation diverge)?
+    pub fell: bool,
+    /// Whether the body's pose was measured: false for a run CSV without pose columns read
+    /// back (`summarize`), whose speed and fall are then unknown and written as empty cells.
+    pub body_measured: bool,
+    /// Complete LF cycles in the run.
+    pub lf_cycles: usize,
+    /// Fraction of those cycles classified as each gait (maintained or not), `Gait::ALL` order.
+    pub cycle_fraction: [f64; 6],
+    /// Whether the rule's premise held (swings in the air) and what the gait cost; `None` for a
+    /// table written without those columns.
+    pub premise: Option<Premise>,
+}
+
+/// First and longest maintained episode of one gait in one run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GaitStats {
+    /// When its first maintained episode started.
+    pub first_s: f64,
+    /// Duration of its longest maintained episode.
+    pub longest_s: f64,
+    /// LF cycles of that longest episode.
+    pub longest_cycles: usize,
+}
+
+impl SweepRow {
+    /// Summarises a finished condition.
+    pub fn from_result(
+        theta_deg: f64,
+        params: Vec<(String, f64)>,
+        omega0_deg_s: f64,
+        r: &ConditionResult,
+    ) -> Self {
+        let mut episodes: BTreeMap<Gait, GaitStats> = BTreeMap::new();
+        for e in r.analyzer.maintained() {
+            let s = episodes.entry(e.gait).or_insert(GaitStats {
+                first_s: e.start_s,
+                longest_s: 0.0,
+                longest_cycles: 0,
+            });
+            if e.duration_s > s.longest_s {
+                s.longest_s = e.duration_s;
+                s.longest_cycles = e.cycles;
+            }
+        }
+        let cycles = r.analyzer.cycles();
+        let n = cycles.len().max(1) as f64;
+        let cycle_fraction =
+            Gait::ALL.map(|g| cycles.iter().filter(|c| c.gait == Some(g)).count() as f64 / n);
+        SweepRow {
+            theta_deg,
+            params,
+            omega0_deg_s,
+            gaits: episodes.keys().copied().collect(),
+            episodes,
+            mean_speed_m_s: r.analyzer.mean_speed_m_s(),
+            fell: r.analyzer.fell() || matches!(r.ending, Ending::Diverged(_)),
+            body_measured: true,
+            lf_cycles: cycles.len(),
+            cycle_fraction,
+            premise: Some(r.premise()),
+        }
+    }
+
+    /// The longest maintained episode's gait (the "gait held" of a heat map).
+    pub fn dominant(&self) -> Option<(Gait, GaitStats)> {
+        self.episodes
+            .iter()
+            .max_by(|a, b| a.1.longest_s.total_cmp(&b.1.longest_s))
+            .map(|(g, s)| (*g, *s))
+    }
+}
+
+/// What a user reads first after a sweep: for each gait maintained anywhere in `rows`, in how
+/// many conditions, over which ω0 (Fig. 12's x axis) and its longest episode; then the falls.
+pub fn summary_lines(rows: &[SweepRow]) -> Vec<String> {
+    let mut lines = Vec::new();
+    for gait in Gait::ALL {
+        let held: Vec<&SweepRow> = rows
+            .iter()
+            .filter(|r| r.episodes.contains_key(&gait))
+            .collect();
+        let mut omega0: Vec<f64> = held.iter().map(|r| r.omega0_deg_s).collect();
+        omega0.sort_by(f64::total_cmp);
+        let (Some(lo), Some(hi)) = (omega0.first(), omega0.last()) else {
+            continue;
+        };
+        let m = omega0.len() / 2;
+        let median = if omega0.len() % 2 == 1 {
+            omega0[m]
+        } else {
+            0.5 * (omega0[m - 1] + omega0[m])
+        };
+        let longest = held
+            .iter()
+            .filter_map(|r| r.episodes.get(&gait))
+            .map(|s| s.longest_cycles)
+            .max()
+            .unwrap_or(0);
+        lines.push(format!(
+            "{:<13} maintained in {} of {} conditions, ω0 {lo:.1}–{hi:.1} °/s (median {median:.1}), longest {longest} cycles",
+            gait.name(),
+            held.len(),
+            rows.len(),
+        ));
+    }
+    if lines.is_empty() {
+        lines.push(format!(
+            "no gait maintained in any of {} conditions",
+            rows.len()
+        ));
+    }
+    lines.push(format!(
+        "fell: {} of {} conditions",
+        rows.iter().filter(|r| r.fell).count(),
+        rows.len()
+    ));
+    lines
+}
+
+/// Header of `sweep.csv` for the given extra keys.
+pub fn header(param_keys: &[String]) -> Vec<String> {
+    let mut h = vec!["theta_deg".to_owned()];
+    h.extend(param_keys.iter().cloned());
+    h.push("omega0_deg_s".into());
+    h.push("gaits".into());
+    for g in Gait::ALL {
+        h.push(format!("first_{}_s", g.name()));
+        h.push(format!("longest_{}_s", g.name()));
+        h.push(format!("longest_{}_cycles", g.name()));
+    }
+    h.push("mean_speed_m_s".into());
+    h.push("fell".into());
+    h.push("lf_cycles".into());
+    for g in Gait::ALL {
+        h.push(format!("frac_{}", g.name()));
+    }
+    h.extend(premise_header());
+    h
+}
+
+/// A number as written in `sweep.csv`: short, exact enough to be a key.
+fn num(v: f64) -> String {
+    let mut s = format!("{v:.9}");
+    while s.contains('.') && (s.ends_with('0') || s.ends_with('.')) {
+        s.pop();
+    }
+    s
+}
+
+impl SweepRow {
+    /// The row's cells, in [`header`] order.
+    pub fn to_record(&self) -> Vec<String> {
+        let mut r = vec![num(self.theta_deg)];
+        r.extend(self.params.iter().map(|(_, v)| num(*v)));
+        r.push(format!("{:.3}", self.omega0_deg_s));
+        let names: Vec<&str> = self.gaits.iter().map(|g| g.name()).collect();
+        r.push(if names.is_empty() {
+            "none".into()
+        } else {
+            names.join(";")
+        });
+        for g in Gait::ALL {
+            match self.episodes.get(&g) {
+                Some(s) => {
+                    r.push(format!("{:.2}", s.first_s));
+                    r.push(format!("{:.2}", s.longest_s));
+                    r.push(s.longest_cycles.to_string());
+                }
+                None => r.extend(["".into(), "".into(), "".into()]),
+            }
+        }
+        if self.body_measured {
+            r.push(format!("{:.5}", self.mean_speed_m_s));
+            r.push(if self.fell { "1" } else { "0" }.into());
+        } else {
+            r.extend([String::new(), String::new()]);
+        }
+        r.push(self.lf_cycles.to_string());
+        r.extend(self.cycle_fraction.iter().map(|f| format!("{f:.4}")));
+        // A row without premise statistics (read from an older table) keeps its cells empty.
+        match &self.premise {
+            Some(p) => r.extend(premise_cells(p)),
+            None => r.extend(premise_header().iter().map(|_| String::new())),
+        }
+        r
+    }
+
+    /// Parses a row written by [`SweepRow::to_record`] under `header`.
+    pub fn from_record(header: &[String], rec: &[String]) -> Result<Self, String> {
+        let col = |name: &str| -> Result<&str, String> {
+            header
+                .iter()
+                .position(|h| h == name)
+                .and_then(|i| rec.get(i))
+                .map(String::as_str)
+                .ok_or_else(|| format!("missing column {name}"))
+        };
+        let f = |name: &str| -> Result<f64, String> {
+            col(name)?
+                .parse::<f64>()
+                .map_err(|_| format!("column {name} is not a number"))
+        };
+        let param_keys = param_keys_of(header);
+        let mut params = Vec::new();
+        for k in &param_keys {
+            params.push((k.clone(), f(k)?));
+        }
+        let mut episodes = BTreeMap::new();
+        for g in Gait::ALL {
+            let first = col(&format!("first_{}_s", g.name()))?;
+            if first.is_empty() {
+                continue;
+            }
+            let longest_s = f(&format!("longest_{}_s", g.name()))?;
+            let cycles = col(&format!("longest_{}_cycles", g.name()))?
+                .parse::<usize>()
+                .map_err(|_| format!("bad cycle count for {}", g.name()))?;
+            let first_s = first
+                .parse::<f64>()
+                .map_err(|_| format!("bad first_{}_s", g.name()))?;
+            episodes.insert(
+                g,
+                GaitStats {
+                    first_s,
+                    longest_s,
+                    longest_cycles: cycles,
+                },
+            );
+        }
+        let mut cycle_fraction = [0.0; 6];
+        for (slot, g) in cycle_fraction.iter_mut().zip(Gait::ALL) {
+            *slot = f(&format!("frac_{}", g.name()))?;
+        }
+        let premise = premise_from_cells(|name| col(name).ok().map(str::to_owned))?;
+        let body_measured = !(col("mean_speed_m_s")?.is_empty() && col("fell")?.is_empty());
+        Ok(SweepRow {
+            theta_deg: f("theta_deg")?,
+            params,
+            omega0_deg_s: f("omega0_deg_s")?,
+            gaits: episodes.keys().copied().collect(),
+            episodes,
+            mean_speed_m_s: if body_measured {
+                f("mean_speed_m_s")?
+            } else {
+                f64::NAN
+            },
+            fell: col("fell")? == "1",
+            body_measured,
+            lf_cycles: f("lf_cycles")? as usize,
+            cycle_fraction,
+            premise,
+        })
+    }
+
+    /// The identity of the condition: θ' and every swept value, as written.
+    pub fn key(&self) -> String {
+        condition_key(self.theta_deg, &self.params)
+    }
+}
+
+/// A condition's identity: θ' and every swept value, as written in the table.
+pub(super) fn condition_key(theta_deg: f64, params: &[(String, f64)]) -> String {
+    let mut k = num(theta_deg);
+    for (name, v) in params {
+        let _ = write!(k, ",{name}={}", num(*v));
+    }
+    k
+}
+
+/// The extra parameter columns of a `sweep.csv` header (between `theta_deg` and `omega0_deg_s`).
+pub fn param_keys_of(header: &[String]) -> Vec<String> {
+    let end = header.iter().position(|h| h == "omega0_deg_s").unwrap_or(1);
+    header
+        .get(1..end)
+        .map(<[String]>::to_vec)
+        .unwrap_or_default()
+}
+
+/// Errors reading a sweep table.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepFileError {
+    /// I/O.
+    #[error("cannot read {path}: {why}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        why: String,
+    },
+}
+
+/// Reads a `sweep.csv`: its header and rows.
+pub fn read_table(path: &Path) -> Result<(Vec<String>, Vec<SweepRow>), SweepFileError> {
+    let err = |why: String| SweepFileError::Read {
+        path: path.to_owned(),
+        why,
+    };
+    let text = quadgait_core::model::input::read_input_text(
+        path,
+        quadgait_core::model::input::MAX_TABLE_BYTES,
+    )
+    .map_err(|e| err(e.to_string()))?;
+    // Rows reach the file whole, newline last: a last line without one was cut off mid-write
+    // (a killed run, a full disk) and is dropped even where it still parses (it reruns).
+    let whole = match text.rfind('\n') {
+        Some(i) => &text[..=i],
+        None => "",
+    };
+    let mut rdr = csv::ReaderBuilder::new()
+        .flexible(false)
+        .from_reader(whole.as_bytes());
+    let header: Vec<String> = rdr
+        .headers()
+        .map_err(|e| err(e.to_string()))?
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    let mut rows = Vec::new();
+    for (i, rec) in rdr.records().enumerate() {
+        // A run killed mid-write leaves at most one partial last line; skip it (it reruns).
+        let Ok(rec) = rec else { continue };
+        let rec: Vec<String> = rec.iter().map(str::to_owned).collect();
+        let row =
+            SweepRow::from_record(&header, &rec).map_err(|e| err(format!("row {}: {e}", i + 2)))?;
+        rows.push(row);
+    }
+    Ok((header, rows))
+}
+
+/// Sort key of a row: θ' then each swept value (the generation order of [`conditions`]).
+pub fn sort_rows(rows: &mut [SweepRow]) {
+    rows.sort_by(|a, b| {
+        let ka = std::iter::once(a.theta_deg).chain(a.params.iter().map(|p| p.1));
+        let kb = std::iter::once(b.theta_deg).chain(b.params.iter().map(|p| p.1));
+        ka.zip(kb)
+            .map(|(x, y)| x.total_cmp(&y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+}
+
+/// Writes a whole table (header + sorted rows) atomically: to a temp file in the same folder,
+/// then renamed over `path` — only over a regular file or a new path (never a link or a device);
+/// the temp file is removed when any step fails.
+pub fn write_table(path: &Path, header: &[String], rows: &[SweepRow]) -> Result<(), String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let encoded = std::iter::once(header.to_vec())
+        .chain(rows.iter().map(SweepRow::to_record))
+        .try_for_each(|r| w.write_record(r))
+        .map_err(|e| e.to_string())
+        .and_then(|()| w.into_inner().map_err(|e| e.to_string()))
+        .and_then(|bytes| String::from_utf8(bytes).map_err(|e| e.to_string()));
+    let text = encoded.map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    crate::output::write_text_atomic(path, &text).map_err(|e| e.to_string())
+}
+
+/// Merges tables with the same header: union by condition, sorted. Conditions present in more
+/// than one input must agree (the runs are deterministic), else it is an error.
+pub fn merge_tables(inputs: &[PathBuf]) -> Result<(Vec<String>, Vec<SweepRow>), String> {
+    let mut header: Option<Vec<String>> = None;
+    let mut by_key: BTreeMap<String, SweepRow> = BTreeMap::new();
+    for path in inputs {
+        let (h, rows) = read_table(path).map_err(|e| e.to_string())?;
+        match &header {
+            None => header = Some(h),
+            Some(h0) if *h0 != h => {
+                return Err(format!(
+                    "{} has different columns from {}",
+                    path.display(),
+                    inputs[0].display()
+                ));
+            }
+            Some(_) => {}
+        }
+        for r in rows {
+            let k = r.key();
+            if let Some(prev) = by_key.get(&k) {
+                if *prev != r {
+                    return Err(format!(
+                        "condition {k} differs between inputs ({})",
+                        path.display()
+                    ));
+                }
+                continue;
+            }
+            by_key.insert(k, r);
+        }
+    }
+    let header = header.ok_or("no input tables")?;
+    let mut rows: Vec<SweepRow> = by_key.into_values().collect();
+    sort_rows(&mut rows);
+    Ok((header, rows))
+}
+
+#[cfg(test)]
+mod summary_tests {
+    use super::{GaitStats, SweepRow, summary_lines};
+    use quadgait_core::analysis::Gait;
+
+    fn row(theta_deg: f64, held: &[(Gait, usize)], fell: bool) -> SweepRow {
+        SweepRow {
+            theta_deg,
+            params: Vec::new(),
+            omega0_deg_s: theta_deg / 0.02,
+            gaits: held.iter().map(|h| h.0).collect(),
+            episodes: held
+                .iter()
+                .map(|&(g, cycles)| {
+                    let stats = GaitStats {
+                        first_s: 10.0,
+                        longest_s: cycles as f64,
+                        longest_cycles: cycles,
+                    };
+                    (g, stats)
+                })
+                .collect(),
+            mean_speed_m_s: 0.01,
+            fell,
+            body_measured: true,
+            lf_cycles: 100,
+            cycle_fraction: [0.0; 6],
+            premise: None,
+        }
+    }
+
+    #[test]
+    fn the_summary_gives_each_gaits_conditions_range_median_and_longest_episode() {
+        let rows = [
+            row(0.3, &[(Gait::Walk, 40)], false),
+            row(0.5, &[(Gait::Walk, 900)], false),
+            row(0.7, &[], false),
+            row(1.5, &[(Gait::Trot, 12), (Gait::Walk, 6)], false),
+            row(1.6, &[(Gait::Trot, 20)], true),
+        ];
+        let lines = summary_lines(&rows);
+        assert_eq!(
+            lines,
+            [
+                "walk          maintained in 3 of 5 conditions, ω0 15.0–75.0 °/s (median 25.0), longest 900 cycles",
+                "trot          maintained in 2 of 5 conditions, ω0 75.0–80.0 °/s (median 77.5), longest 20 cycles",
+                "fell: 1 of 5 conditions",
+            ]
+        );
+        assert_eq!(
+            summary_lines(&rows[2..3]),
+            [
+                "no gait maintained in any of 1 conditions",
+                "fell: 0 of 1 conditions"
+            ]
+        );
+    }
+}
