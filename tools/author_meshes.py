@@ -16,10 +16,14 @@ Run from the repository root: `python3 tools/author_meshes.py`. Writes binary ST
 
 Hip axis to toe tip with the leg straight: 60 (thigh) + 70 (knee to toe centre) + 8 (toe radius)
 = 138 mm, the paper's length.
+
+A file that cannot be written is one `error:` line and exit 1.
 """
+import argparse
 import math
 import os
 import struct
+import sys
 
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "assets")
 
@@ -89,6 +93,15 @@ def write_stl(name, tris):
 
 
 def main():
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
+    try:
+        write_parts()
+    except OSError as e:
+        print(f"error: cannot write the parts into {OUT}: {e}", file=sys.stderr)
+        sys.exit(1)
+
+
+def write_parts():
     hip_x, hip_y = 87.5, 50.5
     body = box(-107.5, 107.5, -30.5, 30.5, -20.0, 20.0)  # frame, boards, battery
     for sx in (1, -1):

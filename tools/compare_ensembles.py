@@ -11,30 +11,49 @@ this measure. It also prints each condition's probabilities side by side.
 
     python3 tools/compare_ensembles.py A/sweep.csv B/sweep.csv [--names A,B]
 
-Used for issue 22 (docs/performance.md): rapier3d 0.36.1 against the patched copy.
+Used for issue 22 (docs/performance.md): rapier3d 0.36.1 against the patched copy. A table is
+read with its sidecar where it has one (tools/qg.py); a table that cannot be read, or that is
+not an ensemble's, is one `error:` line and exit 2.
 """
 
 import argparse
-import csv
 import itertools
+import os
 import statistics
 import sys
 from collections import defaultdict
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import qg  # noqa: E402
 
 SEED = "controller.start_seed"
 
 
 def read(path):
-    """{member: {theta: frozenset(gaits)}}, plus the gait names the table has columns for."""
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows or SEED not in rows[0]:
-        sys.exit(f"error: {path} is not an ensemble sweep table (no {SEED} column)")
+    """{member: {theta: frozenset(gaits)}}, and the table's sidecar settings (None without)."""
+    try:
+        table = qg.read_table(path, sidecar=False)
+    except qg.InputError as e:
+        qg.fail(e, 2)
+    if not table.rows or SEED not in table.rows[0]:
+        qg.fail(f"{path} is not an ensemble sweep table (no {SEED} column)", 2)
     members = defaultdict(dict)
-    for r in rows:
+    for r in table.rows:
         gaits = frozenset(g for g in r["gaits"].split(";") if g and g != "none")
         members[int(r[SEED])][float(r["theta_deg"])] = gaits
-    return dict(members)
+    return dict(members), (table.settings if table.meta else None)
+
+
+def differing_settings(a, b, prefix=""):
+    """The dotted keys of the settings in which two sidecars differ."""
+    keys = []
+    for k in sorted(set(a) | set(b)):
+        x, y = a.get(k), b.get(k)
+        if isinstance(x, dict) and isinstance(y, dict):
+            keys += differing_settings(x, y, f"{prefix}{k}.")
+        elif x != y:
+            keys.append(prefix + k)
+    return keys
 
 
 def agreement(a, b):
@@ -72,7 +91,10 @@ def main():
     ap.add_argument("--names", default="A,B")
     args = ap.parse_args()
     name_a, name_b = (args.names.split(",") + ["B"])[:2]
-    a, b = read(args.a), read(args.b)
+    (a, settings_a), (b, settings_b) = read(args.a), read(args.b)
+    if settings_a is not None and settings_b is not None:
+        keys = differing_settings(settings_a, settings_b)
+        print(f"settings of {name_a} and {name_b}: " + (f"differ in {', '.join(keys)}" if keys else "the same"))
     within_a, n = pair_counts(itertools.combinations(a.values(), 2))
     within_b, _ = pair_counts(itertools.combinations(b.values(), 2))
     across, _ = pair_counts(itertools.product(a.values(), b.values()))

@@ -6,7 +6,9 @@ on it, line for line: each leg's joints step by theta' toward the next target po
 T' = T1 + N*sigma', N that toe's normal force sensed at the start of the step, the next actuation
 due T' after the previous due time (carry-over), all legs starting at mid-stance with every
 period 0. The target points, start state and every constant come from the export's <custom>
-block (qg_*), so nothing here re-derives the geometry.
+block (qg_*), so nothing here re-derives the geometry; so do the gait table (each gait's ideal
+lags behind LF, `analysis::Gait`) and the run CSV's columns (`output::RUN_CSV_HEADER` and the
+body-pose columns), which an export without them is refused for, in one line.
 
   python3 tools/mujoco_check.py robot.xml --selftest [--substeps K]
       loads the model, checks the mass and the start toe positions against rapier's, settles 2 s
@@ -19,41 +21,32 @@ block (qg_*), so nothing here re-derives the geometry.
       feeds the toe forces of a `quadgait run --out run.csv` to this port of the rule and prints
       the largest difference from that run's phases: the port is checked against the Rust rule.
   python3 tools/mujoco_check.py robot.xml --from-deg 0.4 --to-deg 1.6 --step-deg 0.4 \\
-      --duration-s 300 --substeps 5 --out-dir runs/ [--quadgait target/release/quadgait]
+      --duration-s 300 --substeps 5 --out-dir runs/ [--quadgait BIN]
       one run CSV per theta' in `quadgait run`'s schema plus the body pose columns, then the
-      gaits through `quadgait summarize` (the classifier exists once, in Rust).
+      gaits through `quadgait summarize` (the classifier exists once, in Rust); the binary is
+      `--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build (tools/qg.py).
 
 Control every dt (10 ms); physics timestep dt/K with --substeps K; integrator implicitfast. The
 toe force of a control step is the mean over its K substeps of the normal contact forces of
 that toe's sphere with the floor (mj_contactForce): the impulse over dt, as rapier reports it.
-Needs Python 3.11 and `pip install mujoco` (numpy comes with it).
+Needs Python 3.11 and `pip install mujoco` (numpy comes with it). Errors are one `error:` line:
+exit 2 for the input (a flag, a model that is not a quadgait export, no binary), 1 where a run
+failed.
 """
 
 import argparse
 import math
 import os
-import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import qg  # noqa: E402
 
 LEGS = ["lf", "lh", "rf", "rh"]
 TAU = 2.0 * math.pi
 MAX_ACTUATIONS_PER_STEP = 64
 TIME_EPS_S = 1e-9
-TOLERANCE_RAD = math.pi / 6.0
-# Ideal lags of LH, RF, RH behind LF, in cycles (crates/quadgait-core/src/analysis/mod.rs, same order).
-GAITS = [
-    ("walk", (0.75, 0.5, 0.25)),
-    ("trot", (0.5, 0.5, 0.0)),
-    ("pace", (0.0, 0.5, 0.5)),
-    ("bound", (0.5, 0.0, 0.5)),
-    ("pronk", (0.0, 0.0, 0.0)),
-    ("diagonal_walk", (0.25, 0.5, 0.75)),
-]
-RUN_CSV_HEADER = (
-    "t_s,phase_lf,phase_lh,phase_rf,phase_rh,dphi_lh,dphi_rf,dphi_rh,"
-    "n_lf,n_lh,n_rf,n_rh,gait,body_x_m,body_y_m,body_z_m,body_up_z,heading_rad"
-)
 
 
 def wrap(rad):
@@ -67,12 +60,19 @@ def circular_distance(a, b):
     return min(d, TAU - d)
 
 
-def classify(dphi):
-    """Only for the CSV's per-row `gait` column; `quadgait summarize` classifies the cycles."""
-    for name, ideal in GAITS:
-        if all(circular_distance(i * TAU, d) <= TOLERANCE_RAD for i, d in zip(ideal, dphi)):
-            return name
-    return "none"
+class NotAnExport(Exception):
+    """The model lacks a table of the export's <custom> block."""
+
+
+def row_cells(t_s, phases, dphi, forces, pose, gait):
+    """One run CSV row by column name; `Check.columns` (the export's header) orders them."""
+    cells = {"t_s": f"{t_s:.2f}", "gait": gait}
+    cells.update({f"phase_{l}": f"{p:.6f}" for l, p in zip(LEGS, phases)})
+    cells.update({f"dphi_{l}": f"{d:.6f}" for l, d in zip(LEGS[1:], dphi)})
+    cells.update({f"n_{l}": f"{n:.4f}" for l, n in zip(LEGS, forces)})
+    names = ("body_x_m", "body_y_m", "body_z_m", "body_up_z", "heading_rad")
+    cells.update({k: f"{v:.6f}" for k, v in zip(names, pose)})
+    return cells
 
 
 class LegRule:
@@ -139,7 +139,7 @@ class Check:
         self.mj, self.np = mujoco, np
         self.model = mujoco.MjModel.from_xml_path(path)
         self.data = mujoco.MjData(self.model)
-        num = lambda name: [float(v) for v in self.model.numeric("qg_" + name).data]
+        num = self._numeric
         text = lambda name: self._text("qg_" + name)
         self.dt_s = num("dt_s")[0]
         self.substeps = substeps
@@ -162,6 +162,7 @@ class Check:
         self.timing = text("timing")
         has_sensed = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_TEXT, "qg_sensed_force") >= 0
         self.sensed_force = text("sensed_force") if has_sensed else "floor_normal"
+        self._read_tables(num, text)
         self.traj, self.start, self.start_toe = {}, {}, {}
         for leg in LEGS:
             flat = num("traj_" + leg)
@@ -181,14 +182,46 @@ class Check:
         self.key = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_KEY, "start")
         self._force = np.zeros(6)
 
+    def _read_tables(self, num, text):
+        """The gait table (`qg_gaits`, `qg_gait_lag_cycles`: three lags of LH, RF, RH behind LF
+        per gait, in cycles; `qg_gait_tolerance_rad`) and the run CSV's columns
+        (`qg_run_csv_header`, then `qg_run_csv_pose_columns`), as quadgait defines them."""
+        names = text("gaits").split(",")
+        lags = num("gait_lag_cycles")
+        if len(lags) != 3 * len(names):
+            raise NotAnExport(f"qg_gait_lag_cycles holds {len(lags)} values for {len(names)} gaits, not 3 each")
+        self.gaits = [(n, lags[3 * i : 3 * i + 3]) for i, n in enumerate(names)]
+        self.tolerance_rad = num("gait_tolerance_rad")[0]
+        self.columns = text("run_csv_header").split(",") + text("run_csv_pose_columns").split(",")
+        known = row_cells(0.0, [0.0] * 4, [0.0] * 3, [0.0] * 4, [0.0] * 5, "none")
+        unknown = [c for c in self.columns if c not in known]
+        if unknown:
+            raise NotAnExport(f"the export's run CSV has columns this script does not write: {', '.join(unknown)}")
+
+    def _numeric(self, name):
+        """A <custom><numeric name="qg_NAME">'s values."""
+        mj, m = self.mj, self.model
+        i = mj.mj_name2id(m, mj.mjtObj.mjOBJ_NUMERIC, "qg_" + name)
+        if i < 0:
+            raise NotAnExport(f"no <numeric name='qg_{name}'>")
+        adr, size = m.numeric_adr[i], m.numeric_size[i]
+        return [float(v) for v in m.numeric_data[adr : adr + size]]
+
     def _text(self, name):
         """A <custom><text>'s string (the bindings have no named accessor for texts)."""
         mj, m = self.mj, self.model
         i = mj.mj_name2id(m, mj.mjtObj.mjOBJ_TEXT, name)
         if i < 0:
-            raise ValueError(f"no <text name='{name}'> in the model: not a quadgait export")
+            raise NotAnExport(f"no <text name='{name}'>")
         adr, size = m.text_adr[i], m.text_size[i]
         return bytes(m.text_data[adr : adr + size]).split(b"\0")[0].decode()
+
+    def classify(self, dphi):
+        """Only for the CSV's per-row `gait` column; `quadgait summarize` classifies the cycles."""
+        for name, ideal in self.gaits:
+            if all(circular_distance(i * TAU, d) <= self.tolerance_rad for i, d in zip(ideal, dphi)):
+                return name
+        return "none"
 
     def reset(self):
         """The exported start; the servos hold the start targets until the rule commands."""
@@ -302,7 +335,7 @@ class Check:
         forces = [0.0] * 4  # nothing solved yet at t = 0, as in rapier
         steps = round(duration_s / self.dt_s)
         with open(csv_path, "w", newline="") as out:
-            out.write(RUN_CSV_HEADER + "\n")
+            out.write(",".join(self.columns) + "\n")
             for step in range(steps):
                 t_s = step * self.dt_s
                 if reading is None or gain >= 1.0:
@@ -320,10 +353,8 @@ class Check:
                 if not all(math.isfinite(v) for v in (x, y, z, up_z)) or z < -0.05:
                     print(f"diverged at t = {t_s:.2f} s", file=sys.stderr)
                     break
-                row = [f"{t_s:.2f}"] + [f"{p:.6f}" for p in phases] + [f"{d:.6f}" for d in dphi]
-                row += [f"{n:.4f}" for n in forces] + [classify(dphi)]
-                row += [f"{v:.6f}" for v in (x, y, z, up_z, heading)]
-                out.write(",".join(row) + "\n")
+                cells = row_cells(t_s, phases, dphi, forces, (x, y, z, up_z, heading), self.classify(dphi))
+                out.write(",".join(cells[c] for c in self.columns) + "\n")
                 forces = self.physics_step()
 
     def bench(self, theta_deg, seconds, repeats):
@@ -385,14 +416,6 @@ class Check:
         print(f"body_z_m={self.pose()[2]:.6f}")
 
 
-def find_quadgait(given):
-    if given:
-        return given
-    here = os.path.dirname(os.path.abspath(__file__))
-    built = os.path.join(here, "..", "target", "release", "quadgait")
-    return built if os.path.exists(built) else shutil.which("quadgait")
-
-
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("mjcf", help="the model `quadgait export --mjcf` wrote")
@@ -409,20 +432,28 @@ def main():
     p.add_argument("--step-deg", type=float, default=0.4)
     p.add_argument("--duration-s", type=float, default=300.0)
     p.add_argument("--out-dir", default="mujoco_runs")
-    p.add_argument("--quadgait", help="the quadgait binary for `summarize` (default: target/release)")
+    p.add_argument("--quadgait", metavar="BIN", help="the quadgait binary for `summarize` "
+                   "(default: $QUADGAIT_BIN, else this checkout's release build)")
     a = p.parse_args()
     if a.substeps < 1:
-        p.error("--substeps must be >= 1")
+        qg.fail("--substeps must be >= 1", 2)
     if a.step_deg <= 0 or a.to_deg < a.from_deg or a.from_deg <= 0 or a.duration_s <= 0:
-        p.error("need 0 < --from-deg <= --to-deg, --step-deg > 0, --duration-s > 0")
+        qg.fail("need 0 < --from-deg <= --to-deg, --step-deg > 0, --duration-s > 0", 2)
+    if a.replay and a.theta_deg is None:
+        qg.fail("--replay needs --theta-deg", 2)
+    sweep = not (a.selftest or a.bench or a.replay)
+    qg_binary = qg.binary(a.quadgait) if sweep else None  # before the runs, not after them
     try:
         import mujoco  # noqa: F401
     except ImportError:
-        sys.exit("error: the mujoco Python package is missing: pip install mujoco")
+        qg.fail("the mujoco Python package is missing: pip install mujoco", 2)
     try:
         check = Check(a.mjcf, a.substeps)
-    except Exception as e:  # a missing file, a bad model, an export without the qg_ tables
-        sys.exit(f"error: cannot load {a.mjcf}: {str(e).strip().splitlines()[0]}")
+    except NotAnExport as e:
+        qg.fail(f"{a.mjcf} is not a quadgait export, or one older than this script ({e} in its "
+                f"<custom> block): export it again with `quadgait export --mjcf`", 2)
+    except Exception as e:  # a missing file, a bad model
+        qg.fail(f"cannot load {a.mjcf}: {str(e).strip().splitlines()[0]}", 2)
     if a.selftest:
         check.selftest()
         return
@@ -430,30 +461,30 @@ def main():
         check.bench(a.theta_deg or 0.99, a.duration_s, max(a.repeats, 1))
         return
     if a.replay:
-        if a.theta_deg is None:
-            p.error("--replay needs --theta-deg")
         try:
             check.replay(a.replay, a.theta_deg)
         except (OSError, KeyError, ValueError) as e:
-            sys.exit(f"error: cannot replay {a.replay}: {e}")
+            qg.fail(f"cannot replay {a.replay}: {e}", 2)
         return
-    os.makedirs(a.out_dir, exist_ok=True)
+    try:
+        os.makedirs(a.out_dir, exist_ok=True)
+    except OSError as e:
+        qg.fail(f"cannot make {a.out_dir}: {e}", 1)
     count = int(math.floor((a.to_deg - a.from_deg) / a.step_deg + 0.5)) + 1
     thetas = [round(a.from_deg + i * a.step_deg, 9) for i in range(count)]
     paths = []
     for theta in thetas:
         path = os.path.join(a.out_dir, f"mujoco_theta{theta:.2f}_sub{a.substeps}.csv")
-        check.run(theta, a.duration_s, path)
+        try:
+            check.run(theta, a.duration_s, path)
+        except OSError as e:
+            qg.fail(f"cannot write {path}: {e}", 1)
         paths.append(path)
         print(f"wrote {path}", flush=True)
-    qg = find_quadgait(a.quadgait)
-    cmd = [qg or "quadgait", "summarize", "--t1-ms", str(check.t1_ms),
+    cmd = [qg_binary, "summarize", "--t1-ms", str(check.t1_ms),
            "--contact-threshold-n", str(check.threshold_n),
            "--theta-deg", ",".join(f"{t}" for t in thetas), *paths]
-    if qg is None:
-        print("quadgait not found; classify with:\n  " + " ".join(cmd))
-        return
-    sys.exit(subprocess.call(cmd))
+    sys.exit(subprocess.call(cmd))  # quadgait's own output, error line and exit code
 
 
 if __name__ == "__main__":

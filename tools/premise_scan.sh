@@ -3,8 +3,10 @@
 # stance height x sag x stance length x Cartesian swing arc), 100 s at theta' 0.6/1.0/1.4 deg,
 # one line per run with the maintained gaits and the premise diagnostics of `quadgait run`.
 # Usage: tools/premise_scan.sh [QUADGAIT_BINARY] > scan.txt
+# The binary: the argument, else $QUADGAIT_BIN, else this checkout's release build (tools/qg.py,
+# which says so in one error: line, exit 2, where there is none).
 set -euo pipefail
-qg=${1:-target/release/quadgait}
+qg=$(python3 "$(dirname "$0")/qg.py" ${1:+--quadgait "$1"})
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 "$qg" robot --write "$dir" > /dev/null

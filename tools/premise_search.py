@@ -20,17 +20,19 @@ theta' and duration of its first call; a later call that names others is refused
         [--duration-s 120] [--sigma-range 8,30] [--work DIR] [--quadgait BIN] [--jobs N] [--seed 1]
     python3 tools/premise_search.py --storage premise.db --refine 5    # the study's settings
     python3 tools/premise_search.py --storage premise.db --report
+
+The binary is `--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build
+(tools/qg.py). Errors are one `error:` line: exit 2 for the input (no binary, no Optuna, a study
+with other settings), 1 where a sweep failed.
 """
 
 import argparse
-import csv
 import os
 import shutil
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from qg import add_search_args, import_optuna  # noqa: E402
+import qg  # noqa: E402
 from worst_case_search import REFINEMENTS, suggest  # noqa: E402
 
 LEGS = ("lf", "lh", "rf", "rh")
@@ -49,23 +51,15 @@ def choices(trial, args):
 
 
 def run_sweep(args, out, sets, flags=()):
-    thetas = args.theta
-    lo, hi = min(thetas), max(thetas)
-    step = (hi - lo) / (len(thetas) - 1) if len(thetas) > 1 else 1.0
-    cmd = [args.quadgait, "sweep", "--from-deg", str(lo), "--to-deg", str(hi), "--step-deg",
-           f"{step:.6f}", "--duration-s", str(args.duration_s), "--quiet", "--out", out]
-    if args.jobs:
-        cmd += ["--jobs", str(args.jobs)]
-    for key, value in sets.items():
-        cmd += ["--set", f"{key}={value}"]
-    cmd += list(flags)
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    if done.returncode == 2:  # the drawn body is not a valid robot (a point out of reach, ...)
-        return done.stderr.strip()
-    if done.returncode != 0:
-        raise RuntimeError(f"quadgait sweep failed ({done.returncode}): {done.stderr.strip()}")
-    with open(os.path.join(out, "sweep.csv"), newline="") as f:
-        return list(csv.DictReader(f))
+    """The sweep's rows, or quadgait's message where it refused the drawn body."""
+    try:
+        qg.sweep(args.quadgait, out, thetas=args.theta, duration_s=args.duration_s,
+                 jobs=args.jobs, sets=sets, extra=flags)
+    except qg.Failed as e:
+        if e.input_refused:  # the drawn body is not a valid robot (a point out of reach, ...)
+            return e.why
+        raise
+    return qg.read_table(os.path.join(out, "sweep.csv")).rows
 
 
 def premise_of(rows):
@@ -149,20 +143,21 @@ def settings_of_study(study, args):
     that names others is refused, so no study mixes trials run under different settings."""
     asked = {}
     if args.theta is not None:
-        asked["theta"] = [float(v) for v in args.theta.split(",")]
+        asked["theta"] = qg.numbers("--theta", args.theta)
     if args.duration_s is not None:
         asked["duration_s"] = args.duration_s
     if args.sigma_range is not None:
-        asked["sigma_range"] = [float(v) for v in args.sigma_range.split(",")]
+        asked["sigma_range"] = qg.numbers("--sigma-range", args.sigma_range)
+        if len(asked["sigma_range"]) != 2:
+            qg.fail(f"--sigma-range {args.sigma_range}: give LO,HI", 2)
     stored = study.user_attrs.get("settings")
     if stored is None:
         stored = {"theta": [0.6, 1.4], "duration_s": 120.0, "sigma_range": None, **asked}
         study.set_user_attr("settings", stored)
     for key, value in asked.items():
         if stored[key] != value:
-            print(f"error: study '{study.study_name}' runs {key} = {stored[key]}, not {value}; "
-                  f"use another --study or --storage", file=sys.stderr)
-            sys.exit(2)
+            qg.fail(f"study '{study.study_name}' runs {key} = {stored[key]}, not {value}; "
+                    f"use another --study or --storage", 2)
     args.theta, args.duration_s = stored["theta"], stored["duration_s"]
     args.sigma_range = stored.get("sigma_range")
 
@@ -178,9 +173,9 @@ def main():
     ap.add_argument("--duration-s", type=float, help="simulated time per condition (default 120)")
     ap.add_argument("--sigma-range", help="also search sigma' in LO,HI ms/N (outside the paper's "
                     "8.0: what item 8 asks would be needed)")
-    add_search_args(ap, work="premise-work")
+    qg.add_search_args(ap, work="premise-work")
     args = ap.parse_args()
-    optuna = import_optuna(args)
+    optuna = qg.import_optuna()
     storage = f"sqlite:///{os.path.abspath(args.storage)}"
     done = 0
     if args.study in optuna.get_all_study_names(storage):
@@ -192,10 +187,15 @@ def main():
         report(study)
         return
     settings_of_study(study, args)
-    if args.trials:
-        study.optimize(lambda t: objective(args, t), n_trials=args.trials)
-    if args.refine:
-        refine(args, study, args.refine)
+    if args.trials or args.refine:
+        args.quadgait = qg.binary(args.quadgait)
+    try:
+        if args.trials:
+            study.optimize(lambda t: objective(args, t), n_trials=args.trials)
+        if args.refine:
+            refine(args, study, args.refine)
+    except (qg.Failed, qg.InputError) as e:
+        qg.fail(e, 1)
     print(f"{len([t for t in study.trials if t.value is not None])} finished trials in "
           f"'{args.study}' ({args.storage})")
 

@@ -10,18 +10,24 @@ robust when it holds in >= 16 of 20.
 
     python3 tools/robustness.py OUT_DIR [--n 20] [--seed 1] [--robot assets/robot.toml]
         [--low 0.3,0.4,0.5] [--high 1.4,1.5,1.6] [--low-gait walk] [--high-gait trot]
-        [--duration-s 600] [--quadgait target/release/quadgait] [--set KEY=VALUE ...]
+        [--duration-s 600] [--quadgait BIN] [--set KEY=VALUE ...]
 
 Each perturbation's sweep lives in OUT_DIR/pNN/ (resumable: rerun the same command); the draws are
-written to OUT_DIR/perturbations.csv first, and a rerun with other draws is refused.
+written to OUT_DIR/perturbations.csv first, and a rerun with other draws is refused. The binary
+is `--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build (tools/qg.py).
+Errors are one `error:` line: exit 2 for the input (a flag, other draws in OUT_DIR, a robot
+quadgait refuses), 1 where a sweep failed.
 """
 
 import argparse
 import csv
 import os
 import random
-import subprocess
 import sys
+import tomllib
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import qg  # noqa: E402
 
 # (key, kind): "mm" +-1 mm, "mass" +-5 %, "gain" +-10 %, "friction" +-0.1.
 KNOBS = [
@@ -52,19 +58,22 @@ KNOBS = [
 ]
 
 
-def base_values(quadgait, robot):
+def base_values(robot):
     """The robot's own values of the knobs, read from its TOML (through Python's tomllib)."""
-    import tomllib
-
-    with open(robot, "rb") as f:
-        cfg = tomllib.load(f)
+    try:
+        with open(robot, "rb") as f:
+            cfg = tomllib.load(f)
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        qg.fail(f"cannot read {robot}: {e}", 2)
     values = {}
     for key, _ in KNOBS:
-        parts = key.split(".")
         v = cfg
-        for p in parts:
-            v = v[int(p)] if p.isdigit() else v[p]
-        values[key] = float(v)
+        try:
+            for p in key.split("."):
+                v = v[int(p)] if p.isdigit() else v[p]
+            values[key] = float(v)
+        except (KeyError, IndexError, TypeError, ValueError):
+            qg.fail(f"{robot} states no number for {key}: give a robot with every knob written out", 2)
     return values
 
 
@@ -84,9 +93,8 @@ def draw(rng, base):
 
 
 def gaits_by_theta(table):
-    with open(table) as f:
-        return {round(float(r["theta_deg"]), 4): (r["gaits"].split(";") if r["gaits"] else [])
-                for r in csv.DictReader(f)}
+    return {round(float(r["theta_deg"]), 4): (r["gaits"].split(";") if r["gaits"] else [])
+            for r in qg.read_table(table).rows}
 
 
 def main():
@@ -100,15 +108,15 @@ def main():
     p.add_argument("--low-gait", default="walk")
     p.add_argument("--high-gait", default="trot")
     p.add_argument("--duration-s", type=float, default=600.0)
-    p.add_argument("--quadgait", default="target/release/quadgait")
+    qg.add_binary_arg(p)
     p.add_argument("--set", action="append", default=[], help="fixed KEY=VALUE for every run")
     a = p.parse_args()
     if a.n < 1 or a.duration_s <= 0:
-        sys.exit("error: --n must be >= 1 and --duration-s > 0")
-    low = [float(x) for x in a.low.split(",")]
-    high = [float(x) for x in a.high.split(",")]
+        qg.fail("--n must be >= 1 and --duration-s > 0", 2)
+    low, high = qg.numbers("--low", a.low), qg.numbers("--high", a.high)
+    binary = qg.binary(a.quadgait)
     rng = random.Random(a.seed)
-    base = base_values(a.quadgait, a.robot)
+    base = base_values(a.robot)
     draws = [draw(rng, base) for _ in range(a.n)]
     os.makedirs(a.out_dir, exist_ok=True)
     plan = os.path.join(a.out_dir, "perturbations.csv")
@@ -117,7 +125,7 @@ def main():
     if os.path.exists(plan):
         with open(plan) as f:
             if list(csv.reader(f)) != [header] + rows:
-                sys.exit(f"error: {plan} holds other draws (another --seed/--n/--robot); use another OUT_DIR")
+                qg.fail(f"{plan} holds other draws (another --seed/--n/--robot); use another OUT_DIR", 2)
     else:
         with open(plan + ".tmp", "w", newline="") as f:
             csv.writer(f).writerows([header] + rows)
@@ -129,15 +137,13 @@ def main():
         results = {}
         for band, thetas in (("low", low), ("high", high)):
             out = os.path.join(a.out_dir, f"p{i:02d}", band)
-            cmd = [a.quadgait, "sweep", "--robot", a.robot, "--from-deg", str(min(thetas)),
-                   "--to-deg", str(max(thetas)), "--step-deg", f"{(max(thetas) - min(thetas)) / max(1, len(thetas) - 1):.6g}",
-                   "--duration-s", str(a.duration_s), "--quiet", "--out", out]
-            for s in sets:
-                cmd += ["--set", s]
-            r = subprocess.run(cmd, capture_output=True, text=True)
-            if r.returncode != 0:
-                sys.exit(f"error: p{i:02d} {band}: {r.stderr.strip() or r.stdout.strip()}")
-            results.update(gaits_by_theta(os.path.join(out, "sweep.csv")))
+            try:
+                qg.sweep(binary, out, robot=a.robot, thetas=thetas, duration_s=a.duration_s, sets=sets)
+                results.update(gaits_by_theta(os.path.join(out, "sweep.csv")))
+            except qg.Failed as e:
+                qg.fail(f"p{i:02d} {band}: {e}", 2 if e.input_refused else 1)
+            except qg.InputError as e:
+                qg.fail(f"p{i:02d} {band}: {e}", 1)
         low_ok = all(a.low_gait in results.get(round(t, 4), []) for t in low)
         high_ok = all(a.high_gait in results.get(round(t, 4), []) for t in high)
         held += low_ok and high_ok

@@ -21,19 +21,21 @@ swing loads are kept in it as user attributes; `--report` prints them as a Markd
     pip install optuna
     python3 tools/worst_case_search.py --storage search.db --trials 50 \
         [--study NAME] [--low 0.4,0.6] [--high 1.4,1.6] [--ensemble 5] [--duration-s 600] \
-        [--work DIR] [--quadgait target/release/quadgait] [--jobs N] [--seed 1]
+        [--work DIR] [--quadgait BIN] [--jobs N] [--seed 1]
     python3 tools/worst_case_search.py --storage search.db --report
+
+The binary is `--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build
+(tools/qg.py). Errors are one `error:` line: exit 2 for the input (no binary, no Optuna), 1
+where a sweep failed.
 """
 
 import argparse
-import csv
 import os
 import shutil
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from qg import add_search_args, import_optuna  # noqa: E402
+import qg  # noqa: E402
 
 REFINEMENTS = {
     "shipped": [],
@@ -77,8 +79,7 @@ def suggest(trial, swing_shapes=("joint_space", "cartesian")):
 
 def band_probability(ensemble_csv, gait):
     """Mean over the band's conditions of P(gait maintained), and of P(swing unloaded)."""
-    with open(ensemble_csv, newline="") as f:
-        rows = list(csv.DictReader(f))
+    rows = qg.read_table(ensemble_csv).rows
     if not rows:
         raise RuntimeError(f"{ensemble_csv} has no rows")
     p = sum(float(r[f"p_{gait}"]) for r in rows) / len(rows)
@@ -87,19 +88,13 @@ def band_probability(ensemble_csv, gait):
 
 
 def sweep(args, out, thetas, sets):
-    lo, hi = min(thetas), max(thetas)
-    step = (hi - lo) / (len(thetas) - 1) if len(thetas) > 1 else 1.0
-    cmd = [args.quadgait, "sweep", "--from-deg", str(lo), "--to-deg", str(hi), "--step-deg", f"{step:.6f}",
-           "--duration-s", str(args.duration_s), "--ensemble", str(args.ensemble), "--quiet", "--out", out]
-    if args.jobs:
-        cmd += ["--jobs", str(args.jobs)]
-    for key, value in sets.items():
-        cmd += ["--set", f"{key}={value}"]
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    if done.returncode == 2:  # the drawn body is not a valid robot (a point out of reach, ...)
-        raise InvalidBody(done.stderr.strip())
-    if done.returncode != 0:
-        raise RuntimeError(f"quadgait sweep failed ({done.returncode}): {done.stderr.strip()}")
+    try:
+        qg.sweep(args.quadgait, out, thetas=thetas, duration_s=args.duration_s,
+                 ensemble=args.ensemble, jobs=args.jobs, sets=sets)
+    except qg.Failed as e:
+        if e.input_refused:  # the drawn body is not a valid robot (a point out of reach, ...)
+            raise InvalidBody(e.why)
+        raise
     return os.path.join(out, "ensemble.csv")
 
 
@@ -186,11 +181,10 @@ def main():
     ap.add_argument("--high", default="1.4,1.6", help="theta' of the high band, degrees")
     ap.add_argument("--ensemble", type=int, default=5)
     ap.add_argument("--duration-s", type=float, default=600.0)
-    add_search_args(ap, work="search-work")
+    qg.add_search_args(ap, work="search-work")
     args = ap.parse_args()
-    optuna = import_optuna(args)
-    args.low = [float(v) for v in args.low.split(",")]
-    args.high = [float(v) for v in args.high.split(",")]
+    optuna = qg.import_optuna()
+    args.low, args.high = qg.numbers("--low", args.low), qg.numbers("--high", args.high)
     storage = f"sqlite:///{os.path.abspath(args.storage)}"
     # The sampler is seeded by the trials already in the study, so a resumed search draws new
     # trials rather than repeating the first call's.
@@ -211,7 +205,11 @@ def main():
     if args.report:
         report(study)
         return
-    study.optimize(lambda t: objective(args, t), n_trials=args.trials)
+    args.quadgait = qg.binary(args.quadgait)
+    try:
+        study.optimize(lambda t: objective(args, t), n_trials=args.trials)
+    except (qg.Failed, qg.InputError, RuntimeError) as e:
+        qg.fail(e, 1)
     best = [t for t in study.trials if t.value is not None]
     print(f"{len(best)} finished trials in '{args.study}' ({args.storage})")
 

@@ -81,6 +81,22 @@ fn recorded_marks(
     Ok(marks)
 }
 
+/// Adds what each push of a finished run did to the gait to the sidecar of its CSV, as
+/// `[[recovery]]` tables ([`Recovery`] as the summary reads it); the CSV is not touched, and a
+/// run without pushes keeps its sidecar as written.
+///
+/// [`Recovery`]: quadgait_core::analysis::recovery::Recovery
+pub(super) fn record_recoveries(run_csv: &std::path::Path, result: &ConditionResult) -> Result<()> {
+    use quadgait_core::analysis::recovery::Recovery;
+    use quadgait_run::run::provenance::{Provenance, recovery_entry};
+    let a = &result.analyzer;
+    let entries: Vec<toml::Table> = result
+        .pushes()
+        .map(|p| recovery_entry(p, &Recovery::of(a.cycles(), p.at_s, a.fell_at_s())))
+        .collect();
+    Ok(Provenance::append_recoveries(run_csv, &entries)?)
+}
+
 pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     let params = args.params.params();

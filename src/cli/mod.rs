@@ -267,6 +267,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     say(&run_summary(&result, &robot.config, wall_s));
     if let (Some(path), Some(w)) = (&args.out, &writer) {
         sayln!("wrote {} rows to {}", w.rows(), path.display());
+        files::record_recoveries(path, &result)?;
     }
     Ok(match result.ending {
         Ending::Completed => ExitCode::SUCCESS,

@@ -2,6 +2,8 @@
 //! bad input is one `error:` line, and that summarize classifies a run CSV like `quadgait run`.
 
 use crate::common::{assert_clean_failure, quadgait};
+use quadgait::analysis::{DEFAULT_TOLERANCE_RAD, Gait};
+use quadgait::output::{RUN_CSV_HEADER, RUN_CSV_POSE_COLUMNS};
 
 #[test]
 fn export_writes_rapiers_robot_and_the_rules_tables() {
@@ -47,6 +49,42 @@ fn export_writes_rapiers_robot_and_the_rules_tables() {
     ] {
         assert!(x.contains(want), "{want} not in the MJCF");
     }
+    // The gait table and the run CSV's columns, for tools/mujoco_check.py to read, not re-declare.
+    let names: Vec<&str> = Gait::ALL.iter().map(|g| g.name()).collect();
+    let lags: Vec<String> = Gait::ALL
+        .iter()
+        .flat_map(|g| g.ideal_lag_cycles())
+        .map(|v| v.to_string())
+        .collect();
+    for want in [
+        format!("<text name=\"qg_gaits\" data=\"{}\"/>", names.join(",")),
+        format!(
+            "<numeric name=\"qg_gait_lag_cycles\" size=\"18\" data=\"{}\"/>",
+            lags.join(" ")
+        ),
+        format!(
+            "<numeric name=\"qg_gait_tolerance_rad\" size=\"1\" data=\"{}\"/>",
+            DEFAULT_TOLERANCE_RAD
+        ),
+        format!(
+            "<text name=\"qg_run_csv_header\" data=\"{}\"/>",
+            RUN_CSV_HEADER.join(",")
+        ),
+        format!(
+            "<text name=\"qg_run_csv_pose_columns\" data=\"{}\"/>",
+            RUN_CSV_POSE_COLUMNS.join(",")
+        ),
+    ] {
+        assert!(x.contains(&want), "{want} not in the MJCF");
+    }
+    assert!(
+        x.contains("data=\"walk,trot,") && x.contains("data=\"0.75 0.5 0.25 0.5 0.5 0 "),
+        "walk and trot lead the gait table"
+    );
+    assert!(
+        x.contains("data=\"t_s,phase_lf,phase_lh,phase_rf,phase_rh,dphi_lh,"),
+        "the run CSV's header"
+    );
     assert_eq!(x.matches("<position ").count(), 8);
     assert_eq!(
         x.matches("type=\"hinge\" axis=\"0 -0.99999994 0\"").count(),

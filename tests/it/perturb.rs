@@ -150,6 +150,86 @@ fn run_records_pushes_in_the_csv_and_sidecar_and_reports_the_gait_after_each() {
     assert!(meta.contains("warm_start_s = 40.0"), "{meta}");
 }
 
+/// The `[[recovery]]` tables of a run sidecar (none when the key is absent).
+fn recoveries(sidecar: &std::path::Path) -> Vec<toml::Table> {
+    let text = std::fs::read_to_string(sidecar).expect("sidecar");
+    let doc: toml::Table = toml::from_str(&text).expect("the sidecar is TOML");
+    match doc.get("recovery") {
+        None => Vec::new(),
+        Some(toml::Value::Array(a)) => a
+            .iter()
+            .map(|v| v.as_table().expect("a [[recovery]] table").clone())
+            .collect(),
+        Some(other) => panic!("recovery is not an array of tables: {other}"),
+    }
+}
+
+#[test]
+fn a_run_sidecar_holds_one_recovery_table_per_push_and_none_without() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = |name: &str, pushes: &[&str]| {
+        let csv = dir.path().join(name);
+        let mut args = vec![
+            "run",
+            "--duration-s",
+            "4",
+            "--out",
+            csv.to_str().expect("utf-8"),
+        ];
+        for p in pushes {
+            args.extend(["--push", p]);
+        }
+        let o = quadgait(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        quadgait::run::provenance::Provenance::sidecar_of(&csv)
+    };
+    // 1.005 s is applied at the step of 1.01 s, and the table says so.
+    let pushed = run("pushed.csv", &["1.005:3,0,0", "2.5:0,-2,0:0.2"]);
+    let found = recoveries(&pushed);
+    assert_eq!(found.len(), 2, "{found:?}");
+    let num = |t: &toml::Table, k: &str| t[k].as_float().unwrap_or_else(|| panic!("{k}: {t}"));
+    assert!(
+        (num(&found[0], "push_at_s") - 1.01).abs() < 1e-9,
+        "{found:?}"
+    );
+    assert!(
+        (num(&found[1], "push_at_s") - 2.5).abs() < 1e-9,
+        "{found:?}"
+    );
+    assert!(
+        (num(&found[1], "push_duration_s") - 0.2).abs() < 1e-9,
+        "{found:?}"
+    );
+    let impulse: Vec<f64> = found[0]["push_impulse_ns"]
+        .as_array()
+        .expect("x, y, z")
+        .iter()
+        .map(|v| v.as_float().expect("N s"))
+        .collect();
+    assert!(
+        (impulse[0] - 0.3).abs() < 1e-9 && impulse[1] == 0.0,
+        "{impulse:?}"
+    );
+    for t in &found {
+        let outcome = t["outcome"].as_str().expect("outcome");
+        assert!(
+            ["held", "recovered", "changed", "lost", "fell"].contains(&outcome),
+            "{t}"
+        );
+        assert!(t["cycles_after"].as_integer().is_some(), "{t}");
+    }
+    let settings = quadgait::run::provenance::Provenance::read_for(&dir.path().join("pushed.csv"))
+        .expect("reads")
+        .expect("a sidecar");
+    assert_eq!(
+        settings.settings["pushes"].as_array().map(Vec::len),
+        Some(2),
+        "[settings] is read as before"
+    );
+    let calm = run("calm.csv", &[]);
+    assert!(recoveries(&calm).is_empty(), "no push, no [[recovery]]");
+}
+
 #[test]
 fn bad_pushes_are_usage_errors_naming_the_problem() {
     for (bad, says) in [

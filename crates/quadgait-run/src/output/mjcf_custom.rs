@@ -1,11 +1,14 @@
 //! The MJCF export's `<custom>` block ([`super::mjcf`]): everything `tools/mujoco_check.py`
 //! reads to run the paper's rule as `controller::paper` does — each leg's target-point table,
 //! start command and toe, dt, T1, σ', θ', the servo loop, the sensor reading, timing, joint
-//! stepping — and rapier's numbers to check the model against.
+//! stepping — rapier's numbers to check the model against, and what the analysis and the run
+//! CSV define (the gait table, the CSV's columns), so the script declares neither.
 
 use std::fmt::Write as _;
 
 use super::mjcf::{ContactSolref, ExportError, list};
+use super::{RUN_CSV_HEADER, RUN_CSV_POSE_COLUMNS};
+use quadgait_core::analysis::{DEFAULT_TOLERANCE_RAD, Gait};
 use quadgait_core::controller::{Controller, GaitParams};
 use quadgait_core::model::config::{JointStepping, SensedForce, ServoModel, TimingMode};
 use quadgait_core::model::{Leg, Robot};
@@ -24,14 +27,7 @@ pub(super) fn custom(
         return Err(ExportError::Unsupported("not the paper's rule".into()));
     };
     let mut c = String::from("  <custom>\n");
-    let mut num = |name: &str, values: Vec<f64>| {
-        let _ = writeln!(
-            c,
-            "    <numeric name=\"qg_{name}\" size=\"{}\" data=\"{}\"/>",
-            values.len(),
-            list(values)
-        );
-    };
+    let mut num = |name: &str, values: Vec<f64>| numeric(&mut c, name, values);
     num("dt_s", vec![cfg.physics.dt_ms * 1e-3]);
     num("t1_ms", vec![params.t1_ms]);
     num("sigma_ms_per_n", vec![params.sigma_ms_per_n]);
@@ -104,7 +100,43 @@ pub(super) fn custom(
         c,
         "    <text name=\"qg_joint_stepping\" data=\"{stepping}\"/>\n    \
          <text name=\"qg_timing\" data=\"{timing}\"/>\n    \
-         <text name=\"qg_sensed_force\" data=\"{sensed}\"/>\n  </custom>"
+         <text name=\"qg_sensed_force\" data=\"{sensed}\"/>"
     );
+    analysis_tables(&mut c);
+    c.push_str("  </custom>\n");
     Ok(c)
+}
+
+/// One `<numeric name="qg_NAME">` of the block.
+fn numeric(c: &mut String, name: &str, values: Vec<f64>) {
+    let _ = writeln!(
+        c,
+        "    <numeric name=\"qg_{name}\" size=\"{}\" data=\"{}\"/>",
+        values.len(),
+        list(values)
+    );
+}
+
+/// What the analysis and the run CSV define, for the script to read rather than re-declare:
+/// the gaits in report order (`qg_gaits`, comma-separated [`Gait::name`]s), their ideal lags of
+/// LH, RF, RH behind LF in cycles, three per gait in that order (`qg_gait_lag_cycles`,
+/// [`Gait::ideal_lag_cycles`]), how far a phase difference may be from them
+/// (`qg_gait_tolerance_rad`, [`DEFAULT_TOLERANCE_RAD`]), the run CSV's columns
+/// (`qg_run_csv_header`, [`RUN_CSV_HEADER`]) and the body-pose columns a run CSV may add after
+/// them (`qg_run_csv_pose_columns`, [`RUN_CSV_POSE_COLUMNS`]).
+fn analysis_tables(c: &mut String) {
+    let names: Vec<&str> = Gait::ALL.iter().map(|g| g.name()).collect();
+    let lags = Gait::ALL
+        .iter()
+        .flat_map(|g| g.ideal_lag_cycles())
+        .collect();
+    numeric(c, "gait_lag_cycles", lags);
+    numeric(c, "gait_tolerance_rad", vec![DEFAULT_TOLERANCE_RAD]);
+    for (name, data) in [
+        ("gaits", names.join(",")),
+        ("run_csv_header", RUN_CSV_HEADER.join(",")),
+        ("run_csv_pose_columns", RUN_CSV_POSE_COLUMNS.join(",")),
+    ] {
+        let _ = writeln!(c, "    <text name=\"qg_{name}\" data=\"{data}\"/>");
+    }
 }

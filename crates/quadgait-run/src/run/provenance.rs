@@ -13,7 +13,10 @@ use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
 
+use quadgait_core::analysis::Gait;
+use quadgait_core::analysis::recovery::{Outcome, Recovery};
 use quadgait_core::model::{ConfigOverride, PartKind, RobotConfig};
+use quadgait_core::sim::Push;
 
 /// The commit this binary was built from (`build.rs`; "unknown" outside a git checkout).
 pub const GIT_COMMIT: &str = env!("QUADGAIT_GIT_COMMIT");
@@ -161,6 +164,32 @@ impl Provenance {
         }))
     }
 
+    /// Adds what a run found out about its pushes to the sidecar of `table`: one `[[recovery]]`
+    /// table per push ([`recovery_entry`]), after `[settings]` and `[origin]`, which stay as
+    /// written, byte for byte (resume, merge and `plot` read only those). Without entries the
+    /// sidecar is left alone.
+    pub fn append_recoveries(table: &Path, entries: &[toml::Table]) -> Result<(), ProvenanceError> {
+        if entries.is_empty() {
+            return Ok(());
+        }
+        let path = Self::sidecar_of(table);
+        let write = |why: String| ProvenanceError::Write {
+            path: path.clone(),
+            why,
+        };
+        let text = quadgait_core::model::input::read_input_text(
+            &path,
+            quadgait_core::model::input::MAX_CONFIG_BYTES,
+        )
+        .map_err(|e| write(format!("cannot read it back: {e}")))?;
+        let mut doc = toml::Table::new();
+        let list = entries.iter().cloned().map(toml::Value::Table).collect();
+        doc.insert("recovery".into(), toml::Value::Array(list));
+        let tables = toml::to_string(&doc).map_err(|e| write(e.to_string()))?;
+        crate::output::write_text_atomic(&path, &format!("{text}\n{tables}"))
+            .map_err(|e| write(e.to_string()))
+    }
+
     /// The first setting that differs from `other`'s, as "KEY: A here, B there", if any.
     pub fn first_difference(&self, other: &Provenance) -> Option<String> {
         first_difference("", &self.settings, &other.settings)
@@ -180,6 +209,55 @@ impl Provenance {
             )
         })
     }
+}
+
+/// One push and what it did to the gait, as a run sidecar's `[[recovery]]` table: the push as
+/// applied (`push_at_s`, `push_duration_s`, `push_force_n` and `push_impulse_ns`, world x, y, z),
+/// then [`Recovery`]'s fields — `before` (the gait maintained when it came), `broke_at_s`,
+/// `maintained_again_at_s`, `gait_again` (each absent where there is none), `cycles_after` — and
+/// its [`Outcome`]: `outcome` = "held", "recovered", "changed", "lost" or "fell", with `cycles`
+/// (LF cycles from the push to the re-formed gait) for "recovered" and "changed", `fell_at_s`
+/// for "fell".
+pub fn recovery_entry(push: &Push, r: &Recovery) -> toml::Table {
+    let mut t = toml::Table::new();
+    let mut put = |key: &str, value: toml::Value| {
+        t.insert(key.into(), value);
+    };
+    let vector = |v: glam::DVec3| toml::Value::from(v.to_array().to_vec());
+    put("push_at_s", r.push_at_s.into());
+    put("push_duration_s", push.duration_s.into());
+    put("push_force_n", vector(push.force_n));
+    put("push_impulse_ns", vector(push.impulse_ns()));
+    let gait = |g: Gait| toml::Value::from(g.name());
+    for (key, value) in [
+        ("before", r.before.map(gait)),
+        ("broke_at_s", r.broke_at_s.map(toml::Value::from)),
+        (
+            "maintained_again_at_s",
+            r.maintained_again_at_s.map(toml::Value::from),
+        ),
+        ("gait_again", r.gait_again.map(gait)),
+    ] {
+        if let Some(v) = value {
+            put(key, v);
+        }
+    }
+    put("cycles_after", (r.cycles_after as i64).into());
+    let (outcome, cycles, fell_at_s) = match r.outcome {
+        Outcome::Held => ("held", None, None),
+        Outcome::Recovered { cycles } => ("recovered", Some(cycles), None),
+        Outcome::Changed { cycles, .. } => ("changed", Some(cycles), None),
+        Outcome::Lost => ("lost", None, None),
+        Outcome::Fell { at_s } => ("fell", None, Some(at_s)),
+    };
+    put("outcome", outcome.into());
+    if let Some(c) = cycles {
+        put("cycles", (c as i64).into());
+    }
+    if let Some(at_s) = fell_at_s {
+        put("fell_at_s", at_s.into());
+    }
+    t
 }
 
 fn first_difference(prefix: &str, a: &toml::Table, b: &toml::Table) -> Option<String> {
