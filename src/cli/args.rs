@@ -397,7 +397,7 @@ fn parse_f64(s: &str) -> Result<f64, String> {
 fn parse_rule_param(s: &str, key: &str) -> Result<f64, String> {
     let param = quadgait_core::controller::rule_param(key)
         .ok_or_else(|| format!("no rule parameter {key}"))?;
-    param.check(parse_f64(s)?)
+    param.check(parse_f64(s)?).map_err(|e| e.to_string())
 }
 
 /// A number that `valid` accepts, or the usage error `why, got <value>`.

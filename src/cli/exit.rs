@@ -11,6 +11,8 @@
 
 use std::process::ExitCode;
 
+use quadgait_core::controller::rule::OutOfRange;
+use quadgait_core::model::input::Malformed;
 use quadgait_core::model::{ConfigError, MeshError, RobotError};
 use quadgait_run::output::OutputError;
 use quadgait_run::output::mjcf::ExportError;
@@ -19,6 +21,7 @@ use quadgait_run::run::merge::MergeError;
 use quadgait_run::run::provenance::ProvenanceError;
 use quadgait_run::run::sweep::SweepFileError;
 use quadgait_run::run::sweep_run::SweepError;
+use quadgait_run::run::table_lock::LockError;
 
 /// The input was wrong (exit 2): an error found after parsing, in what the user typed or
 /// configured.
@@ -53,6 +56,8 @@ fn is_input(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         || cause.is::<MeshError>()
         || cause.is::<SweepFileError>()
         || cause.is::<Refused>()
+        || cause.is::<Malformed>()
+        || cause.is::<OutOfRange>()
     {
         return Some(true);
     }
@@ -65,11 +70,14 @@ fn is_input(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
     if let Some(e) = cause.downcast_ref::<ExportError>() {
         return Some(!matches!(e, ExportError::Io { .. }));
     }
+    if cause.is::<LockError>() {
+        return Some(false);
+    }
     if let Some(e) = cause.downcast_ref::<SweepError>() {
-        return Some(matches!(e, SweepError::Input(_)));
+        return Some(e.is_input());
     }
     if let Some(e) = cause.downcast_ref::<MergeError>() {
-        return Some(matches!(e, MergeError::Input(_)));
+        return Some(e.is_input());
     }
     None
 }

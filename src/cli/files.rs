@@ -100,7 +100,7 @@ pub(super) fn record_recoveries(run_csv: &std::path::Path, result: &ConditionRes
 pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     let params = args.params.params();
-    params.validate().map_err(Usage::from_msg)?;
+    params.validate()?;
     let config_path = args
         .params
         .robot
@@ -226,7 +226,7 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
         sayln!("  {line}");
     }
     if let Some(out) = &args.out {
-        let _lock = quadgait_run::run::sweep_run::lock_if_a_sweep_writes(out)
+        let _lock = quadgait_run::run::table_lock::lock_if_a_sweep_writes(out)
             .map_err(anyhow::Error::msg)?;
         quadgait_run::run::sweep::write_table(out, &head, &rows).map_err(anyhow::Error::msg)?;
         sayln!("wrote {}", out.display());

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 
-use super::{AppArgs, CaptureArgs, Usage, refuse_overwriting_inputs, usage_error};
+use super::{AppArgs, CaptureArgs, refuse_overwriting_inputs, say, usage_error};
 use quadgait_gui::app::capture::{CaptureSpec, capture_times};
 use quadgait_run::run::provenance::Provenance;
 
@@ -17,13 +17,13 @@ const MAX_CAPTURE_FRAMES: usize = 36_000;
 pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     let params = args.params.params();
-    params.validate().map_err(Usage::from_msg)?;
+    params.validate()?;
     if let Some(why) = args.script.problem(&robot, params, f64::INFINITY) {
         return usage_error(&why);
     }
     let mut record = Provenance::new("app run");
     record.set_robot(&args.params.robot_path(), &args.params.config_overrides())?;
-    quadgait_gui::app::run(
+    let end = quadgait_gui::app::run(
         robot,
         quadgait_gui::app::AppOptions {
             params,
@@ -40,7 +40,13 @@ pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
             screenshot: args.screenshot,
         },
     )?;
-    Ok(ExitCode::SUCCESS)
+    for line in &end.report {
+        sayln!("{line}");
+    }
+    match end.error {
+        Some(e) => Err(e),
+        None => Ok(ExitCode::SUCCESS),
+    }
 }
 
 /// Frames drawn offscreen: a PNG, a numbered PNG sequence, or a GIF/MP4 clip. `--at-s` and
@@ -49,7 +55,7 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
     let robot = args.params.load_robot()?;
     refuse_overwriting_inputs(&args.out, &args.params.robot_path(), &robot.config)?;
     let params = args.params.params();
-    params.validate().map_err(Usage::from_msg)?;
+    params.validate()?;
     let extension = args.out.extension().and_then(|e| e.to_str()).unwrap_or("");
     if !["png", "gif", "mp4"].contains(&extension) {
         // The format is the extension's: a .jpg would get PNG bytes, a .webm PNG frames.

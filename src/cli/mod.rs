@@ -230,7 +230,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     }
     // A sweep writing the same table holds its lock; this run holds it too while it writes.
     let _sweep_lock = match &args.out {
-        Some(path) => quadgait_run::run::sweep_run::lock_if_a_sweep_writes(path)
+        Some(path) => quadgait_run::run::table_lock::lock_if_a_sweep_writes(path)
             .map_err(anyhow::Error::msg)?,
         None => None,
     };
@@ -255,7 +255,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     let wall = Instant::now();
     let result = run_condition_scheduled(&robot, params, &script, args.duration_s, &stop, |s| {
         match &mut writer {
-            Some(w) => w.write(s).map_err(|e| e.to_string()),
+            Some(w) => w.write(s),
             None => Ok(()),
         }
     })

@@ -20,12 +20,11 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
     if let Some(why) = overridden_by_an_axis(&args.params, &args.axes) {
         return usage_error(&why);
     }
-    let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
-        .map_err(Usage::from_msg)?;
+    let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)?;
     let shard = match args.shard {
         Some(s) => s,
         None => match Shard::from_slurm_env() {
-            Some(s) => s.map_err(Usage::from_msg)?,
+            Some(s) => s?,
             None => Shard::ALL,
         },
     };
@@ -84,6 +83,9 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
         append_log(&dir, &line);
     })?;
     bar.finish_and_clear();
+    for note in &outcome.notes {
+        eprintln!("note: {note}");
+    }
     sayln!(
         "{}: {} conditions ({} already there, {} run now) in {:.1} s on {} threads",
         outcome.table.display(),
@@ -191,12 +193,9 @@ fn ensemble_plan(
             "--ensemble takes at most one --param axis (its members are the second)".into(),
         );
     }
-    axes.push(SweepAxis::range(
-        SEED_KEY,
-        0.0,
-        f64::from(members - 1),
-        1.0,
-    )?);
+    axes.push(
+        SweepAxis::range(SEED_KEY, 0.0, f64::from(members - 1), 1.0).map_err(|e| e.to_string())?,
+    );
     overrides.push(ConfigOverride::number(JITTER_KEY, ensemble.jitter_rad));
     Ok((axes, overrides))
 }
@@ -255,8 +254,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
             Err(why) => return usage_error(&why),
         };
         let plan = SweepPlan {
-            theta: SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)
-                .map_err(Usage::from_msg)?,
+            theta: SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)?,
             axes,
             base: args.params.params(),
             robot_path: robot_path.clone(),
@@ -274,6 +272,9 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
                 &format!("{done}/{total} theta {:.2}: {:?}", row.theta_deg, row.gaits),
             );
         })?;
+        for note in &outcome.notes {
+            eprintln!("note: {note}");
+        }
         sayln!(
             "{} ({}): {} conditions ({} already there) in {:.1} s",
             r.name,
@@ -349,7 +350,7 @@ pub(super) fn merge(args: MergeArgs) -> Result<ExitCode> {
     if let Some(chart) = &args.chart {
         inputs.check(chart)?;
     }
-    let _lock = quadgait_run::run::sweep_run::lock_if_a_sweep_writes(&args.out)
+    let _lock = quadgait_run::run::table_lock::lock_if_a_sweep_writes(&args.out)
         .map_err(anyhow::Error::msg)?;
     let outcome = quadgait_run::run::merge::merge_shards(&args.inputs, &args.out)?;
     for note in &outcome.notes {

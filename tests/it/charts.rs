@@ -686,7 +686,7 @@ fn run_csv_round_trip_finds_the_simulations_own_episodes() {
         },
         120.0,
         &AtomicBool::new(false),
-        |s| writer.write(s).map_err(|e| e.to_string()),
+        |s| writer.write(s),
     )
     .expect("ran");
     writer.flush().expect("flushed");

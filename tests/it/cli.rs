@@ -314,9 +314,7 @@ fn a_diverging_simulation_stops_and_keeps_its_rows() {
     let body = sim.handles().body;
     sim.world_mut().bodies[body].set_translation(glam::Vec3::NAN, false);
     let stop = AtomicBool::new(false);
-    let result = run_simulation(sim, 10.0, 0.05, &stop, |s| {
-        writer.write(s).map_err(|e| e.to_string())
-    });
+    let result = run_simulation(sim, 10.0, 0.05, &stop, |s| writer.write(s));
     assert!(
         matches!(result.ending, Ending::Diverged(_)),
         "{:?}",

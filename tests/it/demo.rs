@@ -170,7 +170,7 @@ fn the_gait_band_shows_each_cycles_classification() {
     let stop = AtomicBool::new(false);
     run_condition(&robot, GaitParams::PAPER_WALK, 150.0, &stop, |s| {
         analyzer.push(s);
-        writer.write(s).map_err(|e| e.to_string())
+        writer.write(s)
     })
     .expect("runs");
     writer.flush().expect("flush");

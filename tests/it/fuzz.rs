@@ -89,10 +89,10 @@ proptest! {
         c in any_value(),
     ) {
         if let Err(e) = SweepAxis::parse(&format!("{key}={a}:{b}:{c}")) {
-            prop_assert!(!e.is_empty());
+            prop_assert!(!e.to_string().is_empty());
         }
         if let Err(e) = ParamChange::parse(&format!("{a}:{key}={b}")) {
-            prop_assert!(!e.is_empty());
+            prop_assert!(!e.to_string().is_empty());
         }
     }
 

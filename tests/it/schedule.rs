@@ -156,7 +156,7 @@ fn change_syntax() {
         ("1:sigma=nan", "not a number"),
         ("1:theta_deg=1,theta_deg=2", "given twice"),
     ] {
-        let e = ParamChange::parse(bad).expect_err(bad);
+        let e = ParamChange::parse(bad).expect_err(bad).to_string();
         assert!(e.contains(says), "'{bad}': {e}");
         assert!(!e.contains('\n'), "'{bad}': more than one line: {e}");
     }

@@ -6,7 +6,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use quadgait::controller::GaitParams;
 use quadgait::model::RobotConfig;
-use quadgait::run::sweep::{Shard, SweepAxis, header, merge_tables, read_table, write_table};
+use quadgait::run::merge::merge_tables;
+use quadgait::run::sweep::{Shard, SweepAxis, header, read_table, write_table};
 use quadgait::run::sweep_run::{SweepPlan, run_sweep};
 
 fn plan(dir: &Path, shard: Shard) -> SweepPlan {

@@ -65,7 +65,7 @@ impl GaitParams {
 
     /// Checks the ranges in which the rule is meaningful ([`rule::PAPER_RULE`]); the message
     /// names the parameter. The CLI's flag parsers check with the same descriptions.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), rule::OutOfRange> {
         RuleValues::check(self)
     }
 }

@@ -73,6 +73,21 @@ impl GaitController for Controller {
     }
 }
 
+/// A rule parameter outside the range in which the rule is meaningful: the input's fault.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{param} = {} {unit} must be in {range} ({basis})", crate::model::config::show_number(*.value))]
+pub struct OutOfRange {
+    /// The parameter, as typed (`theta_deg`).
+    pub param: &'static str,
+    /// The refused value.
+    pub value: f64,
+    /// Its unit.
+    pub unit: &'static str,
+    /// The accepted range as text: "(0, 30]".
+    pub range: String,
+    /// Where the range comes from.
+    pub basis: &'static str,
+}
 /// One parameter of a gait rule as every layer shows and checks it: the app's slider, the CLI's
 /// flag and `--change`/`--param` keys, the sweep's table column and the report.
 #[derive(Clone, Debug)]
@@ -123,19 +138,18 @@ impl RuleParam {
         format!("{open}{}, {}]", self.min, self.max)
     }
 
-    /// `v`, or the one-line reason the rule refuses it, naming the parameter and its range.
-    pub fn check(&self, v: f64) -> Result<f64, String> {
+    /// `v`, or why the rule refuses it, naming the parameter and its range.
+    pub fn check(&self, v: f64) -> Result<f64, OutOfRange> {
         if self.accepts(v) {
             Ok(v)
         } else {
-            Err(format!(
-                "{} = {} {} must be in {} ({})",
-                self.ascii,
-                crate::model::config::show_number(v),
-                self.unit,
-                self.range_text(),
-                self.source
-            ))
+            Err(OutOfRange {
+                param: self.ascii,
+                value: v,
+                unit: self.unit,
+                range: self.range_text(),
+                basis: self.source,
+            })
         }
     }
 
@@ -298,7 +312,7 @@ pub trait RuleValues {
     fn value(&self, key: &str) -> Option<f64>;
 
     /// Every value in its range, or the first refusal (naming the parameter).
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), OutOfRange> {
         for p in self.description().params {
             p.check(self.value(p.key).unwrap_or(f64::NAN))?;
         }

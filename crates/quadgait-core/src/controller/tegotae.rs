@@ -76,7 +76,7 @@ impl TegotaeParams {
 
     /// Checks the ranges in which the rule is meaningful ([`super::rule::TEGOTAE_RULE`]); the
     /// message names the parameter.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), super::rule::OutOfRange> {
         super::RuleValues::check(self)
     }
 }
@@ -245,7 +245,7 @@ impl TegotaeController {
     /// leg's reach (the first such point is named) or the parameters are out of range.
     pub fn new(config: &RobotConfig, paper_params: GaitParams) -> Result<Self, ConfigError> {
         let params = TegotaeParams::of(&config.tegotae);
-        params.validate().map_err(ConfigError::Model)?;
+        params.validate()?;
         let lag = config.controller.start_phase_lag_cycles;
         let build = |leg: Leg| {
             let geometry = LegGeometry::of(config, leg);

@@ -95,39 +95,84 @@ fn toe_collider(robot: &Robot, mass_kg: f64) -> ColliderBuilder {
 }
 
 /// Builds the robot standing with joint angles `start_joints_rad[leg] = [hip, knee]`, its body
-/// frame (the hip axes' height) at `body_height_m` above the floor.
+/// frame (the hip axes' height) at `body_height_m` above the floor. The parts are inserted in a
+/// fixed order (floor, body, weight, then each leg's links, hulls and joints), which fixes the
+/// solver's order and so the run.
 pub fn build_world(
     robot: &Robot,
     start_joints_rad: [[f32; 2]; 4],
     body_height_m: f32,
 ) -> Result<(PhysicsWorld, RobotHandles), ConfigError> {
     let cfg = &robot.config;
+    let mut world = empty_world(cfg);
+    let floor = world.colliders.insert(
+        ColliderBuilder::cuboid(FLOOR_HALF_SIZE_M, FLOOR_HALF_SIZE_M, 0.5)
+            .translation(Vec3::new(0.0, 0.0, -0.5))
+            .friction(cfg.contact.friction as f32)
+            .restitution(cfg.contact.restitution as f32)
+            .collision_groups(floor_groups()),
+    );
+    let mut parts = Vec::new();
+    let body_pos = Vec3::new(0.0, 0.0, body_height_m);
+    let body = insert_body(&mut world, robot, body_pos, &mut parts);
+    let mut legs = Vec::with_capacity(4);
+    for leg in Leg::ALL {
+        let start = start_joints_rad[leg.index()];
+        legs.push(insert_leg(
+            &mut world,
+            robot,
+            leg,
+            (body, body_pos),
+            start,
+            &mut parts,
+        ));
+    }
+    let joints = |j: fn(&LegHandles) -> Option<MultibodyJointHandle>| {
+        let v: Option<Vec<_>> = legs.iter().map(j).collect();
+        v.and_then(|v| v.try_into().ok())
+            .ok_or_else(|| ConfigError::Model("rapier refused a leg joint (kinematic loop)".into()))
+    };
+    let handles = RobotHandles {
+        body,
+        thighs: std::array::from_fn(|i| legs[i].thigh),
+        shanks: std::array::from_fn(|i| legs[i].shank),
+        toes: std::array::from_fn(|i| legs[i].toe),
+        hips: joints(|l| l.hip)?,
+        knees: joints(|l| l.knee)?,
+        floor,
+        parts,
+    };
+    pose_multibody(&mut world, &handles, start_joints_rad, &cfg.servo);
+    Ok((world, handles))
+}
+
+/// A world with the config's gravity, step, solver iterations and contact spring. The floor is
+/// fixed, so toe contacts use the static softness; both are set so that every contact has the
+/// config's stated spring.
+fn empty_world(cfg: &super::config::RobotConfig) -> PhysicsWorld {
     let mut world = PhysicsWorld::new();
     world.gravity = Vec3::new(0.0, 0.0, -cfg.physics.gravity_m_s2 as f32);
-    world.integration_parameters.dt = cfg.physics.physics_dt_s() as f32;
-    world.integration_parameters.num_solver_iterations = cfg.physics.solver_iterations;
-    world.integration_parameters.num_internal_pgs_iterations = cfg.physics.internal_pgs_iterations;
-    // The floor is fixed, so toe contacts use the static softness; both are set so that every
-    // contact has the config's stated spring.
+    let p = &mut world.integration_parameters;
+    p.dt = cfg.physics.physics_dt_s() as f32;
+    p.num_solver_iterations = cfg.physics.solver_iterations;
+    p.num_internal_pgs_iterations = cfg.physics.internal_pgs_iterations;
     let softness = SpringCoefficients::new(
         cfg.contact.natural_frequency_hz as f32,
         cfg.contact.damping_ratio as f32,
     );
-    world.integration_parameters.contact_softness = softness;
-    world.integration_parameters.static_contact_softness = softness;
+    p.contact_softness = softness;
+    p.static_contact_softness = softness;
+    world
+}
 
-    let friction = cfg.contact.friction as f32;
-    let restitution = cfg.contact.restitution as f32;
-    let floor = world.colliders.insert(
-        ColliderBuilder::cuboid(FLOOR_HALF_SIZE_M, FLOOR_HALF_SIZE_M, 0.5)
-            .translation(Vec3::new(0.0, 0.0, -0.5))
-            .friction(friction)
-            .restitution(restitution)
-            .collision_groups(floor_groups()),
-    );
-
-    let mut parts = Vec::new();
-    let body_pos = Vec3::new(0.0, 0.0, body_height_m);
+/// The body structure at `body_pos` with its hull and the weight's.
+fn insert_body(
+    world: &mut PhysicsWorld,
+    robot: &Robot,
+    body_pos: Vec3,
+    parts: &mut Vec<(PartKind, Option<Leg>, ColliderHandle)>,
+) -> RigidBodyHandle {
+    let cfg = &robot.config;
     let body = world.bodies.insert(
         RigidBodyBuilder::dynamic()
             .translation(body_pos)
@@ -138,8 +183,8 @@ pub fn build_world(
         cfg.body.mass_kg,
         Some(v(cfg.body.com_mm)),
     )
-    .friction(friction)
-    .restitution(restitution);
+    .friction(cfg.contact.friction as f32)
+    .restitution(cfg.contact.restitution as f32);
     let c = world
         .colliders
         .insert_with_parent(body_collider, body, &mut world.bodies);
@@ -150,36 +195,57 @@ pub fn build_world(
         .colliders
         .insert_with_parent(weight_collider, body, &mut world.bodies);
     parts.push((PartKind::Weight, None, c));
+    body
+}
 
+/// A servo joint at `anchor1` on its parent, as the config's servo model drives it.
+fn servo_joint(servo: &ServoConfig, anchor1: Vec3, target: f32) -> RevoluteJointBuilder {
+    let joint = RevoluteJointBuilder::new(JOINT_AXIS)
+        .local_anchor1(anchor1)
+        .local_anchor2(Vec3::ZERO)
+        .contacts_enabled(false);
+    let max_torque = servo.max_torque_nm as f32;
+    match servo.model {
+        ServoModel::Spring => joint,
+        ServoModel::Motor => joint
+            .motor_model(MotorModel::ForceBased)
+            .motor_position(
+                target,
+                servo.stiffness_nm_per_rad as f32,
+                servo.damping_nms_per_rad as f32,
+            )
+            .motor_max_force(max_torque),
+        // Starts at rest; `Simulation` sets the loop's target speed before every step.
+        ServoModel::PositionLoop => joint
+            .motor_model(MotorModel::ForceBased)
+            .motor_velocity(0.0, servo.loop_velocity_gain_nms_per_rad as f32)
+            .motor_max_force(max_torque),
+    }
+}
+
+/// One leg's links, toe and joints as inserted.
+struct LegHandles {
+    thigh: RigidBodyHandle,
+    shank: RigidBodyHandle,
+    toe: ColliderHandle,
+    hip: Option<MultibodyJointHandle>,
+    knee: Option<MultibodyJointHandle>,
+}
+
+/// One leg on `body` (at `body_pos`): thigh and shank with their hulls, the sensor and the toe,
+/// the hip and knee servos at the start angles `[hip, knee]`.
+fn insert_leg(
+    world: &mut PhysicsWorld,
+    robot: &Robot,
+    leg: Leg,
+    (body, body_pos): (RigidBodyHandle, Vec3),
+    [q_hip, q_knee]: [f32; 2],
+    parts: &mut Vec<(PartKind, Option<Leg>, ColliderHandle)>,
+) -> LegHandles {
+    let cfg = &robot.config;
     let l = &cfg.leg;
     let thigh_m = (l.thigh_length_mm * 1e-3) as f32;
     let shank_m = (l.shank_length_mm * 1e-3) as f32;
-    let servo = &cfg.servo;
-    let (kp, kd, max_torque) = (
-        servo.stiffness_nm_per_rad as f32,
-        servo.damping_nms_per_rad as f32,
-        servo.max_torque_nm as f32,
-    );
-    let velocity_gain = servo.loop_velocity_gain_nms_per_rad as f32;
-    let servo_joint = |anchor1: Vec3, target: f32| {
-        let joint = RevoluteJointBuilder::new(JOINT_AXIS)
-            .local_anchor1(anchor1)
-            .local_anchor2(Vec3::ZERO)
-            .contacts_enabled(false);
-        match servo.model {
-            ServoModel::Spring => joint,
-            ServoModel::Motor => joint
-                .motor_model(MotorModel::ForceBased)
-                .motor_position(target, kp, kd)
-                .motor_max_force(max_torque),
-            // Starts at rest; `Simulation` sets the loop's target speed before every step.
-            ServoModel::PositionLoop => joint
-                .motor_model(MotorModel::ForceBased)
-                .motor_velocity(0.0, velocity_gain)
-                .motor_max_force(max_torque),
-        }
-    };
-
     // Thigh and shank floor contacts only matter once the robot has fallen, yet their hulls
     // produce ~33 speculative contact points per step against the floor (measured), 8x the toes'
     // 4, each a multibody constraint: `contact.leg_links_collide = false` skips them.
@@ -188,112 +254,75 @@ pub fn build_world(
     } else {
         InteractionGroups::none()
     };
-    let mut thighs = [body; 4];
-    let mut shanks = [body; 4];
-    let mut toes = [floor; 4];
-    let mut hips = Vec::with_capacity(4);
-    let mut knees = Vec::with_capacity(4);
-    for leg in Leg::ALL {
-        let i = leg.index();
-        let hip_anchor = Vec3::new(
-            leg.fore_aft_sign() * (cfg.body.hip_x_mm * 1e-3) as f32,
-            leg.side_sign() * (cfg.body.leg_plane_y_mm * 1e-3) as f32,
-            0.0,
-        );
-        // Initial placements are refined by forward kinematics below.
-        let thigh = world.bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .translation(body_pos + hip_anchor)
-                .can_sleep(false),
-        );
-        let c = world.colliders.insert_with_parent(
-            hull_collider(robot.mesh(PartKind::Thigh), l.thigh_mass_kg, None)
-                .collision_groups(leg_link_groups),
-            thigh,
-            &mut world.bodies,
-        );
-        parts.push((PartKind::Thigh, Some(leg), c));
-        let shank = world.bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .translation(body_pos + hip_anchor - Vec3::Z * thigh_m)
-                .can_sleep(false),
-        );
-        let toe_centre = Vec3::new(0.0, 0.0, -shank_m);
-        let c = world.colliders.insert_with_parent(
-            hull_collider(
-                robot.mesh(PartKind::Shank),
-                l.shank_mass_kg,
-                Some(Vec3::new(
-                    0.0,
-                    0.0,
-                    -(l.shank_com_below_knee_mm * 1e-3) as f32,
-                )),
-            )
-            .collision_groups(leg_link_groups),
-            shank,
-            &mut world.bodies,
-        );
-        parts.push((PartKind::Shank, Some(leg), c));
-        if l.sensor_mass_kg > 0.0 {
-            let c = world.colliders.insert_with_parent(
-                hull_collider(robot.mesh(PartKind::Sensor), l.sensor_mass_kg, None)
-                    .translation(toe_centre)
-                    // The sensor sits just above the toe sphere, always inside rapier's 2 cm
-                    // contact-prediction band: its speculative floor contacts cost a quarter of
-                    // the step (measured 10.9k → 14.4k steps/s at 1 iteration) and it can never
-                    // touch the floor before the toe does.
-                    .collision_groups(InteractionGroups::none()),
-                shank,
-                &mut world.bodies,
-            );
-            parts.push((PartKind::Sensor, Some(leg), c));
-        }
-        let toe = world.colliders.insert_with_parent(
-            toe_collider(robot, l.toe_mass_kg)
-                .translation(toe_centre)
-                .friction(friction)
-                .restitution(restitution),
-            shank,
-            &mut world.bodies,
-        );
-        parts.push((PartKind::Toe, Some(leg), toe));
-        let [q_hip, q_knee] = start_joints_rad[i];
-        let hip = world
-            .multibody_joints
-            .insert(body, thigh, servo_joint(hip_anchor, q_hip), true);
-        let knee = world.multibody_joints.insert(
-            thigh,
-            shank,
-            servo_joint(Vec3::new(0.0, 0.0, -thigh_m), q_knee),
-            true,
-        );
-        thighs[i] = thigh;
-        shanks[i] = shank;
-        toes[i] = toe;
-        hips.push(hip);
-        knees.push(knee);
-    }
-    let joints =
-        |v: Vec<Option<MultibodyJointHandle>>| -> Result<[MultibodyJointHandle; 4], ConfigError> {
-            let v: Option<Vec<_>> = v.into_iter().collect();
-            v.and_then(|v| v.try_into().ok()).ok_or_else(|| {
-                ConfigError::Model("rapier refused a leg joint (kinematic loop)".into())
-            })
-        };
-    let hips = joints(hips)?;
-    let knees = joints(knees)?;
-    let handles = RobotHandles {
-        body,
-        thighs,
-        shanks,
-        toes,
-        hips,
-        knees,
-        floor,
-        parts,
+    let hip_anchor = Vec3::new(
+        leg.fore_aft_sign() * (cfg.body.hip_x_mm * 1e-3) as f32,
+        leg.side_sign() * (cfg.body.leg_plane_y_mm * 1e-3) as f32,
+        0.0,
+    );
+    let mut attach = |world: &mut PhysicsWorld, kind, collider, link| {
+        let c = world
+            .colliders
+            .insert_with_parent(collider, link, &mut world.bodies);
+        parts.push((kind, Some(leg), c));
+        c
     };
-    pose_multibody(&mut world, &handles, start_joints_rad, servo);
-    Ok((world, handles))
+    // Initial placements are refined by forward kinematics (`pose_multibody`).
+    let thigh = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(body_pos + hip_anchor)
+            .can_sleep(false),
+    );
+    let thigh_hull = hull_collider(robot.mesh(PartKind::Thigh), l.thigh_mass_kg, None)
+        .collision_groups(leg_link_groups);
+    attach(world, PartKind::Thigh, thigh_hull, thigh);
+    let shank = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(body_pos + hip_anchor - Vec3::Z * thigh_m)
+            .can_sleep(false),
+    );
+    let toe_centre = Vec3::new(0.0, 0.0, -shank_m);
+    let shank_com = Vec3::new(0.0, 0.0, -(l.shank_com_below_knee_mm * 1e-3) as f32);
+    let shank_hull = hull_collider(
+        robot.mesh(PartKind::Shank),
+        l.shank_mass_kg,
+        Some(shank_com),
+    )
+    .collision_groups(leg_link_groups);
+    attach(world, PartKind::Shank, shank_hull, shank);
+    if l.sensor_mass_kg > 0.0 {
+        let sensor = hull_collider(robot.mesh(PartKind::Sensor), l.sensor_mass_kg, None)
+            .translation(toe_centre)
+            // The sensor sits just above the toe sphere, always inside rapier's 2 cm
+            // contact-prediction band: its speculative floor contacts cost a quarter of the step
+            // (measured 10.9k → 14.4k steps/s at 1 iteration) and it can never touch the floor
+            // before the toe does.
+            .collision_groups(InteractionGroups::none());
+        attach(world, PartKind::Sensor, sensor, shank);
+    }
+    let toe_ball = toe_collider(robot, l.toe_mass_kg)
+        .translation(toe_centre)
+        .friction(cfg.contact.friction as f32)
+        .restitution(cfg.contact.restitution as f32);
+    let toe = attach(world, PartKind::Toe, toe_ball, shank);
+    let hip = world.multibody_joints.insert(
+        body,
+        thigh,
+        servo_joint(&cfg.servo, hip_anchor, q_hip),
+        true,
+    );
+    let knee = world.multibody_joints.insert(
+        thigh,
+        shank,
+        servo_joint(&cfg.servo, Vec3::new(0.0, 0.0, -thigh_m), q_knee),
+        true,
+    );
+    LegHandles {
+        thigh,
+        shank,
+        toe,
+        hip,
+        knee,
+    }
 }
 
 /// Sets the start joint angles, the armature, and zero passive damping, then moves every link to

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::input::{MAX_CONFIG_BYTES, read_input_text};
+use super::input::{MAX_CONFIG_BYTES, Malformed, read_input_text};
 
 use super::config::{
     ContactConfig, ControllerKind, RobotConfig, TegotaeConfig, default_loop_max_speed_rad_s,
@@ -43,6 +43,9 @@ pub enum ConfigError {
     /// The model could not be assembled.
     #[error("robot model: {0}")]
     Model(String),
+    /// A gait rule's parameter is out of the rule's range.
+    #[error("robot model: {0}")]
+    Rule(#[from] crate::controller::rule::OutOfRange),
     /// The toe trajectory asks for a point the leg cannot reach.
     #[error("robot config: trajectory point ({x_mm:.1}, {z_mm:.1}) mm is out of the leg's reach")]
     Unreachable {
@@ -64,13 +67,13 @@ pub struct ConfigOverride {
 
 impl ConfigOverride {
     /// Parses `key=value`, the value in TOML syntax (a bare word is taken as a string).
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, Malformed> {
         let (key, raw) = text
             .split_once('=')
-            .ok_or_else(|| format!("'{text}' is not KEY=VALUE"))?;
+            .ok_or_else(|| Malformed(format!("'{text}' is not KEY=VALUE")))?;
         let key = key.trim();
         if key.is_empty() || key.split('.').any(str::is_empty) {
-            return Err(format!("'{key}' is not a dotted config key"));
+            return Err(Malformed(format!("'{key}' is not a dotted config key")));
         }
         let raw = raw.trim();
         let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))

@@ -41,3 +41,17 @@ pub fn read_input_text(path: &Path, max_bytes: u64) -> io::Result<String> {
     open_input(path, max_bytes)?.read_to_string(&mut text)?;
     Ok(text)
 }
+
+/// Text the user gave — a flag's value, a `KEY=VALUE`, a `--push` or `--change` spec, a row of a
+/// file read as input — that does not say what it must: always the input's fault (exit 2 in
+/// the CLI), with the one line that says what was expected.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct Malformed(pub String);
+
+impl Malformed {
+    /// The error `why` describes.
+    pub fn new(why: impl Into<String>) -> Self {
+        Malformed(why.into())
+    }
+}

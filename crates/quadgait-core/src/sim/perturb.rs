@@ -8,6 +8,7 @@ use glam::{DVec3, Vec3};
 use rapier3d::prelude::*;
 
 use super::Simulation;
+use crate::model::input::Malformed;
 
 /// A push: `force_n` on the body's centre of mass from `at_s` for `duration_s` (whole control
 /// steps, so the impulse delivered is exactly `force_n × steps × dt`).
@@ -58,48 +59,54 @@ impl Push {
 
     /// Parses `AT_S:FX,FY,FZ[:DURATION_S]` (newtons, seconds), e.g. `100:3,0,0` (3 N forward for
     /// 0.1 s) or `100:0,2,0:0.2` (2 N to the left for 0.2 s).
-    pub fn parse(s: &str) -> Result<Self, String> {
+    pub fn parse(s: &str) -> Result<Self, Malformed> {
         let form = "expected AT_S:FX,FY,FZ[:DURATION_S] (newtons, seconds), e.g. 100:3,0,0";
         let parts: Vec<&str> = s.split(':').collect();
         if !(2..=3).contains(&parts.len()) {
-            return Err(format!("'{s}': {form}"));
+            return Err(Malformed(format!("'{s}': {form}")));
         }
-        let number = |text: &str, what: &str| -> Result<f64, String> {
+        let number = |text: &str, what: &str| -> Result<f64, Malformed> {
             text.trim()
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("'{text}' is not a finite {what} (in '{s}'; {form})"))
+                .ok_or_else(|| {
+                    Malformed(format!(
+                        "'{text}' is not a finite {what} (in '{s}'; {form})"
+                    ))
+                })
         };
         let at_s = number(parts[0], "time")?;
         if at_s < 0.0 {
-            return Err(format!("a push at {at_s} s is before the start (in '{s}')"));
+            return Err(Malformed(format!(
+                "a push at {at_s} s is before the start (in '{s}')"
+            )));
         }
         let f: Vec<f64> = parts[1]
             .split(',')
             .map(|c| number(c, "force"))
             .collect::<Result<_, _>>()?;
         let [fx, fy, fz] = f[..] else {
-            return Err(format!(
+            return Err(Malformed(format!(
                 "'{}' is not three forces FX,FY,FZ (in '{s}')",
                 parts[1]
-            ));
+            )));
         };
         let force_n = DVec3::new(fx, fy, fz);
         if force_n.length() > MAX_PUSH_N {
-            return Err(format!(
+            return Err(Malformed(format!(
                 "a push of {:.0} N is more than {MAX_PUSH_N} N (the robot weighs about 10 N)",
                 force_n.length()
-            ));
+            )));
         }
         let duration_s = match parts.get(2) {
             Some(d) => number(d, "duration")?,
             None => Self::DEFAULT_DURATION_S,
         };
         if !(duration_s > 0.0 && duration_s <= MAX_PUSH_S) {
-            return Err(format!(
+            return Err(Malformed(format!(
                 "a push lasting {duration_s} s must last more than 0 and at most {MAX_PUSH_S} s"
-            ));
+            )));
         }
         Ok(Push {
             at_s,

@@ -10,15 +10,16 @@ use anyhow::{Context, Result, bail};
 
 use crate::app::ui::UiState;
 use crate::app::ui::compose::{Compositor, draw_ui_offscreen};
+use crate::app::worker::{Speed, Status, Telemetry};
 use crate::render::offscreen::{Gpu, Image, OFFSCREEN_FORMAT, OffscreenTarget};
 use crate::render::{Camera, CameraPreset, Frame, Renderer};
 use quadgait_core::analysis::CurrentGait;
-use quadgait_core::analysis::{DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
 use quadgait_core::controller::GaitParams;
 use quadgait_core::model::Robot;
 use quadgait_core::sim::{Simulation, Snapshot, StepSample};
 use quadgait_run::output::clip::{ClipFormat, ClipWriter};
-use quadgait_run::run::script::{RunEvent, Script};
+use quadgait_run::run::script::Script;
+use quadgait_run::run::session::Session;
 
 /// The scene renderer on a headless device, with its offscreen target.
 pub struct OffscreenScene {
@@ -89,39 +90,38 @@ pub fn simulate_to_times(
     times_s: &[f64],
     on_frame: impl FnMut(usize, &Snapshot) -> Result<()>,
 ) -> Result<()> {
-    simulate_with_samples(
+    let mut on_frame = on_frame;
+    simulate_session(
         robot,
         params,
         &Script::default(),
         times_s,
-        |_, _| {},
-        on_frame,
+        |_| {},
+        |i, session| on_frame(i, &session.sim().snapshot()),
     )
 }
 
-/// [`simulate_to_times`] with `script`'s events applied at their times, handing every step's
-/// sample (and the events applied before it) to `on_sample`. Frame times are on the
-/// simulation's clock.
-pub fn simulate_with_samples(
+/// [`simulate_to_times`] as a [`Session`] running `script`, handing every step's sample to
+/// `on_sample` and the session itself (its snapshot, analysis and events) to `on_frame`. Frame
+/// times are on the simulation's clock.
+pub fn simulate_session(
     robot: &Robot,
     params: GaitParams,
     script: &Script,
     times_s: &[f64],
-    mut on_sample: impl FnMut(&StepSample, Vec<RunEvent>),
-    mut on_frame: impl FnMut(usize, &Snapshot) -> Result<()>,
+    mut on_sample: impl FnMut(&StepSample),
+    mut on_frame: impl FnMut(usize, &Session) -> Result<()>,
 ) -> Result<()> {
-    let mut sim = Simulation::new(robot, params)?;
-    let mut cursor = script.cursor(sim.dt_s());
+    let mut session = Session::start(robot, params, script.clone())?;
     for (i, &t) in times_s.iter().enumerate() {
-        let steps = (t / sim.dt_s()).round() as u64;
-        while sim.step_index() < steps {
-            let events = cursor.apply_due(&mut sim);
-            let s = sim
+        let steps = (t / session.sim().dt_s()).round() as u64;
+        while session.sim().step_index() < steps {
+            let s = session
                 .step()
                 .with_context(|| format!("simulating to {t} s for frame {i}"))?;
-            on_sample(&s, events);
+            on_sample(&s);
         }
-        on_frame(i, &sim.snapshot())?;
+        on_frame(i, &session)?;
     }
     Ok(())
 }
@@ -207,13 +207,14 @@ pub fn capture(
     let mut written = Vec::new();
     if !spec.with_ui {
         let mut scene = OffscreenScene::new(robot, spec.size)?;
-        simulate_with_samples(
+        simulate_session(
             robot,
             params,
             script,
             &spec.times_s,
-            |_, _| {},
-            |i, snap| {
+            |_| {},
+            |i, session| {
+                let snap = &session.sim().snapshot();
                 let image = scene.draw(snap, camera_for(spec.preset, snap));
                 written.extend(frames.write(i, &image)?);
                 Ok(())
@@ -225,47 +226,64 @@ pub fn capture(
     let mut compositor = Compositor::new(&gpu.device, OFFSCREEN_FORMAT, robot);
     let ctx = egui::Context::default();
     crate::app::ui::install_fonts(&ctx);
-    let threshold_n = robot.config.controller.contact_threshold_n;
-    let mut state = UiState::new(params, threshold_n);
+    let mut state = UiState::new(params, robot.config.controller.contact_threshold_n);
     state.offscreen = true;
     state.set_robot(&robot.config);
     state.camera = Camera::preset(spec.preset, glam::Vec3::ZERO);
     state.span_s = spec.plot_span_s;
-    // The samples since the last frame, the events, and the gait analysis of all of them.
-    let seen = std::cell::RefCell::new((
-        GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, threshold_n),
-        Vec::new(),
-        Vec::new(),
-    ));
-    simulate_with_samples(
+    // The samples since the last frame; the UI takes them, and what else happened since, as the
+    // window takes the worker's telemetry.
+    let samples = std::cell::RefCell::new(Vec::new());
+    let mut published = Published::default();
+    simulate_session(
         robot,
         params,
         script,
         &spec.times_s,
-        |s, events| {
-            let mut seen = seen.borrow_mut();
-            seen.0.push(s);
-            seen.1.push(*s);
-            seen.2.extend(events);
-        },
-        |i, snap| {
-            let mut seen = seen.borrow_mut();
-            state.absorb_samples(&seen.1, snap.clone());
-            seen.1.clear();
-            state.gait = CurrentGait::of(&seen.0);
-            state.cycles = seen.0.cycles().to_vec();
-            state.events = seen.2.clone();
+        |s| samples.borrow_mut().push(*s),
+        |i, session| {
+            state.absorb(published.telemetry(session, samples.take()));
             // The sliders show the parameters the changes so far have set.
-            state.params = state.events.iter().fold(params, |p, e| match e {
-                RunEvent::Change(c) => c.apply(p),
-                RunEvent::Push(_) => p,
-            });
+            state.params = session.sim().params();
             let image = draw_ui_offscreen(&gpu, &mut compositor, &ctx, &mut state, spec.size);
             written.extend(frames.write(i, &image)?);
             Ok(())
         },
     )?;
     frames.finish(written, spec)
+}
+
+/// How much of a session's cycles and events a capture has handed to its UI already.
+#[derive(Default)]
+struct Published {
+    cycles: usize,
+    events: usize,
+}
+
+impl Published {
+    /// What the worker would publish of `session` now, with the `samples` since the last frame.
+    fn telemetry(&mut self, session: &Session, samples: Vec<StepSample>) -> Telemetry {
+        let analyzer = session.analyzer();
+        let cycles = analyzer.cycles()[self.cycles..].to_vec();
+        let events = session.events()[self.events..].to_vec();
+        self.cycles = analyzer.cycles().len();
+        self.events = session.events().len();
+        Telemetry {
+            run_id: 0,
+            snapshot: session.sim().snapshot(),
+            samples,
+            params: session.sim().params(),
+            status: Status::Running,
+            speed: Speed::RealTime(1.0),
+            real_time_factor: 0.0,
+            steps_per_s: 0.0,
+            gait: CurrentGait::of(analyzer),
+            notices: Vec::new(),
+            cycles,
+            events,
+            fast_forward: false,
+        }
+    }
 }
 
 /// What `bench --render` measured.

@@ -77,9 +77,19 @@ struct App {
     recorder: Option<record::Recorder>,
 }
 
+/// How the window's run ended: the lines to report (a finished clip, the frame-time summary of
+/// `exit_after_frames`) and the failure that closed it, if one did.
+#[derive(Debug)]
+pub struct AppEnd {
+    /// One line each, for the command line to print.
+    pub report: Vec<String>,
+    /// What closed the window, if it was a failure.
+    pub error: Option<anyhow::Error>,
+}
+
 /// Runs the app until the window closes (or `exit_after_frames`). No display → an error that
 /// says what to do instead.
-pub fn run(robot: Robot, options: AppOptions) -> Result<()> {
+pub fn run(robot: Robot, options: AppOptions) -> Result<AppEnd> {
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
         .map_err(|e| {
@@ -120,16 +130,17 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<()> {
         .context("the window's event loop failed")?;
     // Joins the simulation thread before returning; a clip being recorded is finished.
     drop(app.worker.take());
+    let mut report = Vec::new();
     if let Some(r) = app.recorder.take() {
-        println!("{}", r.finish());
+        report.push(r.finish());
     }
     if app.options.exit_after_frames.is_some() {
-        println!("{}", app.summary());
+        report.push(app.summary());
     }
-    match app.error {
-        Some(e) => Err(e),
-        None => Ok(()),
-    }
+    Ok(AppEnd {
+        report,
+        error: app.error.take(),
+    })
 }
 
 impl App {

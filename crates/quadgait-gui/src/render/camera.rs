@@ -37,15 +37,18 @@ impl CameraPreset {
 }
 
 impl std::str::FromStr for CameraPreset {
-    type Err = String;
+    type Err = quadgait_core::model::input::Malformed;
 
-    fn from_str(s: &str) -> Result<Self, String> {
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
         Self::ALL
             .into_iter()
             .find(|p| p.name() == s)
             .ok_or_else(|| {
                 let names: Vec<&str> = Self::ALL.iter().map(|p| p.name()).collect();
-                format!("camera must be one of {}, got '{s}'", names.join(", "))
+                quadgait_core::model::input::Malformed(format!(
+                    "camera must be one of {}, got '{s}'",
+                    names.join(", ")
+                ))
             })
     }
 }

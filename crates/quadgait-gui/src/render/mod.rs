@@ -19,6 +19,7 @@
 
 pub mod camera;
 pub mod offscreen;
+mod passes;
 mod pipelines;
 
 use std::ops::Range;
@@ -306,6 +307,31 @@ impl Renderer {
         let size = (size.0.max(1), size.1.max(1));
         self.frame_size = Some(size);
         let snap = frame.snapshot;
+        self.write_instances(queue, snap);
+        let view_proj = frame.camera.view_proj(size.0 as f32 / size.1 as f32);
+        self.rect = self.robot_rect(snap, view_proj, size);
+        let rect = self.rect.unwrap_or(PixelRect {
+            x0: 0,
+            y0: 0,
+            w: size.0,
+            h: size.1,
+        });
+        let mut globals = scene_globals(frame, view_proj, rect);
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        globals.view_proj = (sub_frustum(rect, size) * view_proj).to_cols_array_2d();
+        queue.write_buffer(&self.rect_globals, 0, bytemuck::bytes_of(&globals));
+        if self.rect.is_some()
+            && self
+                .rect_targets
+                .as_ref()
+                .is_none_or(|t| t.size != (rect.w, rect.h))
+        {
+            self.rect_targets = Some(self.create_rect_targets(device, (rect.w, rect.h)));
+        }
+    }
+
+    /// Each part's pose and colour (toes by their load) as an instance, and which mesh it draws.
+    fn write_instances(&mut self, queue: &wgpu::Queue, snap: &Snapshot) {
         let instances: Vec<Instance> = snap
             .parts
             .iter()
@@ -326,58 +352,6 @@ impl Renderer {
             .map(|p| part_index(p.kind))
             .collect();
         queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&instances));
-
-        let cam = frame.camera;
-        let aspect = size.0 as f32 / size.1 as f32;
-        let view_proj = cam.view_proj(aspect);
-        let light = LIGHT_DIR.normalize();
-        let centre = Vec3::new(snap.body_position_m.x, snap.body_position_m.y, 0.05);
-        let light_view =
-            glam::camera::rh::view::look_at_mat4(centre + light * 2.0, centre, Vec3::X);
-        let e = SHADOW_HALF_EXTENT_M;
-        let light_proj = glam::camera::rh::proj::directx::orthographic(-e, e, -e, e, 0.5, 4.0);
-        // Shadows fall from the parts (≤ 0.15 m up) away from the light: the shadowed square is
-        // the shadow map's square, shifted along the light's ground direction.
-        let shift = -Vec3::new(light.x, light.y, 0.0) / light.z * 0.08;
-        let eye = cam.eye_m();
-        self.rect = self.robot_rect(snap, view_proj, size);
-        let rect = self.rect.unwrap_or(PixelRect {
-            x0: 0,
-            y0: 0,
-            w: size.0,
-            h: size.1,
-        });
-        let mut globals = Globals {
-            view_proj: view_proj.to_cols_array_2d(),
-            light_view_proj: (light_proj * light_view).to_cols_array_2d(),
-            camera_pos: [eye.x, eye.y, eye.z, 1.0],
-            light_dir: [light.x, light.y, light.z, AMBIENT],
-            ground: [
-                cam.target_m.x.round(),
-                cam.target_m.y.round(),
-                GROUND_HALF_EXTENT_M,
-                FOG_DISTANCE_M,
-            ],
-            sky: [SKY_RGB[0], SKY_RGB[1], SKY_RGB[2], 1.0],
-            square: [
-                centre.x + shift.x,
-                centre.y + shift.y,
-                SHADOW_HALF_EXTENT_M,
-                0.0,
-            ],
-            rect: [rect.x0 as f32, rect.y0 as f32, rect.w as f32, rect.h as f32],
-        };
-        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
-        globals.view_proj = (sub_frustum(rect, size) * view_proj).to_cols_array_2d();
-        queue.write_buffer(&self.rect_globals, 0, bytemuck::bytes_of(&globals));
-        if self.rect.is_some()
-            && self
-                .rect_targets
-                .as_ref()
-                .is_none_or(|t| t.size != (rect.w, rect.h))
-        {
-            self.rect_targets = Some(self.create_rect_targets(device, (rect.w, rect.h)));
-        }
     }
 
     /// The robot's bounding box projected to the frame, with a margin, rounded up to
@@ -507,57 +481,14 @@ impl Renderer {
         queue.submit([encoder.finish()]);
     }
 
-    /// Records the frame into `encoder`, drawing into `view` (of the size given to `prepare`).
+    /// Records the frame into `encoder`, drawing into `view` (of the size given to `prepare`):
+    /// the shadow map, the floor, and the robot in its MSAA rectangle blitted over the floor.
     pub fn render(&self, encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView) {
         let Some(frame_size) = self.frame_size else {
             return;
         };
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("shadow pass"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.shadow_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.pipelines.shadow);
-            pass.set_bind_group(0, &self.globals_group, &[]);
-            self.draw_parts(&mut pass);
-        }
-        let [r, g, b] = SKY_RGB.map(f64::from);
-        let sky = wgpu::Color { r, g, b, a: 1.0 };
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("floor pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(sky),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_bind_group(0, &self.globals_group, &[]);
-            pass.set_bind_group(1, &self.shadow_group, &[]);
-            pass.set_pipeline(&self.pipelines.ground);
-            pass.draw(0..6, 0..1);
-            pass.set_pipeline(&self.pipelines.ground_shadowed);
-            pass.draw(0..6, 1..2);
-        }
+        self.shadow_pass(encoder);
+        self.floor_pass(encoder, view);
         let (Some(rect), Some(targets)) = (self.rect, &self.rect_targets) else {
             return;
         };
@@ -567,67 +498,43 @@ impl Renderer {
         {
             return;
         }
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("robot pass (MSAA rectangle)"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &targets.msaa,
-                    depth_slice: None,
-                    resolve_target: Some(&targets.resolved),
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(sky),
-                        store: wgpu::StoreOp::Discard,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &targets.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_bind_group(0, &self.rect_globals_group, &[]);
-            pass.set_bind_group(1, &self.shadow_group, &[]);
-            // Parts first, so the depth test spares the floor's shading under them.
-            pass.set_pipeline(&self.pipelines.mesh);
-            self.draw_parts(&mut pass);
-            pass.set_pipeline(&self.pipelines.ground_msaa);
-            pass.draw(0..6, 0..1);
-        }
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("blit MSAA rectangle"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_viewport(
-            rect.x0 as f32,
-            rect.y0 as f32,
-            rect.w as f32,
-            rect.h as f32,
+        self.robot_pass(encoder, targets);
+        self.blit_pass(encoder, view, rect, targets);
+    }
+}
+
+/// The frame's uniforms: the camera, the light and its shadow map's square (following the
+/// robot), the floor, the sky, and the MSAA rectangle `rect`.
+fn scene_globals(frame: &Frame<'_>, view_proj: Mat4, rect: PixelRect) -> Globals {
+    let (cam, snap) = (frame.camera, frame.snapshot);
+    let light = LIGHT_DIR.normalize();
+    let centre = Vec3::new(snap.body_position_m.x, snap.body_position_m.y, 0.05);
+    let light_view = glam::camera::rh::view::look_at_mat4(centre + light * 2.0, centre, Vec3::X);
+    let e = SHADOW_HALF_EXTENT_M;
+    let light_proj = glam::camera::rh::proj::directx::orthographic(-e, e, -e, e, 0.5, 4.0);
+    // Shadows fall from the parts (≤ 0.15 m up) away from the light: the shadowed square is the
+    // shadow map's square, shifted along the light's ground direction.
+    let shift = -Vec3::new(light.x, light.y, 0.0) / light.z * 0.08;
+    let eye = cam.eye_m();
+    Globals {
+        view_proj: view_proj.to_cols_array_2d(),
+        light_view_proj: (light_proj * light_view).to_cols_array_2d(),
+        camera_pos: [eye.x, eye.y, eye.z, 1.0],
+        light_dir: [light.x, light.y, light.z, AMBIENT],
+        ground: [
+            cam.target_m.x.round(),
+            cam.target_m.y.round(),
+            GROUND_HALF_EXTENT_M,
+            FOG_DISTANCE_M,
+        ],
+        sky: [SKY_RGB[0], SKY_RGB[1], SKY_RGB[2], 1.0],
+        square: [
+            centre.x + shift.x,
+            centre.y + shift.y,
+            SHADOW_HALF_EXTENT_M,
             0.0,
-            1.0,
-        );
-        pass.set_scissor_rect(rect.x0, rect.y0, rect.w, rect.h);
-        pass.set_pipeline(&self.pipelines.blit);
-        pass.set_bind_group(0, &self.rect_globals_group, &[]);
-        pass.set_bind_group(2, &targets.blit_group, &[]);
-        pass.draw(0..3, 0..1);
+        ],
+        rect: [rect.x0 as f32, rect.y0 as f32, rect.w as f32, rect.h as f32],
     }
 }
 

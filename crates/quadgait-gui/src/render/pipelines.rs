@@ -83,171 +83,190 @@ pub(super) struct Pipelines {
 
 impl Pipelines {
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, layouts: &BindLayouts) -> Self {
+        let b = PipelineBuilder::new(device, format, layouts);
+        Pipelines {
+            shadow: b.shadow(),
+            mesh: b.mesh(),
+            ground: b.ground("floor", "fs_ground", false),
+            ground_shadowed: b.ground("floor, shadowed", "fs_ground_shadowed", false),
+            ground_msaa: b.ground("floor, MSAA", "fs_ground_shadowed", true),
+            blit: b.blit(),
+        }
+    }
+}
+
+/// What every pipeline of one colour format is made from: the scene's shader module, the
+/// pipeline layouts, the vertex layouts of the parts' meshes and instances.
+struct PipelineBuilder<'a> {
+    device: &'a wgpu::Device,
+    module: wgpu::ShaderModule,
+    colour_target: [Option<wgpu::ColorTargetState>; 1],
+    scene_layout: wgpu::PipelineLayout,
+    blit_layout: wgpu::PipelineLayout,
+    shadow_layout: wgpu::PipelineLayout,
+}
+
+/// A part's vertices (position, normal) and its instance (model matrix, colour).
+const VERTEX_LAYOUTS: [Option<wgpu::VertexBufferLayout<'static>>; 2] = [
+    Some(wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<Vertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+    }),
+    Some(wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<Instance>() as u64,
+        step_mode: wgpu::VertexStepMode::Instance,
+        attributes: &wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4
+        ],
+    }),
+];
+
+/// The scene's multisampling (the parts and the floor inside the MSAA rectangle).
+const MSAA: wgpu::MultisampleState = wgpu::MultisampleState {
+    count: SAMPLE_COUNT,
+    mask: !0,
+    alpha_to_coverage_enabled: false,
+};
+
+/// Depth test and write, with `bias`.
+fn depth(bias: wgpu::DepthBiasState) -> Option<wgpu::DepthStencilState> {
+    Some(wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(true),
+        depth_compare: Some(wgpu::CompareFunction::Less),
+        stencil: wgpu::StencilState::default(),
+        bias,
+    })
+}
+
+impl<'a> PipelineBuilder<'a> {
+    fn new(device: &'a wgpu::Device, format: wgpu::TextureFormat, layouts: &BindLayouts) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
         });
-
-        let scene_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("scene"),
-            bind_group_layouts: &[Some(&layouts.globals), Some(&layouts.shadow)],
-            immediate_size: 0,
-        });
-        let blit_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("blit"),
-            bind_group_layouts: &[Some(&layouts.globals), None, Some(&layouts.blit)],
-            immediate_size: 0,
-        });
-        let shadow_pipeline_layout =
+        let layout = |label, groups: &[Option<&wgpu::BindGroupLayout>]| {
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("shadow"),
-                bind_group_layouts: &[Some(&layouts.globals)],
+                label: Some(label),
+                bind_group_layouts: groups,
                 immediate_size: 0,
-            });
-
-        let vertex_layouts = [
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<Vertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-            }),
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<Instance>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![
-                    2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4
-                ],
-            }),
-        ];
-        let depth = |bias: wgpu::DepthBiasState| {
-            Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: wgpu::StencilState::default(),
-                bias,
             })
         };
-        let msaa = wgpu::MultisampleState {
-            count: SAMPLE_COUNT,
-            ..Default::default()
-        };
-        let colour_target = [Some(wgpu::ColorTargetState {
-            format,
-            blend: None,
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
+        PipelineBuilder {
+            device,
+            module,
+            colour_target: [Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+            scene_layout: layout("scene", &[Some(&layouts.globals), Some(&layouts.shadow)]),
+            blit_layout: layout("blit", &[Some(&layouts.globals), None, Some(&layouts.blit)]),
+            shadow_layout: layout("shadow", &[Some(&layouts.globals)]),
+        }
+    }
 
-        let shadow_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow"),
-            layout: Some(&shadow_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_shadow"),
-                compilation_options: Default::default(),
-                buffers: &vertex_layouts,
-            },
-            // Both faces cast: some STL parts are thin plates.
-            primitive: wgpu::PrimitiveState::default(),
-            // Slope-scaled bias against shadow acne on the lit faces.
-            depth_stencil: depth(wgpu::DepthBiasState {
-                constant: 2,
-                slope_scale: 2.0,
-                clamp: 0.0,
-            }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
-        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("parts"),
-            layout: Some(&scene_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_mesh"),
-                compilation_options: Default::default(),
-                buffers: &vertex_layouts,
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: depth(wgpu::DepthBiasState::default()),
-            multisample: msaa,
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_mesh"),
-                compilation_options: Default::default(),
-                targets: &colour_target,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let ground = |label, entry_point, msaa_pass: bool| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&scene_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_ground"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
+    fn vertex(&self, entry_point: &'static str, meshes: bool) -> wgpu::VertexState<'_> {
+        wgpu::VertexState {
+            module: &self.module,
+            entry_point: Some(entry_point),
+            compilation_options: Default::default(),
+            buffers: if meshes { &VERTEX_LAYOUTS } else { &[] },
+        }
+    }
+
+    fn fragment(&self, entry_point: &'static str) -> Option<wgpu::FragmentState<'_>> {
+        Some(wgpu::FragmentState {
+            module: &self.module,
+            entry_point: Some(entry_point),
+            compilation_options: Default::default(),
+            targets: &self.colour_target,
+        })
+    }
+
+    /// The parts' depth from the light, into the shadow map.
+    fn shadow(&self) -> wgpu::RenderPipeline {
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("shadow"),
+                layout: Some(&self.shadow_layout),
+                vertex: self.vertex("vs_shadow", true),
+                // Both faces cast: some STL parts are thin plates.
                 primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: if msaa_pass {
-                    depth(wgpu::DepthBiasState::default())
-                } else {
-                    None
-                },
-                multisample: if msaa_pass {
-                    msaa
-                } else {
-                    wgpu::MultisampleState::default()
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(entry_point),
-                    compilation_options: Default::default(),
-                    targets: &colour_target,
+                // Slope-scaled bias against shadow acne on the lit faces.
+                depth_stencil: depth(wgpu::DepthBiasState {
+                    constant: 2,
+                    slope_scale: 2.0,
+                    clamp: 0.0,
                 }),
+                multisample: wgpu::MultisampleState::default(),
+                fragment: None,
                 multiview_mask: None,
                 cache: None,
             })
-        };
-        let ground_pipeline = ground("floor", "fs_ground", false);
-        let ground_shadowed_pipeline = ground("floor, shadowed", "fs_ground_shadowed", false);
-        let ground_msaa_pipeline = ground("floor, MSAA", "fs_ground_shadowed", true);
-        let blit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("blit"),
-            layout: Some(&blit_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_blit"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_blit"),
-                compilation_options: Default::default(),
-                targets: &colour_target,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+    }
 
-        Pipelines {
-            mesh: mesh_pipeline,
-            ground: ground_pipeline,
-            ground_shadowed: ground_shadowed_pipeline,
-            ground_msaa: ground_msaa_pipeline,
-            shadow: shadow_pipeline,
-            blit: blit_pipeline,
-        }
+    /// The lit, shadowed parts.
+    fn mesh(&self) -> wgpu::RenderPipeline {
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("parts"),
+                layout: Some(&self.scene_layout),
+                vertex: self.vertex("vs_mesh", true),
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: Some(wgpu::Face::Back),
+                    ..Default::default()
+                },
+                depth_stencil: depth(wgpu::DepthBiasState::default()),
+                multisample: MSAA,
+                fragment: self.fragment("fs_mesh"),
+                multiview_mask: None,
+                cache: None,
+            })
+    }
+
+    /// The floor at one sample, or (`msaa_pass`) inside the MSAA rectangle with depth.
+    fn ground(
+        &self,
+        label: &str,
+        entry_point: &'static str,
+        msaa_pass: bool,
+    ) -> wgpu::RenderPipeline {
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&self.scene_layout),
+                vertex: self.vertex("vs_ground", false),
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: msaa_pass
+                    .then(|| depth(wgpu::DepthBiasState::default()))
+                    .flatten(),
+                multisample: if msaa_pass {
+                    MSAA
+                } else {
+                    wgpu::MultisampleState::default()
+                },
+                fragment: self.fragment(entry_point),
+                multiview_mask: None,
+                cache: None,
+            })
+    }
+
+    /// The resolved MSAA rectangle copied into the single-sample frame.
+    fn blit(&self) -> wgpu::RenderPipeline {
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("blit"),
+                layout: Some(&self.blit_layout),
+                vertex: self.vertex("vs_blit", false),
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState::default(),
+                fragment: self.fragment("fs_blit"),
+                multiview_mask: None,
+                cache: None,
+            })
     }
 }
 

@@ -2,6 +2,7 @@
 //! instantaneous gait), streamed and flushed so an interrupted run keeps what it wrote, and read
 //! back for `plot` and `summarize`.
 
+use quadgait_core::model::input::Malformed;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -354,10 +355,13 @@ pub fn for_each_run_sample(
 fn parse_run_record(
     rec: &csv::StringRecord,
     columns: RunCsvColumns,
-) -> Result<(StepSample, [f64; 3]), String> {
+) -> Result<(StepSample, [f64; 3]), Malformed> {
     let count = columns.count();
     if rec.len() != count {
-        return Err(format!("{} columns, expected {count}", rec.len()));
+        return Err(Malformed(format!(
+            "{} columns, expected {count}",
+            rec.len()
+        )));
     }
     // Every column but `gait` (the 13th) is a number.
     let mut v = Vec::with_capacity(count - 1);
@@ -368,13 +372,18 @@ fn parse_run_record(
             .parse::<f64>()
             .ok()
             .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("{} '{cell}' is not a finite number", columns.name(i)))?;
+            .ok_or_else(|| {
+                Malformed(format!(
+                    "{} '{cell}' is not a finite number",
+                    columns.name(i)
+                ))
+            })?;
         // Phases and phase differences (columns 2-8) are angles in [0, 2π), written rounded.
         if (1..=7).contains(&i) && !(0.0..=std::f64::consts::TAU + 1e-3).contains(&x) {
-            return Err(format!(
+            return Err(Malformed(format!(
                 "{} {x} is not an angle in [0, 2π)",
                 columns.name(i)
-            ));
+            )));
         }
         v.push(x);
     }

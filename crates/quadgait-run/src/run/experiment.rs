@@ -6,11 +6,14 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use quadgait_core::analysis::{DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
+use quadgait_core::analysis::GaitAnalyzer;
 use quadgait_core::controller::GaitParams;
+use quadgait_core::model::input::Malformed;
 use quadgait_core::model::{ConfigError, Robot};
 
+use crate::output::OutputError;
 use crate::run::script::{RunEvent, Script};
+use crate::run::session::Session;
 use quadgait_core::sim::{SimError, Simulation, StepSample};
 
 /// How a condition ended.
@@ -23,7 +26,7 @@ pub enum Ending {
     /// The simulation diverged.
     Diverged(SimError),
     /// The sink failed (e.g. the disk is full).
-    SinkFailed(String),
+    SinkFailed(OutputError),
 }
 
 /// A change of θ', T1 and/or σ' at a time into a run: what moving a slider in the app does, so a
@@ -55,16 +58,18 @@ impl ParamChange {
     /// Parses `AT_S:KEY=VALUE[,KEY=VALUE…]`, keys `theta_deg`, `t1_ms`, `sigma` (the flags'
     /// names), e.g. `300:theta_deg=1.5` or `120:t1_ms=25,sigma=10`. Each value is checked against
     /// [`GaitParams::validate`]'s ranges.
-    pub fn parse(s: &str) -> Result<Self, String> {
+    pub fn parse(s: &str) -> Result<Self, Malformed> {
         let form = "expected AT_S:KEY=VALUE[,KEY=VALUE...] with keys theta_deg, t1_ms, sigma, \
                     e.g. 300:theta_deg=1.5";
-        let (at, rest) = s.split_once(':').ok_or_else(|| format!("'{s}': {form}"))?;
+        let (at, rest) = s
+            .split_once(':')
+            .ok_or_else(|| Malformed(format!("'{s}': {form}")))?;
         let at_s: f64 = at
             .trim()
             .parse()
             .ok()
             .filter(|v: &f64| v.is_finite() && *v >= 0.0)
-            .ok_or_else(|| format!("'{at}' is not a time >= 0 in seconds ({form})"))?;
+            .ok_or_else(|| Malformed(format!("'{at}' is not a time >= 0 in seconds ({form})")))?;
         let mut change = ParamChange {
             at_s,
             theta_deg: None,
@@ -74,32 +79,32 @@ impl ParamChange {
         for item in rest.split(',') {
             let (key, value) = item
                 .split_once('=')
-                .ok_or_else(|| format!("'{item}': {form}"))?;
+                .ok_or_else(|| Malformed(format!("'{item}': {form}")))?;
             let value: f64 = value
                 .trim()
                 .parse()
                 .ok()
                 .filter(|v: &f64| v.is_finite())
-                .ok_or_else(|| format!("'{value}' is not a number (in '{s}')"))?;
+                .ok_or_else(|| Malformed(format!("'{value}' is not a number (in '{s}')")))?;
             let slot = match key.trim() {
                 "theta_deg" => &mut change.theta_deg,
                 "t1_ms" => &mut change.t1_ms,
                 "sigma" => &mut change.sigma_ms_per_n,
                 other => {
-                    return Err(format!(
+                    return Err(Malformed(format!(
                         "unknown key '{other}' in '{s}' (keys: theta_deg, t1_ms, sigma)"
-                    ));
+                    )));
                 }
             };
             if slot.replace(value).is_some() {
-                return Err(format!("'{}' given twice in '{s}'", key.trim()));
+                return Err(Malformed(format!("'{}' given twice in '{s}'", key.trim())));
             }
         }
         // The ranges (and their messages) are GaitParams' own, as for the flags.
         change
             .apply(GaitParams::PAPER_WALK)
             .validate()
-            .map_err(|e| format!("{e} (in '{s}')"))?;
+            .map_err(|e| Malformed(format!("{e} (in '{s}')")))?;
         Ok(change)
     }
 
@@ -215,7 +220,7 @@ pub fn run_condition(
     params: GaitParams,
     duration_s: f64,
     stop: &AtomicBool,
-    sink: impl FnMut(&StepSample) -> Result<(), String>,
+    sink: impl FnMut(&StepSample) -> Result<(), OutputError>,
 ) -> Result<ConditionResult, ConfigError> {
     run_condition_scheduled(robot, params, &Script::default(), duration_s, stop, sink)
 }
@@ -229,17 +234,10 @@ pub fn run_condition_scheduled(
     script: &Script,
     duration_s: f64,
     stop: &AtomicBool,
-    sink: impl FnMut(&StepSample) -> Result<(), String>,
+    sink: impl FnMut(&StepSample) -> Result<(), OutputError>,
 ) -> Result<ConditionResult, ConfigError> {
-    let sim = Simulation::new(robot, params)?;
-    Ok(step_and_analyse(
-        sim,
-        script,
-        duration_s,
-        robot.config.controller.contact_threshold_n,
-        stop,
-        sink,
-    ))
+    let session = Session::start(robot, params, script.clone())?;
+    Ok(step_and_analyse(session, duration_s, stop, sink))
 }
 
 /// Steps an existing simulation for `duration_s` more, analysing and sinking every sample.
@@ -248,32 +246,28 @@ pub fn run_simulation(
     duration_s: f64,
     contact_threshold_n: f64,
     stop: &AtomicBool,
-    sink: impl FnMut(&StepSample) -> Result<(), String>,
+    sink: impl FnMut(&StepSample) -> Result<(), OutputError>,
 ) -> ConditionResult {
-    let script = Script::default();
-    step_and_analyse(sim, &script, duration_s, contact_threshold_n, stop, sink)
+    let session = Session::new(sim, Script::default(), contact_threshold_n);
+    step_and_analyse(session, duration_s, stop, sink)
 }
 
-/// The one stepping loop behind every headless run. Event times and the warm start are on the
-/// simulation's own clock.
+/// Steps `session` through its warm start (analysed, not sunk) and `duration_s` more, handing
+/// every later sample to `sink`, until the end, a stop, a divergence or a failed sink.
 fn step_and_analyse(
-    mut sim: Simulation,
-    script: &Script,
+    mut session: Session,
     duration_s: f64,
-    contact_threshold_n: f64,
     stop: &AtomicBool,
-    mut sink: impl FnMut(&StepSample) -> Result<(), String>,
+    mut sink: impl FnMut(&StepSample) -> Result<(), OutputError>,
 ) -> ConditionResult {
+    let sim = session.sim();
     let params = sim.params();
     let dt_s = sim.dt_s();
     let weight = RobotWeight {
         mass_kg: sim.robot_mass_kg(),
         gravity_m_s2: sim.gravity_m_s2(),
     };
-    let mut cursor = script.cursor(dt_s);
-    let mut events = Vec::new();
-    let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, contact_threshold_n);
-    let warm_start_steps = (script.warm_start_s / dt_s).round() as u64;
+    let warm_start_steps = session.warm_start_steps();
     let steps_total = warm_start_steps + (duration_s / dt_s).round() as u64;
     let mut steps = 0;
     let mut ending = Ending::Completed;
@@ -282,10 +276,8 @@ fn step_and_analyse(
             ending = Ending::Interrupted;
             break;
         }
-        events.extend(cursor.apply_due(&mut sim));
-        match sim.step() {
+        match session.step() {
             Ok(sample) => {
-                analyzer.push(&sample);
                 if steps >= warm_start_steps
                     && let Err(e) = sink(&sample)
                 {
@@ -300,6 +292,7 @@ fn step_and_analyse(
         }
         steps += 1;
     }
+    let (analyzer, events) = session.finish();
     ConditionResult {
         params,
         events,

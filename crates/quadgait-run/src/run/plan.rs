@@ -1,6 +1,8 @@
 //! What a sweep runs: its axes (θ' and up to two config keys or rule parameters), the
 //! conditions they span in the table's order, and which of them one shard of a job array takes.
 
+use quadgait_core::model::input::Malformed;
+
 use super::sweep::condition_key;
 
 /// One swept axis: a config key (or `theta_deg`, `t1_ms`, `sigma`) from `from` to `to` by `step`.
@@ -15,17 +17,17 @@ pub struct SweepAxis {
 impl SweepAxis {
     /// `from..=to` by `step` (inclusive of `to` within half a step), rounded to 1e-9 so that
     /// 0.20 + 150·0.01 is written as 1.70.
-    pub fn range(key: &str, from: f64, to: f64, step: f64) -> Result<Self, String> {
+    pub fn range(key: &str, from: f64, to: f64, step: f64) -> Result<Self, Malformed> {
         if !(from.is_finite() && to.is_finite() && step.is_finite()) || step <= 0.0 || to < from {
-            return Err(format!(
+            return Err(Malformed(format!(
                 "sweep range for {key} must have from <= to and step > 0, got {from}:{to}:{step}"
-            ));
+            )));
         }
         let n = ((to - from) / step + 0.5).floor() as u64;
         if n > 100_000 {
-            return Err(format!(
+            return Err(Malformed(format!(
                 "sweep range for {key} has {n} values, at most 100000"
-            ));
+            )));
         }
         let values = (0..=n)
             .map(|i| ((from + i as f64 * step) * 1e9).round() / 1e9)
@@ -37,18 +39,18 @@ impl SweepAxis {
     }
 
     /// Parses `KEY=FROM:TO:STEP`.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, Malformed> {
         let (key, range) = text
             .split_once('=')
-            .ok_or_else(|| format!("'{text}' is not KEY=FROM:TO:STEP"))?;
+            .ok_or_else(|| Malformed(format!("'{text}' is not KEY=FROM:TO:STEP")))?;
         let parts: Vec<&str> = range.split(':').collect();
         let [from, to, step] = parts[..] else {
-            return Err(format!("'{range}' is not FROM:TO:STEP"));
+            return Err(Malformed(format!("'{range}' is not FROM:TO:STEP")));
         };
         let num = |s: &str| {
             s.trim()
                 .parse::<f64>()
-                .map_err(|_| format!("'{s}' in '{text}' is not a number"))
+                .map_err(|_| Malformed(format!("'{s}' in '{text}' is not a number")))
         };
         // One name per setting: a rule parameter's alias or config key becomes its key.
         let key = key.trim();
@@ -118,20 +120,20 @@ impl Shard {
     pub const ALL: Shard = Shard { index: 0, count: 1 };
 
     /// Parses `K/N` with 0 ≤ K < N.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, Malformed> {
         let (k, n) = text
             .split_once('/')
-            .ok_or_else(|| format!("'{text}' is not K/N"))?;
+            .ok_or_else(|| Malformed(format!("'{text}' is not K/N")))?;
         let k: usize = k
             .trim()
             .parse()
-            .map_err(|_| format!("'{k}' is not a shard index"))?;
+            .map_err(|_| Malformed(format!("'{k}' is not a shard index")))?;
         let n: usize = n
             .trim()
             .parse()
-            .map_err(|_| format!("'{n}' is not a shard count"))?;
+            .map_err(|_| Malformed(format!("'{n}' is not a shard count")))?;
         if n == 0 || k >= n {
-            return Err(format!("shard {k}/{n}: need 0 <= K < N"));
+            return Err(Malformed(format!("shard {k}/{n}: need 0 <= K < N")));
         }
         Ok(Shard { index: k, count: n })
     }
@@ -139,7 +141,7 @@ impl Shard {
     /// From a Slurm job array, if one is set: shard `SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN`
     /// of `SLURM_ARRAY_TASK_COUNT`, so `--array=1-8` and `--array=0-7` both run shards 0–7.
     /// (An array with a step, `--array=0-15:2`, is refused: its IDs do not number the shards.)
-    pub fn from_slurm_env() -> Option<Result<Self, String>> {
+    pub fn from_slurm_env() -> Option<Result<Self, Malformed>> {
         let var = |name| std::env::var(name).ok();
         let id = var("SLURM_ARRAY_TASK_ID")?;
         let count = var("SLURM_ARRAY_TASK_COUNT")?;
@@ -151,24 +153,26 @@ impl Shard {
     }
 
     /// The shard of Slurm task `id` in an array of `count` tasks numbered from `min` (0 if unset).
-    pub fn from_slurm(id: &str, min: Option<&str>, count: &str) -> Result<Self, String> {
+    pub fn from_slurm(id: &str, min: Option<&str>, count: &str) -> Result<Self, Malformed> {
         let num = |name: &str, v: &str| {
             v.trim()
                 .parse::<usize>()
-                .map_err(|_| format!("{name}='{v}' is not a whole number"))
+                .map_err(|_| Malformed(format!("{name}='{v}' is not a whole number")))
         };
         let id = num("SLURM_ARRAY_TASK_ID", id)?;
         let min = min.map_or(Ok(0), |m| num("SLURM_ARRAY_TASK_MIN", m))?;
         let count = num("SLURM_ARRAY_TASK_COUNT", count)?;
         let index = id.checked_sub(min).ok_or_else(|| {
-            format!("SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}")
+            Malformed(format!(
+                "SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}"
+            ))
         })?;
         if count == 0 || index >= count {
-            return Err(format!(
+            return Err(Malformed(format!(
                 "Slurm task {id} of an array of {count} from {min} is not a shard (use \
                  --array=0-{} or 1-{count}, without a step)",
                 count.saturating_sub(1)
-            ));
+            )));
         }
         Ok(Shard { index, count })
     }

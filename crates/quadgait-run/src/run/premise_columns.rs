@@ -16,6 +16,7 @@
 
 use quadgait_core::analysis::premise::{Duty, Premise};
 use quadgait_core::model::Leg;
+use quadgait_core::model::input::Malformed;
 
 const PER_LEG: [&str; 5] = [
     "swing_n",
@@ -66,23 +67,23 @@ pub fn premise_cells(p: &Premise) -> Vec<String> {
 /// table has no premise columns.
 pub fn premise_from_cells(
     cell: impl Fn(&str) -> Option<String>,
-) -> Result<Option<Premise>, String> {
+) -> Result<Option<Premise>, Malformed> {
     if cell("swing_unloaded").is_none() {
         return Ok(None);
     }
-    let optional = |name: &str| -> Result<Option<f64>, String> {
-        let text = cell(name).ok_or_else(|| format!("missing column {name}"))?;
+    let optional = |name: &str| -> Result<Option<f64>, Malformed> {
+        let text = cell(name).ok_or_else(|| Malformed(format!("missing column {name}")))?;
         if text.is_empty() {
             return Ok(None);
         }
         text.parse::<f64>()
             .map(Some)
-            .map_err(|_| format!("column {name} is not a number"))
+            .map_err(|_| Malformed(format!("column {name} is not a number")))
     };
-    let number = |name: &str| -> Result<f64, String> {
-        optional(name)?.ok_or_else(|| format!("column {name} is empty"))
+    let number = |name: &str| -> Result<f64, Malformed> {
+        optional(name)?.ok_or_else(|| Malformed(format!("column {name} is empty")))
     };
-    let legs = |prefix: &str| -> Result<[f64; 4], String> {
+    let legs = |prefix: &str| -> Result<[f64; 4], Malformed> {
         let mut v = [0.0; 4];
         for (slot, leg) in v.iter_mut().zip(Leg::ALL) {
             *slot = number(&format!("{prefix}_{}", leg.name()))?;

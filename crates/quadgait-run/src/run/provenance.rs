@@ -191,7 +191,7 @@ impl Provenance {
     }
 
     /// The first setting that differs from `other`'s, as "KEY: A here, B there", if any.
-    pub fn first_difference(&self, other: &Provenance) -> Option<String> {
+    pub fn first_difference(&self, other: &Provenance) -> Option<SettingsDiff> {
         first_difference("", &self.settings, &other.settings)
     }
 
@@ -208,6 +208,35 @@ impl Provenance {
                 show(&self.origin)
             )
         })
+    }
+}
+
+/// The first setting (in key order) in which two sidecars differ: its dotted key, with our value
+/// and theirs (`None`: absent). Each caller words it for its own two sides.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SettingsDiff {
+    /// Dotted key, e.g. `robot.servo.stiffness_nm_per_rad`.
+    pub key: String,
+    /// The value on our side.
+    pub ours: Option<toml::Value>,
+    /// The value on the other side.
+    pub theirs: Option<toml::Value>,
+}
+
+impl SettingsDiff {
+    /// A side's value as the messages print it.
+    pub fn show(v: &Option<toml::Value>) -> String {
+        v.as_ref().map_or("(absent)".into(), |v| v.to_string())
+    }
+
+    /// "key: OURS OUR_SIDE, THEIRS THEIR_SIDE", e.g. `duration_s: 40.0 now, 20.0 in the table`.
+    pub fn worded(&self, our_side: &str, their_side: &str) -> String {
+        format!(
+            "{}: {} {our_side}, {} {their_side}",
+            self.key,
+            Self::show(&self.ours),
+            Self::show(&self.theirs)
+        )
     }
 }
 
@@ -260,7 +289,7 @@ pub fn recovery_entry(push: &Push, r: &Recovery) -> toml::Table {
     t
 }
 
-fn first_difference(prefix: &str, a: &toml::Table, b: &toml::Table) -> Option<String> {
+fn first_difference(prefix: &str, a: &toml::Table, b: &toml::Table) -> Option<SettingsDiff> {
     let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
     keys.sort();
     keys.dedup();
@@ -277,8 +306,11 @@ fn first_difference(prefix: &str, a: &toml::Table, b: &toml::Table) -> Option<St
                 }
             }
             (x, y) if x != y => {
-                let show = |v: Option<&toml::Value>| v.map_or("(absent)".into(), |v| v.to_string());
-                return Some(format!("{name}: {} now, {} in the table", show(x), show(y)));
+                return Some(SettingsDiff {
+                    key: name,
+                    ours: x.cloned(),
+                    theirs: y.cloned(),
+                });
             }
             _ => {}
         }

@@ -4,6 +4,7 @@
 //! run CSV's sidecar (in the flags' own syntax, so `plot` reads them back) and the plots' marks.
 
 use crate::run::experiment::ParamChange;
+use quadgait_core::model::input::Malformed;
 use quadgait_core::sim::{Push, Simulation};
 
 /// One thing that happened to a run at a moment.
@@ -42,11 +43,11 @@ impl RunEvent {
     }
 
     /// Reads what [`RunEvent::to_arg`] wrote, given which kind it is (`"change"` or `"push"`).
-    pub fn parse(kind: &str, arg: &str) -> Result<Self, String> {
+    pub fn parse(kind: &str, arg: &str) -> Result<Self, Malformed> {
         match kind {
             "change" => ParamChange::parse(arg).map(RunEvent::Change),
             "push" => Push::parse(arg).map(RunEvent::Push),
-            other => Err(format!("unknown event kind '{other}'")),
+            other => Err(Malformed(format!("unknown event kind '{other}'"))),
         }
     }
 

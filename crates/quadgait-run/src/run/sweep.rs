@@ -6,10 +6,12 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::output::OutputError;
 use crate::run::experiment::{ConditionResult, Ending};
 use crate::run::premise_columns::{premise_cells, premise_from_cells, premise_header};
 use quadgait_core::analysis::Gait;
 use quadgait_core::analysis::premise::Premise;
+use quadgait_core::model::input::Malformed;
 
 pub use super::plan::{Condition, Shard, SweepAxis, conditions};
 
@@ -217,19 +219,19 @@ impl SweepRow {
     }
 
     /// Parses a row written by [`SweepRow::to_record`] under `header`.
-    pub fn from_record(header: &[String], rec: &[String]) -> Result<Self, String> {
-        let col = |name: &str| -> Result<&str, String> {
+    pub fn from_record(header: &[String], rec: &[String]) -> Result<Self, Malformed> {
+        let col = |name: &str| -> Result<&str, Malformed> {
             header
                 .iter()
                 .position(|h| h == name)
                 .and_then(|i| rec.get(i))
                 .map(String::as_str)
-                .ok_or_else(|| format!("missing column {name}"))
+                .ok_or_else(|| Malformed(format!("missing column {name}")))
         };
-        let f = |name: &str| -> Result<f64, String> {
+        let f = |name: &str| -> Result<f64, Malformed> {
             col(name)?
                 .parse::<f64>()
-                .map_err(|_| format!("column {name} is not a number"))
+                .map_err(|_| Malformed(format!("column {name} is not a number")))
         };
         let param_keys = param_keys_of(header);
         let mut params = Vec::new();
@@ -245,10 +247,10 @@ impl SweepRow {
             let longest_s = f(&format!("longest_{}_s", g.name()))?;
             let cycles = col(&format!("longest_{}_cycles", g.name()))?
                 .parse::<usize>()
-                .map_err(|_| format!("bad cycle count for {}", g.name()))?;
+                .map_err(|_| Malformed(format!("bad cycle count for {}", g.name())))?;
             let first_s = first
                 .parse::<f64>()
-                .map_err(|_| format!("bad first_{}_s", g.name()))?;
+                .map_err(|_| Malformed(format!("bad first_{}_s", g.name())))?;
             episodes.insert(
                 g,
                 GaitStats {
@@ -373,54 +375,19 @@ pub fn sort_rows(rows: &mut [SweepRow]) {
 /// Writes a whole table (header + sorted rows) atomically: to a temp file in the same folder,
 /// then renamed over `path` — only over a regular file or a new path (never a link or a device);
 /// the temp file is removed when any step fails.
-pub fn write_table(path: &Path, header: &[String], rows: &[SweepRow]) -> Result<(), String> {
+pub fn write_table(path: &Path, header: &[String], rows: &[SweepRow]) -> Result<(), OutputError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let encoded = std::iter::once(header.to_vec())
         .chain(rows.iter().map(SweepRow::to_record))
         .try_for_each(|r| w.write_record(r))
-        .map_err(|e| e.to_string())
-        .and_then(|()| w.into_inner().map_err(|e| e.to_string()))
-        .and_then(|bytes| String::from_utf8(bytes).map_err(|e| e.to_string()));
-    let text = encoded.map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    crate::output::write_text_atomic(path, &text).map_err(|e| e.to_string())
-}
-
-/// Merges tables with the same header: union by condition, sorted. Conditions present in more
-/// than one input must agree (the runs are deterministic), else it is an error.
-pub fn merge_tables(inputs: &[PathBuf]) -> Result<(Vec<String>, Vec<SweepRow>), String> {
-    let mut header: Option<Vec<String>> = None;
-    let mut by_key: BTreeMap<String, SweepRow> = BTreeMap::new();
-    for path in inputs {
-        let (h, rows) = read_table(path).map_err(|e| e.to_string())?;
-        match &header {
-            None => header = Some(h),
-            Some(h0) if *h0 != h => {
-                return Err(format!(
-                    "{} has different columns from {}",
-                    path.display(),
-                    inputs[0].display()
-                ));
-            }
-            Some(_) => {}
-        }
-        for r in rows {
-            let k = r.key();
-            if let Some(prev) = by_key.get(&k) {
-                if *prev != r {
-                    return Err(format!(
-                        "condition {k} differs between inputs ({})",
-                        path.display()
-                    ));
-                }
-                continue;
-            }
-            by_key.insert(k, r);
-        }
-    }
-    let header = header.ok_or("no input tables")?;
-    let mut rows: Vec<SweepRow> = by_key.into_values().collect();
-    sort_rows(&mut rows);
-    Ok((header, rows))
+        .map_err(std::io::Error::other)
+        .and_then(|()| w.into_inner().map_err(std::io::Error::other))
+        .and_then(|bytes| String::from_utf8(bytes).map_err(std::io::Error::other));
+    let text = encoded.map_err(|source| OutputError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    crate::output::write_text_atomic(path, &text)
 }
 
 #[cfg(test)]

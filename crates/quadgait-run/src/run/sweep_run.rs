@@ -9,13 +9,17 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use crate::run::experiment::run_condition;
-use crate::run::provenance::Provenance;
+use crate::output::OutputError;
+use crate::run::experiment::{ConditionResult, Ending, run_condition};
+use crate::run::provenance::{Provenance, ProvenanceError};
 use crate::run::sweep::{
     Condition, Shard, SweepAxis, SweepRow, conditions, header, read_table, sort_rows, write_table,
 };
+pub use crate::run::sweep_error::{Mismatch, SweepError};
+use crate::run::table_lock::lock_table;
 use quadgait_core::controller::{GaitParams, RuleValues};
 use quadgait_core::model::config::ControllerKind;
+use quadgait_core::model::input::Malformed;
 use quadgait_core::model::{ConfigOverride, Robot, RobotConfig, RobotError};
 
 /// Everything a sweep needs to know.
@@ -56,6 +60,8 @@ pub struct SweepOutcome {
     pub rows: Vec<SweepRow>,
     /// Stopped by Ctrl-C before finishing.
     pub interrupted: bool,
+    /// What differs in the table it resumed but does not matter (another build wrote it).
+    pub notes: Vec<String>,
 }
 
 impl SweepPlan {
@@ -88,11 +94,9 @@ impl SweepPlan {
                 None => overrides.push(ConfigOverride::number(key, *v)),
             }
         }
-        if let Err(why) = params.validate() {
-            return Err(RobotError::Config(
-                quadgait_core::model::ConfigError::Model(why),
-            ));
-        }
+        params
+            .validate()
+            .map_err(|e| RobotError::Config(e.into()))?;
         let robot = if overrides.is_empty() {
             base_robot.clone()
         } else {
@@ -106,161 +110,204 @@ impl SweepPlan {
     }
 }
 
-/// Why a sweep did not run to its end.
-#[derive(Debug, thiserror::Error)]
-pub enum SweepError {
-    /// The input was wrong: the robot, the plan, or a table in the folder made otherwise.
-    #[error("{0}")]
-    Input(String),
-    /// The run failed: I/O, the table's lock, a worker.
-    #[error("{0}")]
-    Failed(String),
-}
-
 /// Runs the plan. `progress` is called after each finished condition with (done, total).
 pub fn run_sweep(
     plan: &SweepPlan,
     stop: &AtomicBool,
     progress: &(dyn Fn(usize, usize, &SweepRow) + Sync),
 ) -> Result<SweepOutcome, SweepError> {
-    use SweepError::{Failed, Input};
-    let base_robot =
-        Robot::load_with(&plan.robot_path, &plan.overrides).map_err(|e| Input(e.to_string()))?;
-    check_plan(plan).map_err(Input)?;
-    std::fs::create_dir_all(&plan.out_dir)
-        .map_err(|e| Failed(format!("cannot create {}: {e}", plan.out_dir.display())))?;
+    let base_robot = Robot::load_with(&plan.robot_path, &plan.overrides)?;
+    check_plan(plan)?;
+    std::fs::create_dir_all(&plan.out_dir).map_err(|source| SweepError::CreateDir {
+        path: plan.out_dir.clone(),
+        source,
+    })?;
     let table = plan.out_dir.join(plan.shard.file_name());
     let head = header(&plan.param_keys());
-
-    let all = conditions(&plan.theta, &plan.axes);
-    let mine: Vec<Condition> = all
+    let mine: Vec<Condition> = conditions(&plan.theta, &plan.axes)
         .into_iter()
         .filter(|c| plan.shard.owns(c.index))
         .collect();
     // Check every condition builds before spending hours on the first ones.
     for c in &mine {
-        plan.build(&base_robot, c)
-            .map_err(|e| Input(format!("condition {}: {e}", c.key())))?;
+        plan.build(&base_robot, c).map_err(condition_error(c))?;
     }
-
-    let _lock = lock_table(&table).map_err(Failed)?;
-    let provenance = plan.provenance().map_err(Failed)?;
-    let rows = existing_rows(&table, &head, &provenance, &mine).map_err(Input)?;
+    let _lock = lock_table(&table)?;
+    let (rows, notes) = resume(plan, &table, &head, &mine)?;
     let done: BTreeSet<String> = rows.iter().map(SweepRow::key).collect();
     let todo: Vec<&Condition> = mine.iter().filter(|c| !done.contains(&c.key())).collect();
     let skipped = mine.len() - todo.len();
-    // Rewrite what is there (without a torn last line or rows foreign to the plan), record what
-    // makes the rows, then append.
-    write_table(&table, &head, &rows).map_err(Failed)?;
-    provenance
-        .write_for(&table)
-        .map_err(|e| Failed(e.to_string()))?;
     let file = std::fs::OpenOptions::new()
         .append(true)
         .open(&table)
-        .map_err(|e| Failed(format!("cannot append to {}: {e}", table.display())))?;
-    let sink = Mutex::new((csv::Writer::from_writer(file), rows));
-
-    let next = AtomicUsize::new(0);
-    let finished = AtomicUsize::new(skipped);
-    let failure: Mutex<Option<SweepError>> = Mutex::new(None);
+        .map_err(|source| OutputError::Io {
+            path: table.clone(),
+            source,
+        })?;
+    let workers = Workers {
+        plan,
+        base_robot: &base_robot,
+        todo,
+        table: &table,
+        stop,
+        next: AtomicUsize::new(0),
+        finished: AtomicUsize::new(skipped),
+        sink: Mutex::new((csv::Writer::from_writer(file), rows)),
+        failure: Mutex::new(None),
+    };
+    workers.run(mine.len(), progress);
+    let rows = workers.finish(&head)?;
     let total = mine.len();
-    std::thread::scope(|scope| {
-        for _ in 0..plan.jobs.max(1).min(todo.len().max(1)) {
-            scope.spawn(|| {
-                loop {
-                    if stop.load(Ordering::Relaxed) {
-                        break;
-                    }
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(c) = todo.get(i) else { break };
-                    // A condition that does not build or whose rule cannot start (a trajectory
-                    // point out of reach) is the input's fault.
-                    let outcome = plan
-                        .build(&base_robot, c)
-                        .map_err(|e| Input(format!("condition {}: {e}", c.key())))
-                        .and_then(|(params, robot)| {
-                            // Fig. 12's x axis is the unloaded angular velocity: θ'/T1 for the
-                            // paper's rule, the oscillator's ω (as deg/s of phase) for Tegotae.
-                            let omega0_deg_s = match robot.config.controller.kind {
-                                ControllerKind::Paper => params.omega0_deg_s(),
-                                ControllerKind::Tegotae => {
-                                    robot.config.tegotae.omega_rad_s.to_degrees()
-                                }
-                            };
-                            run_condition(&robot, params, plan.duration_s, stop, |_| Ok(()))
-                                .map(|r| (r, omega0_deg_s))
-                                .map_err(|e| Input(format!("condition {}: {e}", c.key())))
-                        });
-                    let (result, omega0_deg_s) = match outcome {
-                        Ok(r) => r,
-                        Err(e) => {
-                            if let Ok(mut f) = failure.lock() {
-                                f.get_or_insert(e);
-                            }
-                            stop.store(true, Ordering::Relaxed);
-                            break;
-                        }
-                    };
-                    if matches!(result.ending, crate::run::experiment::Ending::Interrupted) {
-                        break;
-                    }
-                    let row =
-                        SweepRow::from_result(c.theta_deg, c.params.clone(), omega0_deg_s, &result);
-                    let Ok(mut guard) = sink.lock() else { break };
-                    let (writer, rows) = &mut *guard;
-                    let written = writer
-                        .write_record(row.to_record())
-                        .map_err(|e| e.to_string())
-                        .and_then(|_| writer.flush().map_err(|e| e.to_string()));
-                    if let Err(e) = written {
-                        if let Ok(mut f) = failure.lock() {
-                            f.get_or_insert(Failed(format!(
-                                "cannot write {}: {e}",
-                                table.display()
-                            )));
-                        }
-                        stop.store(true, Ordering::Relaxed);
-                        break;
-                    }
-                    rows.push(row.clone());
-                    let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
-                    drop(guard);
-                    progress(n, total, &row);
-                }
-            });
-        }
-    });
-    if let Some(e) = failure.lock().ok().and_then(|mut f| f.take()) {
-        return Err(e);
-    }
-    let (mut writer, mut rows) = sink
-        .into_inner()
-        .map_err(|_| Failed("a worker failed".to_string()))?;
-    let _ = writer.flush();
-    drop(writer);
-    sort_rows(&mut rows);
-    write_table(&table, &head, &rows).map_err(Failed)?;
-    // Return the rows as the table holds them (rounded as written), so callers and merges agree.
-    let (_, rows) = read_table(&table).map_err(|e| Failed(e.to_string()))?;
-    let ran = rows.len() - skipped;
     Ok(SweepOutcome {
         table,
         planned: total,
         skipped,
-        ran,
+        ran: rows.len() - skipped,
         interrupted: rows.len() < total,
         rows,
+        notes,
     })
+}
+
+fn condition_error(c: &Condition) -> impl FnOnce(RobotError) -> SweepError {
+    let key = c.key();
+    move |source| SweepError::Condition { key, source }
+}
+
+/// The rows of an existing table the plan keeps, rewritten (without a torn last line or rows
+/// foreign to the plan) under the plan's sidecar, with notes on what differs but does not
+/// matter (another build wrote it).
+fn resume(
+    plan: &SweepPlan,
+    table: &Path,
+    head: &[String],
+    mine: &[Condition],
+) -> Result<(Vec<SweepRow>, Vec<String>), SweepError> {
+    let provenance = plan.provenance()?;
+    let (rows, notes) = existing_rows(table, head, &provenance, mine)?;
+    write_table(table, head, &rows)?;
+    provenance.write_for(table)?;
+    Ok((rows, notes))
+}
+
+/// What the worker threads share: the conditions still to run, the table's writer and the
+/// rows so far, and the first failure, which stops every worker.
+struct Workers<'a> {
+    plan: &'a SweepPlan,
+    base_robot: &'a Robot,
+    todo: Vec<&'a Condition>,
+    table: &'a Path,
+    stop: &'a AtomicBool,
+    next: AtomicUsize,
+    finished: AtomicUsize,
+    sink: Mutex<(csv::Writer<std::fs::File>, Vec<SweepRow>)>,
+    failure: Mutex<Option<SweepError>>,
+}
+
+impl Workers<'_> {
+    /// Runs every condition on `plan.jobs` threads (no more than there are conditions).
+    fn run(&self, total: usize, progress: &(dyn Fn(usize, usize, &SweepRow) + Sync)) {
+        std::thread::scope(|scope| {
+            for _ in 0..self.plan.jobs.max(1).min(self.todo.len().max(1)) {
+                scope.spawn(|| self.work(total, progress));
+            }
+        });
+    }
+
+    /// One worker: takes the next condition, runs it and appends its row, until none is left,
+    /// a stop is asked or any worker failed.
+    fn work(&self, total: usize, progress: &(dyn Fn(usize, usize, &SweepRow) + Sync)) {
+        while !self.stop.load(Ordering::Relaxed) {
+            let i = self.next.fetch_add(1, Ordering::Relaxed);
+            let Some(c) = self.todo.get(i) else { break };
+            let (result, omega0_deg_s) = match self.run_one(c) {
+                Ok(r) => r,
+                Err(e) => return self.fail(e),
+            };
+            if matches!(result.ending, Ending::Interrupted) {
+                break;
+            }
+            let row = SweepRow::from_result(c.theta_deg, c.params.clone(), omega0_deg_s, &result);
+            let Ok(mut guard) = self.sink.lock() else {
+                break;
+            };
+            let (writer, rows) = &mut *guard;
+            if let Err(e) = append_row(writer, &row, self.table) {
+                return self.fail(e);
+            }
+            rows.push(row.clone());
+            let n = self.finished.fetch_add(1, Ordering::Relaxed) + 1;
+            drop(guard);
+            progress(n, total, &row);
+        }
+    }
+
+    /// Runs condition `c`. One that does not build or whose rule cannot start (a trajectory
+    /// point out of reach) is the input's fault.
+    fn run_one(&self, c: &Condition) -> Result<(ConditionResult, f64), SweepError> {
+        let (params, robot) = self
+            .plan
+            .build(self.base_robot, c)
+            .map_err(condition_error(c))?;
+        // Fig. 12's x axis is the unloaded angular velocity: θ'/T1 for the paper's rule, the
+        // oscillator's ω (as deg/s of phase) for Tegotae.
+        let omega0_deg_s = match robot.config.controller.kind {
+            ControllerKind::Paper => params.omega0_deg_s(),
+            ControllerKind::Tegotae => robot.config.tegotae.omega_rad_s.to_degrees(),
+        };
+        let result = run_condition(&robot, params, self.plan.duration_s, self.stop, |_| Ok(()))
+            .map_err(|e| condition_error(c)(RobotError::Config(e)))?;
+        Ok((result, omega0_deg_s))
+    }
+
+    /// Keeps the first failure and stops every worker.
+    fn fail(&self, e: SweepError) {
+        if let Ok(mut f) = self.failure.lock() {
+            f.get_or_insert(e);
+        }
+        self.stop.store(true, Ordering::Relaxed);
+    }
+
+    /// The first failure, or the table rewritten sorted and read back (rounded as written, so
+    /// callers and merges agree).
+    fn finish(self, head: &[String]) -> Result<Vec<SweepRow>, SweepError> {
+        if let Some(e) = self.failure.into_inner().ok().flatten() {
+            return Err(e);
+        }
+        let (mut writer, mut rows) = self.sink.into_inner().map_err(|_| SweepError::Worker)?;
+        let _ = writer.flush();
+        drop(writer);
+        sort_rows(&mut rows);
+        write_table(self.table, head, &rows)?;
+        let (_, rows) = read_table(self.table).map_err(SweepError::Reread)?;
+        Ok(rows)
+    }
+}
+
+/// Appends one row to the table and flushes it: each finished condition is one write.
+fn append_row(
+    writer: &mut csv::Writer<std::fs::File>,
+    row: &SweepRow,
+    table: &Path,
+) -> Result<(), SweepError> {
+    let io = |source| {
+        SweepError::Output(OutputError::Io {
+            path: table.to_owned(),
+            source,
+        })
+    };
+    writer
+        .write_record(row.to_record())
+        .map_err(|e| io(std::io::Error::other(e)))?;
+    writer.flush().map_err(io)
 }
 
 impl SweepPlan {
     /// What decides this plan's rows: the resolved robot and meshes, the rule's fixed values,
     /// the duration, and every condition's values (θ' and each axis).
-    pub fn provenance(&self) -> Result<Provenance, String> {
+    pub fn provenance(&self) -> Result<Provenance, ProvenanceError> {
         let mut p = Provenance::new("sweep");
-        p.set_robot(&self.robot_path, &self.overrides)
-            .map_err(|e| e.to_string())?;
+        p.set_robot(&self.robot_path, &self.overrides)?;
         p.set("t1_ms", self.base.t1_ms);
         p.set("sigma_ms_per_n", self.base.sigma_ms_per_n);
         p.set("duration_s", self.duration_s);
@@ -284,134 +331,72 @@ pub const MAX_CONDITIONS: usize = 1_000_000;
 
 /// Refuses a plan that sweeps a key twice (the rows would be labelled with values the later
 /// axis overrides) or has more than [`MAX_CONDITIONS`] conditions (before allocating them).
-fn check_plan(plan: &SweepPlan) -> Result<(), String> {
+fn check_plan(plan: &SweepPlan) -> Result<(), Malformed> {
     let total = std::iter::once(&plan.theta)
         .chain(&plan.axes)
         .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
         .filter(|&n| n <= MAX_CONDITIONS)
         .ok_or_else(|| {
-            format!("the sweep plans more than {MAX_CONDITIONS} conditions; narrow a range")
+            Malformed(format!(
+                "the sweep plans more than {MAX_CONDITIONS} conditions; narrow a range"
+            ))
         })?;
     debug_assert!(total <= MAX_CONDITIONS);
     let mut seen = BTreeSet::new();
     for a in std::iter::once(&plan.theta).chain(&plan.axes) {
         let name = quadgait_core::controller::rule_param(&a.key).map_or(a.key.as_str(), |p| p.key);
         if !seen.insert(name) {
-            return Err(format!(
+            return Err(Malformed(format!(
                 "{} is swept twice; give each --param key once",
                 a.key
-            ));
+            )));
         }
     }
     Ok(())
 }
 
-/// Takes the advisory lock of `table` (a `.lock` file beside it, holding the writer's process
-/// id), so a second sweep into the same table fails at once instead of interleaving rows.
-/// Released when the returned file is dropped (or the process dies). The lock file is opened
-/// without following a link, so a link planted there is never truncated.
-fn lock_table(table: &Path) -> Result<std::fs::File, String> {
-    let path = lock_path(table);
-    let mut options = std::fs::OpenOptions::new();
-    options.read(true).write(true).create(true).truncate(false);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::OpenOptionsExt;
-        options.custom_flags(libc::O_NOFOLLOW);
-    }
-    let mut file = options
-        .open(&path)
-        .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
-    try_lock(&mut file, &path, table)?;
-    file.set_len(0)
-        .and_then(|()| writeln!(file, "{}", std::process::id()))
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    Ok(file)
-}
-
-/// For a writer of a whole table (`merge --out`, `summarize --out`, `run --out`) into a place a
-/// sweep may be writing: where `out` has a sweep's lock file beside it, takes that lock for the
-/// write (returned, released on drop), or fails naming the sweep that holds it.
-pub fn lock_if_a_sweep_writes(out: &Path) -> Result<Option<std::fs::File>, String> {
-    let path = lock_path(out);
-    if std::fs::symlink_metadata(&path).is_err() {
-        return Ok(None);
-    }
-    let mut file = std::fs::OpenOptions::new()
-        .read(true)
-        .open(&path)
-        .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
-    try_lock(&mut file, &path, out)?;
-    Ok(Some(file))
-}
-
-fn lock_path(table: &Path) -> PathBuf {
-    let mut name = table.file_name().unwrap_or_default().to_os_string();
-    name.push(".lock");
-    table.with_file_name(name)
-}
-
-fn try_lock(file: &mut std::fs::File, path: &Path, table: &Path) -> Result<(), String> {
-    match file.try_lock() {
-        Ok(()) => Ok(()),
-        Err(std::fs::TryLockError::WouldBlock) => {
-            let holder = std::fs::read_to_string(path).unwrap_or_default();
-            Err(format!(
-                "another quadgait (pid {}) is writing {}; wait for it, or use another --out",
-                holder.trim(),
-                table.display()
-            ))
-        }
-        Err(std::fs::TryLockError::Error(e)) => Err(format!("cannot lock {}: {e}", path.display())),
-    }
-}
-
 /// The rows of an existing `table` that this plan can keep: none if there is no table; else the
 /// table must have this plan's columns and sidecar settings (else the error names the first
-/// difference), and only rows of the plan's own conditions are kept, each once.
+/// difference), and only rows of the plan's own conditions are kept, each once. Also a note
+/// when another build wrote it.
 fn existing_rows(
     table: &Path,
     head: &[String],
     provenance: &Provenance,
     mine: &[Condition],
-) -> Result<Vec<SweepRow>, String> {
+) -> Result<(Vec<SweepRow>, Vec<String>), SweepError> {
     if !table.exists() {
-        return Ok(Vec::new());
+        return Ok((Vec::new(), Vec::new()));
     }
-    let refuse = |why: String| {
-        format!(
-            "{} was made with other settings ({why}); rerun with the same settings, \
-             or use another --out",
-            table.display()
-        )
+    let other = |why| SweepError::OtherSettings {
+        table: table.to_owned(),
+        why,
     };
-    let Some(before) = Provenance::read_for(table).map_err(|e| e.to_string())? else {
-        return Err(refuse(format!(
-            "it has no {}",
-            Provenance::sidecar_of(table).display()
-        )));
+    let Some(before) = Provenance::read_for(table)? else {
+        return Err(other(Mismatch::NoSidecar(Provenance::sidecar_of(table))));
     };
     if let Some(d) = provenance.first_difference(&before) {
-        return Err(refuse(d));
+        return Err(other(Mismatch::Settings(Box::new(d))));
     }
-    if let Some(d) = provenance.origin_difference(&before) {
-        eprintln!("note: {}: {d}", table.display());
-    }
-    let (h, existing) = read_table(table).map_err(|e| e.to_string())?;
+    let notes = provenance
+        .origin_difference(&before)
+        .map(|d| format!("{}: {d}", table.display()))
+        .into_iter()
+        .collect();
+    let (h, existing) = read_table(table)?;
     if h != head {
-        return Err(refuse("other columns".into()));
+        return Err(other(Mismatch::Columns));
     }
     // Two different rows for one condition cannot both be what the plan computes.
     let mut seen: std::collections::BTreeMap<String, &SweepRow> = Default::default();
     for r in &existing {
-        if let Some(other) = seen.insert(r.key(), r)
-            && other != r
+        if let Some(prev) = seen.insert(r.key(), r)
+            && prev != r
         {
-            return Err(format!(
-                "{} holds two different rows for condition {}; remove one, or use another --out",
-                table.display(),
-                r.key()
-            ));
+            return Err(SweepError::ConflictingRows {
+                table: table.to_owned(),
+                key: r.key(),
+            });
         }
     }
     let mut wanted: BTreeSet<String> = mine.iter().map(Condition::key).collect();
@@ -419,7 +404,7 @@ fn existing_rows(
         .into_iter()
         .filter(|r| wanted.remove(&r.key()))
         .collect();
-    Ok(rows)
+    Ok((rows, notes))
 }
 
 /// Flushes a line to a log file beside the table (best effort).

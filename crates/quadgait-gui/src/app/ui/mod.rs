@@ -23,7 +23,7 @@ use quadgait_core::analysis::Cycle;
 use quadgait_core::analysis::premise::PremiseStats;
 use quadgait_core::analysis::{MAINTAINED_MIN_CYCLES, gait_name};
 use quadgait_core::controller::GaitParams;
-use quadgait_core::sim::{Snapshot, StepSample};
+use quadgait_core::sim::Snapshot;
 use quadgait_run::run::script::RunEvent;
 
 /// Adds the shipped DejaVu Sans as the fallback of egui's fonts: the panels write θ′, σ′, ω0,
@@ -224,14 +224,6 @@ impl UiState {
         self.real_time_factor = t.real_time_factor;
         self.steps_per_s = t.steps_per_s;
         self.notices.extend(t.notices);
-    }
-
-    /// Takes in samples and a snapshot directly (headless captures, no worker).
-    pub fn absorb_samples(&mut self, samples: &[StepSample], snapshot: Snapshot) {
-        self.history.extend(samples, self.contact_threshold_n);
-        samples.iter().for_each(|s| self.premise.push(s));
-        self.camera.track(snapshot.body_position_m);
-        self.snapshot = Some(snapshot);
     }
 
     /// Draws one frame of the panels around a central 3D view showing `scene` (a texture of the

@@ -12,24 +12,24 @@ use quadgait_run::run::script::Script;
 impl WorkerState {
     /// The run so far in `quadgait run`'s CSV, with a sidecar recording the robot, the start's
     /// parameters and warm start, and every slider move and push at its time.
-    pub(super) fn export(&self, path: &std::path::Path) -> Result<u64, String> {
-        let mut w = RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD).map_err(|e| e.to_string())?;
+    pub(super) fn export(&self, path: &std::path::Path) -> anyhow::Result<u64> {
+        let mut w = RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD)?;
         for s in &self.history {
-            w.write(s).map_err(|e| e.to_string())?;
+            w.write(s)?;
         }
-        w.flush().map_err(|e| e.to_string())?;
+        w.flush()?;
         let mut p = self.record.clone();
         let start = self.start_params;
         p.set("theta_deg", start.theta_deg);
         p.set("t1_ms", start.t1_ms);
         p.set("sigma_ms_per_n", start.sigma_ms_per_n);
-        p.set("duration_s", self.sim.time_s());
+        p.set("duration_s", self.session.sim().time_s());
         let script = Script {
-            events: self.events.clone(),
-            warm_start_s: self.script.warm_start_s,
+            events: self.session.events().to_vec(),
+            warm_start_s: self.session.script().warm_start_s,
         };
         script.record(&mut p);
-        p.write_for(path).map_err(|e| e.to_string())?;
+        p.write_for(path)?;
         Ok(w.rows())
     }
 }

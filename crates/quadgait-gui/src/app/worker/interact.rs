@@ -10,17 +10,18 @@ impl WorkerState {
     /// Pushes the body now; the push is logged at the simulation's time.
     pub(super) fn push(&mut self, p: Push) {
         let push = Push {
-            at_s: self.sim.time_s(),
+            at_s: self.session.sim().time_s(),
             ..p
         };
-        self.sim.start_push(&push);
-        self.log(vec![RunEvent::Push(push)]);
+        self.session.sim_mut().start_push(&push);
+        self.session.record(RunEvent::Push(push));
     }
 
     /// Grabs what the ray hits, remembering how far along the ray it was.
     pub(super) fn grab(&mut self, ray: Ray) {
         self.grab_depth_m = self
-            .sim
+            .session
+            .sim_mut()
             .grab(ray.origin_m, ray.direction)
             .map(|hit| (hit - ray.origin_m).length());
     }
@@ -29,13 +30,13 @@ impl WorkerState {
     pub(super) fn drag_to(&mut self, ray: Ray) {
         if let Some(depth) = self.grab_depth_m {
             let target = ray.origin_m + ray.direction.normalize_or_zero() * depth;
-            self.sim.drag_to(target);
+            self.session.sim_mut().drag_to(target);
         }
     }
 
     /// Lets go.
     pub(super) fn release(&mut self) {
-        self.sim.release();
+        self.session.sim_mut().release();
         self.grab_depth_m = None;
     }
 

@@ -23,14 +23,15 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use quadgait_core::analysis::{CurrentGait, DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
+use quadgait_core::analysis::CurrentGait;
 use quadgait_core::controller::Controller;
 use quadgait_core::controller::GaitParams;
 use quadgait_core::controller::tegotae::TegotaeParams;
 use quadgait_core::model::Robot;
 use quadgait_core::sim::{Simulation, StepSample};
 use quadgait_run::run::provenance::Provenance;
-use quadgait_run::run::script::{RunEvent, Script, ScriptCursor};
+use quadgait_run::run::script::RunEvent;
+use quadgait_run::run::session::Session;
 
 type Waker = Box<dyn Fn() + Send>;
 
@@ -53,14 +54,14 @@ impl Worker {
         wake: impl Fn() + Send + 'static,
     ) -> Result<Worker, quadgait_core::model::ConfigError> {
         let sim = Simulation::new(&robot, params)?;
+        let threshold_n = robot.config.controller.contact_threshold_n;
+        let session = Session::new(sim, start.script, threshold_n);
         let (tx, rx) = std::sync::mpsc::channel();
         let slot = Arc::new(Mutex::new(None));
         let alive = Arc::new(AtomicBool::new(true));
-        let mut state = WorkerState::new(robot, sim, rx, slot.clone(), Box::new(wake));
+        let mut state = WorkerState::new(robot, session, rx, slot.clone(), Box::new(wake));
         state.paused = start.paused;
         state.speed = start.speed;
-        state.cursor = start.script.cursor(state.sim.dt_s());
-        state.script = start.script;
         state.record = start.record;
         state.start_params = params;
         let alive_t = alive.clone();
@@ -114,7 +115,8 @@ impl Drop for Worker {
 
 struct WorkerState {
     robot: Robot,
-    sim: Simulation,
+    /// The run: its simulation, script, analysis and events.
+    session: Session,
     commands: Receiver<Command>,
     slot: Arc<Mutex<Option<Telemetry>>>,
     wake: Waker,
@@ -122,7 +124,6 @@ struct WorkerState {
     paused: bool,
     speed: Speed,
     fault: Option<String>,
-    analyzer: GaitAnalyzer,
     /// The run's samples, the newest [`HISTORY_CAP`] of them.
     history: std::collections::VecDeque<StepSample>,
     pending: Vec<StepSample>,
@@ -133,13 +134,8 @@ struct WorkerState {
     rates: (f64, f64),
     /// The Tegotae sliders' ω, σ once moved (re-applied after a reset).
     tegotae: Option<TegotaeParams>,
-    /// The start's script (replayed by a reset) and where the run is in it.
-    script: Script,
-    cursor: ScriptCursor,
-    /// Everything that happened to this run, for the export's sidecar.
-    events: Vec<RunEvent>,
-    /// What happened since the last publish.
-    new_events: Vec<RunEvent>,
+    /// The session's events already published.
+    events_published: usize,
     /// The analyzer's cycles already published.
     cycles_published: usize,
     /// The speed to return to once fast-forwarding has reached a maintained gait.
@@ -158,19 +154,15 @@ const MAX_BATCH: Duration = Duration::from_millis(8);
 impl WorkerState {
     fn new(
         robot: Robot,
-        sim: Simulation,
+        session: Session,
         commands: Receiver<Command>,
         slot: Arc<Mutex<Option<Telemetry>>>,
         wake: Waker,
     ) -> Self {
-        let analyzer = GaitAnalyzer::new(
-            DEFAULT_TOLERANCE_RAD,
-            robot.config.controller.contact_threshold_n,
-        );
         let now = Instant::now();
         WorkerState {
             robot,
-            sim,
+            session,
             commands,
             slot,
             wake,
@@ -178,7 +170,6 @@ impl WorkerState {
             paused: false,
             speed: Speed::RealTime(1.0),
             fault: None,
-            analyzer,
             history: std::collections::VecDeque::new(),
             pending: Vec::new(),
             notices: Vec::new(),
@@ -186,10 +177,7 @@ impl WorkerState {
             rate_window: (now, 0),
             rates: (0.0, 0.0),
             tegotae: None,
-            script: Script::default(),
-            cursor: Script::default().cursor(1.0),
-            events: Vec::new(),
-            new_events: Vec::new(),
+            events_published: 0,
             cycles_published: 0,
             fast_forward_from: None,
             grab_depth_m: None,
@@ -200,10 +188,19 @@ impl WorkerState {
 
     /// Steps through the start's warm start (no publishing, no waiting).
     fn warm_start(&mut self) {
-        let steps = (self.script.warm_start_s / self.sim.dt_s()).round() as u64;
-        while self.sim.step_index() < steps && self.fault.is_none() {
-            self.step_once();
+        if self.fault.is_some() {
+            return;
         }
+        let WorkerState {
+            session,
+            history,
+            pending,
+            ..
+        } = self;
+        let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            session.warm_start(|s| keep(history, pending, *s))
+        }));
+        self.note_fault(run);
     }
 
     fn running(&self) -> bool {
@@ -242,18 +239,18 @@ impl WorkerState {
     }
 
     fn restart_schedule(&mut self) {
-        self.schedule = (Instant::now(), self.sim.time_s());
+        self.schedule = (Instant::now(), self.session.sim().time_s());
     }
 
     /// Steps toward the schedule's time (at most [`MAX_BATCH`] of wall time); returns how long
     /// to wait before the next step is due, if it is not due now.
     fn advance(&mut self) -> Option<Duration> {
         let start = Instant::now();
-        let dt = self.sim.dt_s();
+        let dt = self.session.sim().dt_s();
         loop {
             if let Speed::RealTime(f) = self.speed {
                 let due_s = self.schedule.1 + self.schedule.0.elapsed().as_secs_f64() * f;
-                let ahead_s = self.sim.time_s() + dt - due_s;
+                let ahead_s = self.session.sim().time_s() + dt - due_s;
                 if ahead_s > 0.0 {
                     return Some(Duration::from_secs_f64((ahead_s / f).min(0.1)));
                 }
@@ -264,7 +261,7 @@ impl WorkerState {
                 // run as fast as possible without trying to catch up on lost time.
                 if let Speed::RealTime(f) = self.speed {
                     let due_s = self.schedule.1 + self.schedule.0.elapsed().as_secs_f64() * f;
-                    if due_s - self.sim.time_s() > 0.25 * f {
+                    if due_s - self.session.sim().time_s() > 0.25 * f {
                         self.restart_schedule();
                     }
                 }
@@ -274,22 +271,15 @@ impl WorkerState {
     }
 
     fn step_once(&mut self) {
-        let due = self.cursor.apply_due(&mut self.sim);
-        self.log(due);
-        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.sim.step()));
-        match result {
-            Ok(Ok(s)) => {
-                self.analyzer.push(&s);
-                if self.history.len() == HISTORY_CAP {
-                    self.history.pop_front();
-                }
-                self.history.push_back(s);
-                if self.pending.len() >= MAX_PENDING_SAMPLES {
-                    // A long warm start: the UI's plots get the newest samples.
-                    self.pending.drain(..MAX_PENDING_SAMPLES / 2);
-                }
-                self.pending.push(s);
-            }
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.session.step()));
+        let kept = result.map(|r| r.map(|s| keep(&mut self.history, &mut self.pending, s)));
+        self.note_fault(kept);
+    }
+
+    /// A step's (or the warm start's) failure, as the status bar shows it.
+    fn note_fault(&mut self, r: std::thread::Result<Result<(), quadgait_core::sim::SimError>>) {
+        match r {
+            Ok(Ok(())) => {}
             Ok(Err(e)) => self.fault = Some(e.to_string()),
             Err(p) => self.fault = Some(format!("the simulation panicked: {}", panic_text(&p))),
         }
@@ -297,51 +287,47 @@ impl WorkerState {
 
     /// The Tegotae sliders' values, on the running rule if it is Tegotae.
     fn apply_tegotae(&mut self) {
-        if let (Some(p), Controller::Tegotae(c)) = (self.tegotae, self.sim.controller_mut()) {
+        if let (Some(p), Controller::Tegotae(c)) =
+            (self.tegotae, self.session.sim_mut().controller_mut())
+        {
             c.set_tegotae_params(p);
         }
     }
 
     fn reset(&mut self) {
-        let params = self.sim.params();
+        let params = self.session.sim().params();
         self.start_params = params;
         match Simulation::new(&self.robot, params) {
             Ok(sim) => {
-                self.sim = sim;
+                self.session.reset(Some(sim));
                 self.fault = None;
                 self.apply_tegotae();
             }
-            Err(e) => self.fault = Some(e.to_string()),
+            Err(e) => {
+                self.session.reset(None);
+                self.fault = Some(e.to_string());
+            }
         }
         self.run_id += 1;
-        self.analyzer = GaitAnalyzer::new(
-            DEFAULT_TOLERANCE_RAD,
-            self.robot.config.controller.contact_threshold_n,
-        );
         self.history.clear();
         self.pending.clear();
-        self.events.clear();
-        self.new_events.clear();
+        self.events_published = 0;
         self.cycles_published = 0;
         self.grab_depth_m = None;
-        self.cursor = self.script.cursor(self.sim.dt_s());
         self.warm_start();
         self.restart_schedule();
-    }
-
-    /// Records events that happened to the run.
-    fn log(&mut self, events: Vec<RunEvent>) {
-        self.events.extend(&events);
-        self.new_events.extend(events);
     }
 
     fn handle(&mut self, c: Command) {
         match c {
             Command::SetParams(p) => {
                 if p.validate().is_ok() {
-                    let change = export::change_between(self.sim.time_s(), self.sim.params(), p);
-                    self.sim.set_params(p);
-                    self.log(change.map(RunEvent::Change).into_iter().collect());
+                    let sim = self.session.sim_mut();
+                    let change = export::change_between(sim.time_s(), sim.params(), p);
+                    sim.set_params(p);
+                    if let Some(c) = change {
+                        self.session.record(RunEvent::Change(c));
+                    }
                 }
             }
             Command::Push(p) => self.push(p),
@@ -368,10 +354,10 @@ impl WorkerState {
             } => {
                 self.robot = *robot;
                 self.record = *record;
-                self.script = script;
+                self.session.set_script(script);
                 self.tegotae = None;
                 if params.validate().is_ok() {
-                    self.sim.set_params(params);
+                    self.session.sim_mut().set_params(params);
                 }
                 self.reset();
             }
@@ -388,10 +374,10 @@ impl WorkerState {
             }
             Command::ExportCsv(path) => {
                 let msg = match self.export(&path) {
-                    Ok(rows) if self.sim.step_index() > rows => format!(
+                    Ok(rows) if self.session.sim().step_index() > rows => format!(
                         "wrote {} ({rows} rows: the last {:.0} s of the run)",
                         path.display(),
-                        rows as f64 * self.sim.dt_s()
+                        rows as f64 * self.session.sim().dt_s()
                     ),
                     Ok(rows) => format!("wrote {} ({rows} rows)", path.display()),
                     Err(e) => format!("export failed: {e}"),
@@ -399,7 +385,8 @@ impl WorkerState {
                 self.notices.push(msg);
             }
             Command::Probe(f) => {
-                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(&mut self.sim)));
+                let sim = self.session.sim_mut();
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(sim)));
                 if let Err(p) = r {
                     self.fault = Some(format!("the simulation panicked: {}", panic_text(&p)));
                 }
@@ -410,17 +397,17 @@ impl WorkerState {
     }
 
     fn current_gait(&self) -> CurrentGait {
-        CurrentGait::of(&self.analyzer)
+        CurrentGait::of(self.session.analyzer())
     }
 
     fn publish(&mut self) {
         let now = Instant::now();
         let window = now.duration_since(self.rate_window.0).as_secs_f64();
         if window >= 0.5 {
-            let steps = self.sim.step_index() - self.rate_window.1;
+            let steps = self.session.sim().step_index() - self.rate_window.1;
             let sps = steps as f64 / window;
-            self.rates = (sps * self.sim.dt_s(), sps);
-            self.rate_window = (now, self.sim.step_index());
+            self.rates = (sps * self.session.sim().dt_s(), sps);
+            self.rate_window = (now, self.session.sim().step_index());
         }
         let status = match (&self.fault, self.paused) {
             (Some(f), _) => Status::Faulted(f.clone()),
@@ -433,9 +420,11 @@ impl WorkerState {
         };
         let mut samples = std::mem::take(&mut self.pending);
         let mut notices = std::mem::take(&mut self.notices);
-        let mut events = std::mem::take(&mut self.new_events);
-        let mut cycles = self.analyzer.cycles()[self.cycles_published..].to_vec();
-        self.cycles_published = self.analyzer.cycles().len();
+        let mut events = self.session.events()[self.events_published..].to_vec();
+        self.events_published = self.session.events().len();
+        let analyzer = self.session.analyzer();
+        let mut cycles = analyzer.cycles()[self.cycles_published..].to_vec();
+        self.cycles_published = analyzer.cycles().len();
         if let Some(old) = slot.take()
             && old.run_id == self.run_id
         {
@@ -457,9 +446,9 @@ impl WorkerState {
         }
         *slot = Some(Telemetry {
             run_id: self.run_id,
-            snapshot: self.sim.snapshot(),
+            snapshot: self.session.sim().snapshot(),
             samples,
-            params: self.sim.params(),
+            params: self.session.sim().params(),
             status,
             speed: self.speed,
             real_time_factor: if self.running() { self.rates.0 } else { 0.0 },
@@ -480,4 +469,21 @@ fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
         .map(|s| s.to_string())
         .or_else(|| p.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// Keeps a step's sample for the export (the newest [`HISTORY_CAP`]) and the UI's next telemetry.
+fn keep(
+    history: &mut std::collections::VecDeque<StepSample>,
+    pending: &mut Vec<StepSample>,
+    s: StepSample,
+) {
+    if history.len() == HISTORY_CAP {
+        history.pop_front();
+    }
+    history.push_back(s);
+    if pending.len() >= MAX_PENDING_SAMPLES {
+        // A long warm start: the UI's plots get the newest samples.
+        pending.drain(..MAX_PENDING_SAMPLES / 2);
+    }
+    pending.push(s);
 }

@@ -80,38 +80,12 @@ pub fn fig12_marker_px(rows: &[SweepRow], omega0_deg_s: f64, gait: Option<Gait>)
 pub fn fig12_chart(path: &Path, rows: &[SweepRow], title: &str) -> Result<(), ChartError> {
     let frame = fig12_frame(rows);
     let l = FIG12_LAYOUT;
-    let mut omegas: Vec<f64> = rows
-        .iter()
-        .map(|r| r.omega0_deg_s)
-        .filter(|w| w.is_finite())
-        .collect();
-    omegas.sort_by(f64::total_cmp);
-    omegas.dedup();
-    let min_gap_px = omegas
-        .windows(2)
-        .map(|w| (frame.px(w[1], 0.0).0 - frame.px(w[0], 0.0).0) as f64)
-        .fold(f64::INFINITY, f64::min);
-    // Dot radius: as large as 6 px while neighbouring conditions keep a pixel between them.
-    let r = ((min_gap_px - 2.0) / 2.0).floor().clamp(1.0, 6.0) as i32;
+    let r = marker_radius_px(rows, &frame);
     render(path, l.size, |root| {
         let (title_area, body) = root.split_vertically(l.title_h);
         draw_title(&title_area, title)?;
         let (chart_area, legend_area) = body.split_horizontally(l.size.0 - l.legend_w);
         let mut chart = l.chart(&chart_area, frame.x.clone(), frame.y.clone())?;
-        let band_label = |v: &f64| -> String {
-            let k = v.round();
-            if (v - k).abs() > 1e-6 {
-                return String::new();
-            }
-            if k == 0.0 {
-                return "no gait".into();
-            }
-            Gait::ALL
-                .iter()
-                .find(|&&g| fig12_band(Some(g)) == k)
-                .map(|&g| label(g))
-                .unwrap_or_default()
-        };
         chart
             .configure_mesh()
             .disable_x_mesh()
@@ -143,47 +117,103 @@ pub fn fig12_chart(path: &Path, rows: &[SweepRow], title: &str) -> Result<(), Ch
                 BLACK.stroke_width(2),
             )))?;
         }
-        for row in rows.iter().filter(|r| r.omega0_deg_s.is_finite()) {
-            let w = row.omega0_deg_s;
-            let gaits = maintained_gaits(row);
-            if gaits.is_empty() {
-                let (x, y) = frame.px(w, 0.0);
-                root.draw(&Rectangle::new(
-                    [(x - 1, y - r - 2), (x + 1, y + r + 2)],
-                    TICK_GREY.filled(),
-                ))?;
-            }
-            for g in gaits {
-                chart.draw_series(std::iter::once(Circle::new(
-                    (w, fig12_band(Some(g))),
-                    r,
-                    rgb(gait_rgb(Some(g))).filled(),
-                )))?;
-            }
-            if row.fell {
-                chart.draw_series(std::iter::once(Cross::new(
-                    (w, 0.0),
-                    r + 2,
-                    FELL_RED.stroke_width(2),
-                )))?;
-            }
-        }
-        let mut entries: Vec<(Swatch, String)> = Gait::ALL
-            .iter()
-            .map(|&g| (Swatch::Dot(rgb(gait_rgb(Some(g)))), label(g)))
-            .collect();
-        entries.push((Swatch::Tick(TICK_GREY), "no gait maintained".into()));
-        entries.push((
-            Swatch::Cross(FELL_RED),
-            "fell (tipped over or diverged)".into(),
-        ));
-        entries.push((
-            Swatch::Ring(BLACK),
-            "paper (Takei et al., Figs. 10-11)".into(),
-        ));
-        draw_legend(&legend_area, 20, "maintained (> 5 LF cycles)", &entries)?;
+        draw_conditions(root, &mut chart, rows, &frame, r)?;
+        draw_legend(
+            &legend_area,
+            20,
+            "maintained (> 5 LF cycles)",
+            &fig12_legend(),
+        )?;
         Ok(())
     })
+}
+
+/// The markers' radius: as large as 6 px while neighbouring conditions keep a pixel between
+/// them.
+fn marker_radius_px(rows: &[SweepRow], frame: &Frame) -> i32 {
+    let mut omegas: Vec<f64> = rows
+        .iter()
+        .map(|r| r.omega0_deg_s)
+        .filter(|w| w.is_finite())
+        .collect();
+    omegas.sort_by(f64::total_cmp);
+    omegas.dedup();
+    let min_gap_px = omegas
+        .windows(2)
+        .map(|w| (frame.px(w[1], 0.0).0 - frame.px(w[0], 0.0).0) as f64)
+        .fold(f64::INFINITY, f64::min);
+    ((min_gap_px - 2.0) / 2.0).floor().clamp(1.0, 6.0) as i32
+}
+
+/// A band's name at its integer row: "no gait" at 0, then each gait's.
+fn band_label(v: &f64) -> String {
+    let k = v.round();
+    if (v - k).abs() > 1e-6 {
+        return String::new();
+    }
+    if k == 0.0 {
+        return "no gait".into();
+    }
+    Gait::ALL
+        .iter()
+        .find(|&&g| fig12_band(Some(g)) == k)
+        .map(|&g| label(g))
+        .unwrap_or_default()
+}
+
+/// Each condition's markers: a dot per maintained gait, else a grey tick on the "no gait" band,
+/// and a red cross there where it fell.
+fn draw_conditions<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &mut Chart<'_, DB>,
+    rows: &[SweepRow],
+    frame: &Frame,
+    r: i32,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for row in rows.iter().filter(|r| r.omega0_deg_s.is_finite()) {
+        let w = row.omega0_deg_s;
+        let gaits = maintained_gaits(row);
+        if gaits.is_empty() {
+            let (x, y) = frame.px(w, 0.0);
+            root.draw(&Rectangle::new(
+                [(x - 1, y - r - 2), (x + 1, y + r + 2)],
+                TICK_GREY.filled(),
+            ))?;
+        }
+        for g in gaits {
+            chart.draw_series(std::iter::once(Circle::new(
+                (w, fig12_band(Some(g))),
+                r,
+                rgb(gait_rgb(Some(g))).filled(),
+            )))?;
+        }
+        if row.fell {
+            chart.draw_series(std::iter::once(Cross::new(
+                (w, 0.0),
+                r + 2,
+                FELL_RED.stroke_width(2),
+            )))?;
+        }
+    }
+    Ok(())
+}
+
+/// The legend: each gait, no gait, fell, the paper's conditions.
+fn fig12_legend() -> Vec<(Swatch, String)> {
+    let mut entries: Vec<(Swatch, String)> = Gait::ALL
+        .iter()
+        .map(|&g| (Swatch::Dot(rgb(gait_rgb(Some(g)))), label(g)))
+        .collect();
+    entries.push((Swatch::Tick(TICK_GREY), "no gait maintained".into()));
+    entries.push((
+        Swatch::Cross(FELL_RED),
+        "fell (tipped over or diverged)".into(),
+    ));
+    entries.push((
+        Swatch::Ring(BLACK),
+        "paper (Takei et al., Figs. 10-11)".into(),
+    ));
+    entries
 }
 
 // ---------------------------------------------------------------------------------------------

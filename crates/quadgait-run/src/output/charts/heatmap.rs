@@ -284,97 +284,126 @@ pub fn heatmap_chart(
             mesh.y_desc(k);
         }
         mesh.draw()?;
-        let f = &map.frame;
-        let tick = font(14);
-        for v in ticks(&map.x.values, 12) {
-            let (x, _) = f.px(v, f.y.start);
+        draw_ticks(root, &map)?;
+        draw_cells(root, &mut chart, &map, rows, max_cycles)?;
+        heatmap_legend(&legend_area, max_cycles)
+    })
+}
+
+/// Ticks and labels at the swept values themselves, on both axes.
+fn draw_ticks<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    map: &Heatmap,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let f = &map.frame;
+    let tick = font(14);
+    for v in ticks(&map.x.values, 12) {
+        let (x, _) = f.px(v, f.y.start);
+        root.draw(&PathElement::new(
+            vec![(x, f.bottom), (x, f.bottom + 5)],
+            BLACK.stroke_width(1),
+        ))?;
+        root.draw(&Text::new(
+            tick_label(&v),
+            (x, f.bottom + 8),
+            tick.pos(Pos::new(HPos::Center, VPos::Top)),
+        ))?;
+    }
+    if let Some(axis) = &map.y {
+        for v in ticks(&axis.values, 16) {
+            let (_, y) = f.px(f.x.start, v);
             root.draw(&PathElement::new(
-                vec![(x, f.bottom), (x, f.bottom + 5)],
+                vec![(f.left - 6, y), (f.left - 1, y)],
                 BLACK.stroke_width(1),
             ))?;
             root.draw(&Text::new(
                 tick_label(&v),
-                (x, f.bottom + 8),
-                tick.pos(Pos::new(HPos::Center, VPos::Top)),
+                (f.left - 9, y),
+                tick.pos(Pos::new(HPos::Right, VPos::Center)),
             ))?;
         }
-        if let Some(axis) = &map.y {
-            for v in ticks(&axis.values, 16) {
-                let (_, y) = f.px(f.x.start, v);
-                root.draw(&PathElement::new(
-                    vec![(f.left - 6, y), (f.left - 1, y)],
-                    BLACK.stroke_width(1),
-                ))?;
-                root.draw(&Text::new(
-                    tick_label(&v),
-                    (f.left - 9, y),
-                    tick.pos(Pos::new(HPos::Right, VPos::Center)),
-                ))?;
+    }
+    Ok(())
+}
+
+/// Each cell filled (a stripe per condition in it, from the top down in input order), then the
+/// outlines of the cells where the robot fell, then the cycle counts where they fit.
+fn draw_cells<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &mut Chart<'_, DB>,
+    map: &Heatmap,
+    rows: &[SweepRow],
+    max_cycles: usize,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut fell_rects: Vec<[i32; 4]> = Vec::new();
+    let mut numbers: Vec<([i32; 4], usize, RGBColor)> = Vec::new();
+    for (xi, yi, members) in &map.cells {
+        let (x0, x1, y0, y1) = map.cell(*xi, *yi);
+        let n = members.len() as f64;
+        for (k, &ri) in members.iter().enumerate() {
+            let row = &rows[ri];
+            let dom = row.dominant().map(|(g, s)| (g, s.longest_cycles));
+            let colour = cell_colour(dom, max_cycles);
+            let s1 = y1 - (y1 - y0) * k as f64 / n;
+            let s0 = y1 - (y1 - y0) * (k + 1) as f64 / n;
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x0, s0), (x1, s1)],
+                colour.filled(),
+            )))?;
+            let rect = map.px_rect((x0, x1, s0, s1));
+            if row.fell {
+                fell_rects.push(rect);
+            }
+            if let Some((_, cycles)) = dom {
+                let luma =
+                    0.299 * colour.0 as f64 + 0.587 * colour.1 as f64 + 0.114 * colour.2 as f64;
+                let ink = if luma < 110.0 { WHITE } else { BLACK };
+                numbers.push((rect, cycles, ink));
             }
         }
-        let mut fell_rects: Vec<[i32; 4]> = Vec::new();
-        let mut numbers: Vec<([i32; 4], usize, RGBColor)> = Vec::new();
-        for (xi, yi, members) in &map.cells {
-            let (x0, x1, y0, y1) = map.cell(*xi, *yi);
-            let n = members.len() as f64;
-            for (k, &ri) in members.iter().enumerate() {
-                let row = &rows[ri];
-                let dom = row.dominant().map(|(g, s)| (g, s.longest_cycles));
-                let colour = cell_colour(dom, max_cycles);
-                // Stripes from the top down, in input order.
-                let s1 = y1 - (y1 - y0) * k as f64 / n;
-                let s0 = y1 - (y1 - y0) * (k + 1) as f64 / n;
-                chart.draw_series(std::iter::once(Rectangle::new(
-                    [(x0, s0), (x1, s1)],
-                    colour.filled(),
-                )))?;
-                let rect = map.px_rect((x0, x1, s0, s1));
-                if row.fell {
-                    fell_rects.push(rect);
-                }
-                if let Some((_, cycles)) = dom {
-                    let luma =
-                        0.299 * colour.0 as f64 + 0.587 * colour.1 as f64 + 0.114 * colour.2 as f64;
-                    let ink = if luma < 110.0 { WHITE } else { BLACK };
-                    numbers.push((rect, cycles, ink));
-                }
-            }
+    }
+    for [left, top, right, bottom] in fell_rects {
+        // Up to 3 px, thinner on narrow cells so that the fill still shows.
+        let width = ((right - left).min(bottom - top) / 6).clamp(1, 3);
+        for k in 0..width {
+            root.draw(&Rectangle::new(
+                [(left + k, top + k), (right - k, bottom - k)],
+                FELL_OUTLINE.stroke_width(1),
+            ))?;
         }
-        for [left, top, right, bottom] in fell_rects {
-            // Up to 3 px, thinner on narrow cells so that the fill still shows.
-            let width = ((right - left).min(bottom - top) / 6).clamp(1, 3);
-            for k in 0..width {
-                root.draw(&Rectangle::new(
-                    [(left + k, top + k), (right - k, bottom - k)],
-                    FELL_OUTLINE.stroke_width(1),
-                ))?;
-            }
+    }
+    for ([left, top, right, bottom], cycles, ink) in numbers {
+        let text = cycles.to_string();
+        if right - left >= 9 * text.len() as i32 + 8 && bottom - top >= 18 {
+            root.draw(&Text::new(
+                text,
+                ((left + right) / 2, (top + bottom) / 2),
+                font(12)
+                    .color(&ink)
+                    .pos(Pos::new(HPos::Center, VPos::Center)),
+            ))?;
         }
-        for ([left, top, right, bottom], cycles, ink) in numbers {
-            let text = cycles.to_string();
-            if right - left >= 9 * text.len() as i32 + 8 && bottom - top >= 18 {
-                root.draw(&Text::new(
-                    text,
-                    ((left + right) / 2, (top + bottom) / 2),
-                    font(12)
-                        .color(&ink)
-                        .pos(Pos::new(HPos::Center, VPos::Center)),
-                ))?;
-            }
-        }
-        let mut entries: Vec<(Swatch, String)> = Gait::ALL
-            .iter()
-            .map(|&g| (Swatch::Block(rgb(gait_rgb(Some(g)))), label(g)))
-            .collect();
-        entries.push((Swatch::Block(rgb(NO_GAIT_RGB)), "no gait maintained".into()));
-        entries.push((Swatch::Outline(FELL_OUTLINE), "fell".into()));
-        let y = draw_legend(&legend_area, 20, "gait of the longest episode", &entries)?;
-        let note = format!("paler: fewer LF cycles (6 .. {})", max_cycles.max(6));
-        legend_area.draw(&Text::new(
-            note,
-            (10, y + 6),
-            font(12).pos(Pos::new(HPos::Left, VPos::Center)),
-        ))?;
-        Ok(())
-    })
+    }
+    Ok(())
+}
+
+/// The legend: each gait, no gait, fell, and what paler means.
+fn heatmap_legend<DB: DrawingBackend>(
+    legend_area: &DrawingArea<DB, Shift>,
+    max_cycles: usize,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut entries: Vec<(Swatch, String)> = Gait::ALL
+        .iter()
+        .map(|&g| (Swatch::Block(rgb(gait_rgb(Some(g)))), label(g)))
+        .collect();
+    entries.push((Swatch::Block(rgb(NO_GAIT_RGB)), "no gait maintained".into()));
+    entries.push((Swatch::Outline(FELL_OUTLINE), "fell".into()));
+    let y = draw_legend(legend_area, 20, "gait of the longest episode", &entries)?;
+    let note = format!("paler: fewer LF cycles (6 .. {})", max_cycles.max(6));
+    legend_area.draw(&Text::new(
+        note,
+        (10, y + 6),
+        font(12).pos(Pos::new(HPos::Left, VPos::Center)),
+    ))?;
+    Ok(())
 }

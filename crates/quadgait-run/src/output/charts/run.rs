@@ -86,194 +86,246 @@ pub fn run_chart(path: &Path, trace: &RunTrace, title: &str) -> Result<(), Chart
             why: "the run has no samples".into(),
         });
     }
-    let t = &trace.t_s[..n];
-    let x_range = time_range(t);
+    let x_range = time_range(&trace.t_s[..n]);
     let l = RUN_LAYOUT;
-    let quarter = std::f64::consts::FRAC_PI_2;
     // Δφ is plotted in quarter cycles, so that the axis' integer ticks are 0, π/2, π, 3π/2, 2π.
     let top = l.frame(l.title_h..RUN_SPLIT_Y, x_range.clone(), -0.06..4.06);
-    let bottom = l.frame(RUN_SPLIT_Y..l.size.1, x_range.clone(), LOWER_Y);
-    let px_s = (x_range.end - x_range.start) / f64::from((top.right - top.left).max(1));
-    let stride = n.div_ceil(RUN_CHART_MAX_POINTS).max(1);
+    let bottom = l.frame(RUN_SPLIT_Y..l.size.1, x_range, LOWER_Y);
     render(path, l.size, |root| {
         let (title_area, body) = root.split_vertically(l.title_h);
         draw_title(&title_area, title)?;
         let (upper, lower) = body.split_vertically(RUN_SPLIT_Y - l.title_h);
-        let (upper_chart, upper_legend) = upper.split_horizontally(l.size.0 - l.legend_w);
-        let (lower_chart, lower_legend) = lower.split_horizontally(l.size.0 - l.legend_w);
+        let upper = upper.split_horizontally(l.size.0 - l.legend_w);
+        let lower = lower.split_horizontally(l.size.0 - l.legend_w);
+        phase_panel(root, upper, trace, n, &top)?;
+        footfall_panel(root, lower, trace, &bottom)
+    })
+}
 
-        let mut chart = l.chart(&upper_chart, top.x.clone(), top.y.clone())?;
-        let pi_label = |v: &f64| -> String {
-            let k = v.round();
-            if (v - k).abs() > 1e-6 {
-                return String::new();
-            }
-            match k as i64 {
-                0 => "0".into(),
-                1 => "π/2".into(),
-                2 => "π".into(),
-                3 => "3π/2".into(),
-                4 => "2π".into(),
-                _ => String::new(),
-            }
-        };
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .y_labels(5)
-            .y_label_formatter(&pi_label)
-            .x_labels(14)
-            .x_desc("time (s)")
-            .y_desc("Δφ behind LF (rad)")
-            .light_line_style(TRANSPARENT)
-            .bold_line_style(SEPARATOR_GREY)
-            .label_style(font(14))
-            .axis_desc_style(font(15))
-            .draw()?;
-        for e in &trace.episodes {
-            let c = rgb(gait_rgb(Some(e.gait)));
-            chart.draw_series(std::iter::once(Rectangle::new(
-                [
-                    (e.start_s, top.y.start),
-                    (e.start_s + e.duration_s, top.y.end),
-                ],
-                c.mix(EPISODE_SHADE_ALPHA).filled(),
-            )))?;
-        }
-        for (j, &colour) in DPHI_RGB.iter().enumerate() {
-            chart.draw_series(
-                (0..n)
-                    .step_by(stride)
-                    .map(|i| Circle::new((t[i], trace.dphi[i][j] / quarter), 1, colour.filled())),
-            )?;
-        }
-        // Marks on top of the points, so a change of θ' is visible where the phases are dense.
-        let mut marks: Vec<&TimeMark> = trace
-            .marks
+/// A panel's chart area and its legend column.
+type Panel<DB> = (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>);
+
+/// The upper panel: Δφ of the first `n` samples over the shaded gait episodes, the marks, the
+/// episodes' names, and its legend.
+fn phase_panel<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    (area, legend): Panel<DB>,
+    trace: &RunTrace,
+    n: usize,
+    top: &Frame,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut chart = RUN_LAYOUT.chart(&area, top.x.clone(), top.y.clone())?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .y_labels(5)
+        .y_label_formatter(&quarter_cycle_label)
+        .x_labels(14)
+        .x_desc("time (s)")
+        .y_desc("Δφ behind LF (rad)")
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(SEPARATOR_GREY)
+        .label_style(font(14))
+        .axis_desc_style(font(15))
+        .draw()?;
+    for e in &trace.episodes {
+        let c = rgb(gait_rgb(Some(e.gait)));
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [
+                (e.start_s, top.y.start),
+                (e.start_s + e.duration_s, top.y.end),
+            ],
+            c.mix(EPISODE_SHADE_ALPHA).filled(),
+        )))?;
+    }
+    let quarter = std::f64::consts::FRAC_PI_2;
+    let stride = n.div_ceil(RUN_CHART_MAX_POINTS).max(1);
+    for (j, &colour) in DPHI_RGB.iter().enumerate() {
+        chart.draw_series((0..n).step_by(stride).map(|i| {
+            Circle::new(
+                (trace.t_s[i], trace.dphi[i][j] / quarter),
+                1,
+                colour.filled(),
+            )
+        }))?;
+    }
+    // Marks on top of the points, so a change of θ' is visible where the phases are dense.
+    draw_marks(root, &mut chart, trace, top)?;
+    draw_episode_labels(root, trace, top)?;
+    let mut entries: Vec<(Swatch, String)> = ["LH", "RF", "RH"]
+        .iter()
+        .zip(DPHI_RGB)
+        .map(|(leg, c)| (Swatch::Dot(c), format!("Δφ {leg}")))
+        .collect();
+    let mut shown: Vec<Gait> = trace.episodes.iter().map(|e| e.gait).collect();
+    shown.sort();
+    shown.dedup();
+    entries.extend(
+        shown
+            .into_iter()
+            .map(|g| (Swatch::Shade(rgb(gait_rgb(Some(g)))), label(g))),
+    );
+    draw_legend(&legend, 20, "", &entries)?;
+    Ok(())
+}
+
+/// The Δφ axis' label of a value in quarter cycles: 0, π/2, π, 3π/2, 2π at the integers.
+fn quarter_cycle_label(v: &f64) -> String {
+    let k = v.round();
+    if (v - k).abs() > 1e-6 {
+        return String::new();
+    }
+    match k as i64 {
+        0 => "0".into(),
+        1 => "π/2".into(),
+        2 => "π".into(),
+        3 => "3π/2".into(),
+        4 => "2π".into(),
+        _ => String::new(),
+    }
+}
+
+/// A dashed line at each mark in the panel's time range, its label beside it; labels of marks
+/// close together go on rows above one another, not over one another.
+fn draw_marks<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &mut Chart<'_, DB>,
+    trace: &RunTrace,
+    top: &Frame,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut marks: Vec<&TimeMark> = trace
+        .marks
+        .iter()
+        .filter(|m| top.x.contains(&m.t_s))
+        .collect();
+    marks.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+    let mut row_ends: Vec<i32> = Vec::new();
+    for m in &marks {
+        chart.draw_series(std::iter::once(plotters::element::DashedPathElement::new(
+            vec![(m.t_s, top.y.start), (m.t_s, top.y.end)],
+            6,
+            4,
+            BLACK.stroke_width(2),
+        )))?;
+        let (x, y) = top.px(m.t_s, top.y.start);
+        let width = 7 * m.label.chars().count() as i32 + 12;
+        let row = row_ends
             .iter()
-            .filter(|m| top.x.contains(&m.t_s))
-            .collect();
-        marks.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
-        // Labels of marks close together go on rows above one another, not over one another.
-        let mut row_ends: Vec<i32> = Vec::new();
-        for m in &marks {
-            chart.draw_series(std::iter::once(plotters::element::DashedPathElement::new(
-                vec![(m.t_s, top.y.start), (m.t_s, top.y.end)],
-                6,
-                4,
-                BLACK.stroke_width(2),
-            )))?;
-            let (x, y) = top.px(m.t_s, top.y.start);
-            let width = 7 * m.label.chars().count() as i32 + 12;
-            let row = row_ends
-                .iter()
-                .position(|&end| x + 7 > end)
-                .unwrap_or(row_ends.len());
-            if row == row_ends.len() {
-                row_ends.push(0);
-            }
-            row_ends[row] = x + 7 + width;
+            .position(|&end| x + 7 > end)
+            .unwrap_or(row_ends.len());
+        if row == row_ends.len() {
+            row_ends.push(0);
+        }
+        row_ends[row] = x + 7 + width;
+        root.draw(&Text::new(
+            m.label.clone(),
+            (x + 7, y - 18 - 16 * row as i32),
+            font(13).pos(Pos::new(HPos::Left, VPos::Top)),
+        ))?;
+    }
+    Ok(())
+}
+
+/// Each episode's name (with its cycles where that fits) at its top left. An episode that began
+/// before (or ends after) a `--window-s` is labelled inside the part of it the chart shows.
+fn draw_episode_labels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    trace: &RunTrace,
+    top: &Frame,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for e in &trace.episodes {
+        let text = format!("{} ({} cycles)", label(e.gait), e.cycles);
+        let start_s = e.start_s.max(top.x.start);
+        let end_s = (e.start_s + e.duration_s).min(top.x.end);
+        let (x0, y0) = top.px(start_s, top.y.end);
+        let (x1, _) = top.px(end_s, top.y.end);
+        let fits = x1 - x0 >= 7 * text.len() as i32 + 6;
+        let text = if fits { text } else { label(e.gait) };
+        if x1 - x0 >= 7 * text.len() as i32 + 6 {
             root.draw(&Text::new(
-                m.label.clone(),
-                (x + 7, y - 18 - 16 * row as i32),
-                font(13).pos(Pos::new(HPos::Left, VPos::Top)),
+                text,
+                (x0 + 3, y0 + 4),
+                font(12).pos(Pos::new(HPos::Left, VPos::Top)),
             ))?;
         }
-        for e in &trace.episodes {
-            let text = format!("{} ({} cycles)", label(e.gait), e.cycles);
-            // An episode that began before (or ends after) a `--window-s` is labelled inside
-            // the part of it the chart shows.
-            let start_s = e.start_s.max(top.x.start);
-            let end_s = (e.start_s + e.duration_s).min(top.x.end);
-            let (x0, y0) = top.px(start_s, top.y.end);
-            let (x1, _) = top.px(end_s, top.y.end);
-            let fits = x1 - x0 >= 7 * text.len() as i32 + 6;
-            let text = if fits { text } else { label(e.gait) };
-            if x1 - x0 >= 7 * text.len() as i32 + 6 {
-                root.draw(&Text::new(
-                    text,
-                    (x0 + 3, y0 + 4),
-                    font(12).pos(Pos::new(HPos::Left, VPos::Top)),
-                ))?;
-            }
-        }
-        let mut entries: Vec<(Swatch, String)> = ["LH", "RF", "RH"]
-            .iter()
-            .zip(DPHI_RGB)
-            .map(|(leg, c)| (Swatch::Dot(c), format!("Δφ {leg}")))
-            .collect();
-        let mut shown: Vec<Gait> = trace.episodes.iter().map(|e| e.gait).collect();
-        shown.sort();
-        shown.dedup();
-        entries.extend(
-            shown
-                .into_iter()
-                .map(|g| (Swatch::Shade(rgb(gait_rgb(Some(g)))), label(g))),
-        );
-        draw_legend(&upper_legend, 20, "", &entries)?;
+    }
+    Ok(())
+}
 
-        let mut feet = l.chart(&lower_chart, bottom.x.clone(), bottom.y.clone())?;
-        let leg_label = |v: &f64| -> String {
-            let k = v.round();
-            if (v - k).abs() > 1e-6 {
-                return String::new();
-            }
-            FOOTFALL_LEGS
-                .iter()
-                .enumerate()
-                .find(|(row, _)| (3 - *row as i64) as f64 == k)
-                .map(|(_, (name, _))| (*name).to_owned())
-                .unwrap_or_default()
+/// The lower panel: a stance bar per leg and row (a touching swing's core inside it), the gait
+/// band above them, and its legend.
+fn footfall_panel<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    (area, legend): Panel<DB>,
+    trace: &RunTrace,
+    bottom: &Frame,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut feet = RUN_LAYOUT.chart(&area, bottom.x.clone(), bottom.y.clone())?;
+    feet.configure_mesh()
+        .disable_x_mesh()
+        .disable_y_mesh()
+        .y_labels(6)
+        .y_label_formatter(&footfall_row_label)
+        .x_labels(14)
+        .x_desc("time (s)")
+        .label_style(font(14))
+        .axis_desc_style(font(15))
+        .draw()?;
+    let px_s = (bottom.x.end - bottom.x.start) / f64::from((bottom.right - bottom.left).max(1));
+    for (row, (_, leg)) in FOOTFALL_LEGS.iter().enumerate() {
+        let y = (3 - row) as f64;
+        let bars = |on: &mut dyn Iterator<Item = bool>, half: f64, colour: RGBColor| {
+            stance_intervals(&trace.t_s, on, px_s)
+                .into_iter()
+                .map(move |(a, b)| Rectangle::new([(a, y - half), (b, y + half)], colour.filled()))
         };
-        feet.configure_mesh()
-            .disable_x_mesh()
-            .disable_y_mesh()
-            .y_labels(6)
-            .y_label_formatter(&leg_label)
-            .x_labels(14)
-            .x_desc("time (s)")
-            .label_style(font(14))
-            .axis_desc_style(font(15))
-            .draw()?;
-        for (row, (_, leg)) in FOOTFALL_LEGS.iter().enumerate() {
-            let y = (3 - row) as f64;
-            feet.draw_series(
-                stance_intervals(&trace.t_s, trace.stance.iter().map(|s| s[*leg]), px_s)
-                    .into_iter()
-                    .map(|(a, b)| {
-                        Rectangle::new([(a, y - 0.3), (b, y + 0.3)], STANCE_DARK.filled())
-                    }),
-            )?;
-            let touching = trace.swing_touch.iter().map(|s| s[*leg]);
-            feet.draw_series(
-                stance_intervals(&trace.t_s, touching, px_s)
-                    .into_iter()
-                    .map(|(a, b)| {
-                        Rectangle::new([(a, y - 0.1), (b, y + 0.1)], SWING_TOUCH.filled())
-                    }),
-            )?;
-        }
-        draw_gait_band(&mut feet, trace, &bottom.x)?;
-        let (x, y) = bottom.px(bottom.x.start, BAND_ROW);
-        root.draw(&Text::new(
-            "gait",
-            (x - 8, y),
-            font(14).pos(Pos::new(HPos::Right, VPos::Center)),
+        feet.draw_series(bars(
+            &mut trace.stance.iter().map(|s| s[*leg]),
+            0.3,
+            STANCE_DARK,
         ))?;
-        let mut entries = vec![(Swatch::Block(STANCE_DARK), "stance".into())];
-        if trace.swing_touch.iter().any(|s| s.iter().any(|t| *t)) {
-            entries.push((Swatch::Outline(STANCE_DARK), "swing touching".into()));
-        }
-        let mut band_gaits: Vec<Option<Gait>> = trace.cycles.iter().map(|c| c.gait).collect();
-        band_gaits.sort();
-        band_gaits.dedup();
-        entries.extend(band_gaits.into_iter().map(|g| {
-            let name = g.map_or("cycle: no gait".into(), |g| format!("cycle: {}", label(g)));
-            (Swatch::Block(rgb(gait_rgb(g))), name)
-        }));
-        draw_legend(&lower_legend, 20, "", &entries)?;
-        Ok(())
-    })
+        let mut touching = trace.swing_touch.iter().map(|s| s[*leg]);
+        feet.draw_series(bars(&mut touching, 0.1, SWING_TOUCH))?;
+    }
+    draw_gait_band(&mut feet, trace, &bottom.x)?;
+    let (x, y) = bottom.px(bottom.x.start, BAND_ROW);
+    root.draw(&Text::new(
+        "gait",
+        (x - 8, y),
+        font(14).pos(Pos::new(HPos::Right, VPos::Center)),
+    ))?;
+    draw_legend(&legend, 20, "", &footfall_legend(trace))?;
+    Ok(())
+}
+
+/// The footfall rows' labels, LF at 3 down to RH at 0.
+fn footfall_row_label(v: &f64) -> String {
+    let k = v.round();
+    if (v - k).abs() > 1e-6 {
+        return String::new();
+    }
+    FOOTFALL_LEGS
+        .iter()
+        .enumerate()
+        .find(|(row, _)| (3 - *row as i64) as f64 == k)
+        .map(|(_, (name, _))| (*name).to_owned())
+        .unwrap_or_default()
+}
+
+/// The lower legend: stance, a touching swing where there is one, each cycle gait of the band.
+fn footfall_legend(trace: &RunTrace) -> Vec<(Swatch, String)> {
+    let mut entries = vec![(Swatch::Block(STANCE_DARK), "stance".into())];
+    if trace.swing_touch.iter().any(|s| s.iter().any(|t| *t)) {
+        entries.push((Swatch::Outline(STANCE_DARK), "swing touching".into()));
+    }
+    let mut band_gaits: Vec<Option<Gait>> = trace.cycles.iter().map(|c| c.gait).collect();
+    band_gaits.sort();
+    band_gaits.dedup();
+    entries.extend(band_gaits.into_iter().map(|g| {
+        let name = g.map_or("cycle: no gait".into(), |g| format!("cycle: {}", label(g)));
+        (Swatch::Block(rgb(gait_rgb(g))), name)
+    }));
+    entries
 }
 
 /// One bar per LF cycle in its gait's colour (merged where neighbours match), and a tick at

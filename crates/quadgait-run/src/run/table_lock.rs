@@ -1,0 +1,94 @@
+//! One writer per table: the advisory lock a sweep holds on its table (a `.lock` file beside it,
+//! holding the writer's process id), which every other writer into the same place takes too.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Why a table's lock could not be taken: the run's failure (exit 1), never the input's.
+#[derive(Debug, thiserror::Error)]
+pub enum LockError {
+    /// Another process holds it.
+    #[error("another quadgait (pid {pid}) is writing {table}; wait for it, or use another --out")]
+    Held {
+        /// The holder's process id as its lock file says (blank while it is being written).
+        pid: String,
+        /// The table it writes.
+        table: PathBuf,
+    },
+    /// The lock file could not be opened, locked or written.
+    #[error("cannot {action} {path}: {source}")]
+    Io {
+        /// "open", "lock" or "write".
+        action: &'static str,
+        /// The lock file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
+/// Takes the advisory lock of `table`, so a second sweep into the same table fails at once
+/// instead of interleaving rows. Released when the returned file is dropped (or the process
+/// dies). The lock file is opened without following a link, so a link planted there is never
+/// truncated.
+pub fn lock_table(table: &Path) -> Result<std::fs::File, LockError> {
+    let path = lock_path(table);
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true).write(true).create(true).truncate(false);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW);
+    }
+    let mut file = options.open(&path).map_err(io("open", &path))?;
+    try_lock(&mut file, &path, table)?;
+    file.set_len(0)
+        .and_then(|()| writeln!(file, "{}", std::process::id()))
+        .map_err(io("write", &path))?;
+    Ok(file)
+}
+
+/// For a writer of a whole table (`merge --out`, `summarize --out`, `run --out`) into a place a
+/// sweep may be writing: where `out` has a sweep's lock file beside it, takes that lock for the
+/// write (returned, released on drop), or fails naming the sweep that holds it.
+pub fn lock_if_a_sweep_writes(out: &Path) -> Result<Option<std::fs::File>, LockError> {
+    let path = lock_path(out);
+    if std::fs::symlink_metadata(&path).is_err() {
+        return Ok(None);
+    }
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .open(&path)
+        .map_err(io("open", &path))?;
+    try_lock(&mut file, &path, out)?;
+    Ok(Some(file))
+}
+
+fn io(action: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> LockError {
+    let path = path.to_owned();
+    move |source| LockError::Io {
+        action,
+        path,
+        source,
+    }
+}
+
+fn lock_path(table: &Path) -> PathBuf {
+    let mut name = table.file_name().unwrap_or_default().to_os_string();
+    name.push(".lock");
+    table.with_file_name(name)
+}
+
+fn try_lock(file: &mut std::fs::File, path: &Path, table: &Path) -> Result<(), LockError> {
+    match file.try_lock() {
+        Ok(()) => Ok(()),
+        Err(std::fs::TryLockError::WouldBlock) => Err(LockError::Held {
+            pid: std::fs::read_to_string(path)
+                .unwrap_or_default()
+                .trim()
+                .to_owned(),
+            table: table.to_owned(),
+        }),
+        Err(std::fs::TryLockError::Error(e)) => Err(io("lock", path)(e)),
+    }
+}
