@@ -19,6 +19,6 @@
 pub use quadgait_core::{analysis, controller, model, sim};
 #[cfg(feature = "gui")]
 pub use quadgait_gui::{app, render};
-pub use quadgait_run::{output, run, style};
+pub use quadgait_run::{charts, output, run, style};
 
 pub mod cli;

@@ -4,7 +4,7 @@
 use super::*;
 
 pub(super) fn plot(args: PlotArgs) -> Result<ExitCode> {
-    use quadgait_run::output::charts::run_chart;
+    use quadgait_run::charts::run_chart;
     use quadgait_run::output::run_csv::read_run_csv;
     quadgait_run::output::policy::Inputs::new([args.run_csv.clone()]).check(&args.out)?;
     let mut trace = read_run_csv(&args.run_csv, args.contact_threshold_n)?;

@@ -56,46 +56,8 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
     refuse_overwriting_inputs(&args.out, &args.params.robot_path(), &robot.config)?;
     let params = args.params.params();
     params.validate()?;
-    let extension = args.out.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if !["png", "gif", "mp4"].contains(&extension) {
-        // The format is the extension's: a .jpg would get PNG bytes, a .webm PNG frames.
-        return usage_error(&format!(
-            "--out {}: capture writes .png (a frame, or a numbered sequence), .gif or .mp4",
-            args.out.display()
-        ));
-    }
-    if extension == "mp4" && (args.size.0 % 2 == 1 || args.size.1 % 2 == 1) {
-        // H.264 in yuv420p needs even sides; padding would write another size than asked.
-        return usage_error(&format!(
-            "--size {}x{}: an MP4 needs even sides (H.264, yuv420p); give e.g. {}x{}",
-            args.size.0,
-            args.size.1,
-            args.size.0 + args.size.0 % 2,
-            args.size.1 + args.size.1 % 2
-        ));
-    }
-    if let Some(fps) = args.fps
-        && extension == "png"
-    {
-        return usage_error(&format!(
-            "--fps {fps} sets a clip's rate, and --out {} writes PNG frames: give a .gif or .mp4, \
-             or drop --fps",
-            args.out.display()
-        ));
-    }
-    if let Some(until) = args.until_s
-        && until < args.at_s
-    {
-        return usage_error(&format!("--until-s {until} is before --at-s {}", args.at_s));
-    }
-    if let (Some(every_s), Some(until_s)) = (args.every_s, args.until_s) {
-        let frames = (until_s - args.at_s) / every_s;
-        if frames.is_nan() || frames > MAX_CAPTURE_FRAMES as f64 {
-            return usage_error(&format!(
-                "--every-s {every_s} to --until-s {until_s} asks for {frames:.0} frames, at most \
-                 {MAX_CAPTURE_FRAMES}"
-            ));
-        }
+    if let Some(why) = capture_problem(&args) {
+        return usage_error(&why);
     }
     let script = args.script.script();
     let warm_s = script.warm_start_s;
@@ -121,21 +83,71 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
         plot_span_s: (args.plot_span_s > 0.0).then_some(args.plot_span_s),
     };
     let written = quadgait_gui::app::capture::capture(&robot, params, &script, &spec)?;
-    let frames = spec.times_s.len();
-    match written.as_slice() {
-        [one] if frames > 1 => super::say(&format!(
-            "wrote {} ({frames} frames of {}x{} at {fps} fps, t = {:.2} … {:.2} s)\n",
-            one.display(),
+    report_capture(&written, &spec, fps);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Why `args` ask for a capture that cannot be written as asked (the format, an MP4's odd
+/// size, `--fps` on PNG frames, the frame times), if they do.
+fn capture_problem(args: &CaptureArgs) -> Option<String> {
+    let extension = args.out.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if !["png", "gif", "mp4"].contains(&extension) {
+        // The format is the extension's: a .jpg would get PNG bytes, a .webm PNG frames.
+        return Some(format!(
+            "--out {}: capture writes .png (a frame, or a numbered sequence), .gif or .mp4",
+            args.out.display()
+        ));
+    }
+    if extension == "mp4" && (args.size.0 % 2 == 1 || args.size.1 % 2 == 1) {
+        // H.264 in yuv420p needs even sides; padding would write another size than asked.
+        return Some(format!(
+            "--size {}x{}: an MP4 needs even sides (H.264, yuv420p); give e.g. {}x{}",
             args.size.0,
             args.size.1,
+            args.size.0 + args.size.0 % 2,
+            args.size.1 + args.size.1 % 2
+        ));
+    }
+    if let Some(fps) = args.fps
+        && extension == "png"
+    {
+        return Some(format!(
+            "--fps {fps} sets a clip's rate, and --out {} writes PNG frames: give a .gif or .mp4, \
+             or drop --fps",
+            args.out.display()
+        ));
+    }
+    if let Some(until) = args.until_s
+        && until < args.at_s
+    {
+        return Some(format!("--until-s {until} is before --at-s {}", args.at_s));
+    }
+    if let (Some(every_s), Some(until_s)) = (args.every_s, args.until_s) {
+        let frames = (until_s - args.at_s) / every_s;
+        if frames.is_nan() || frames > MAX_CAPTURE_FRAMES as f64 {
+            return Some(format!(
+                "--every-s {every_s} to --until-s {until_s} asks for {frames:.0} frames, at most \
+                 {MAX_CAPTURE_FRAMES}"
+            ));
+        }
+    }
+    None
+}
+
+/// One line saying what a capture wrote.
+fn report_capture(written: &[std::path::PathBuf], spec: &CaptureSpec, fps: f64) {
+    let frames = spec.times_s.len();
+    let (w, h) = spec.size;
+    match written {
+        [one] if frames > 1 => super::say(&format!(
+            "wrote {} ({frames} frames of {w}x{h} at {fps} fps, t = {:.2} … {:.2} s)\n",
+            one.display(),
             spec.times_s[0],
             spec.times_s[frames - 1]
         )),
         [one] => super::say(&format!(
-            "wrote {} ({}x{}, t = {} s)\n",
+            "wrote {} ({w}x{h}, t = {} s)\n",
             one.display(),
-            args.size.0,
-            args.size.1,
             spec.times_s[0]
         )),
         many => super::say(&format!(
@@ -145,5 +157,4 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
             many[many.len() - 1].display()
         )),
     }
-    Ok(ExitCode::SUCCESS)
 }

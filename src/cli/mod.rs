@@ -23,11 +23,13 @@ use quadgait_run::run::experiment::{
 use quadgait_run::run::sweep::{Shard, SweepAxis};
 
 mod args;
+mod command;
 mod exit;
 mod report;
 mod script_args;
 
 pub use args::*;
+pub use command::{Cli, Command};
 use exit::Usage;
 pub use report::{run_summary, summary, summary_body};
 pub use script_args::ScriptArgs;
@@ -383,6 +385,20 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
         path.display(),
         c.total_mass_kg()
     );
+    describe_contact_and_servo(c);
+    sayln!(
+        "physics: control step {} ms, {} physics step(s) of {:.3} ms, {} solver iteration(s)",
+        c.physics.dt_ms,
+        c.physics.substeps,
+        c.physics.physics_dt_s() * 1e3,
+        c.physics.solver_iterations
+    );
+    describe_trajectories(c)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `quadgait robot`'s lines on the toe contact and the servo, in the units a builder buys them.
+fn describe_contact_and_servo(c: &RobotConfig) {
     let quarter_kg = c.total_mass_kg() / 4.0;
     sayln!(
         "toe contact: {} Hz, damping ratio {} = {:.0} N/m, {:.1} N*s/m for a toe carrying a \
@@ -416,13 +432,11 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
         c.servo.dead_band_deg,
         c.servo.armature_kgm2
     );
-    sayln!(
-        "physics: control step {} ms, {} physics step(s) of {:.3} ms, {} solver iteration(s)",
-        c.physics.dt_ms,
-        c.physics.substeps,
-        c.physics.physics_dt_s() * 1e3,
-        c.physics.solver_iterations
-    );
+}
+
+/// `quadgait robot`'s lines on each leg pair's toe trajectory: joint travel, the phase duty the
+/// rule allows with unloaded swings, every target point.
+fn describe_trajectories(c: &RobotConfig) -> Result<()> {
     let weight_n = c.total_mass_kg() * c.physics.gravity_m_s2;
     let paper = quadgait_core::controller::GaitParams::PAPER_WALK;
     for leg in [Leg::LF, Leg::LH] {
@@ -451,7 +465,7 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
             );
         }
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 #[cfg(all(test, feature = "gui"))]

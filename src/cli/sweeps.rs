@@ -5,67 +5,14 @@ use super::*;
 use quadgait_core::model::ConfigOverride;
 
 pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
-    use quadgait_run::run::sweep_run::{SweepPlan, append_log, run_sweep};
-    if args.params.theta_deg.is_some() {
-        return usage_error(
-            "sweep takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg",
-        );
-    }
-    if args.axes.len() > 2 {
-        return usage_error(&format!(
-            "at most two --param axes (a 2-D map), got {}",
-            args.axes.len()
-        ));
-    }
-    if let Some(why) = overridden_by_an_axis(&args.params, &args.axes) {
-        return usage_error(&why);
-    }
-    let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)?;
-    let shard = match args.shard {
-        Some(s) => s,
-        None => match Shard::from_slurm_env() {
-            Some(s) => s?,
-            None => Shard::ALL,
-        },
-    };
-    let jobs = jobs_or_all_cores(args.jobs);
-    let planned = ensemble_plan(
-        args.ensemble,
-        args.axes.clone(),
-        args.params.config_overrides(),
-    );
-    let (axes, overrides) = match planned {
-        Ok(v) => v,
+    use quadgait_run::run::sweep_run::{append_log, run_sweep};
+    let plan = match sweep_plan(&args)? {
+        Ok(plan) => plan,
         Err(why) => return usage_error(&why),
-    };
-    let plan = SweepPlan {
-        theta,
-        axes,
-        base: args.params.params(),
-        robot_path: args
-            .params
-            .robot
-            .clone()
-            .unwrap_or_else(RobotConfig::default_path),
-        overrides,
-        duration_s: args.duration_s,
-        jobs,
-        shard,
-        out_dir: args.out.clone(),
     };
     refuse_sweep_outputs_over_inputs(&plan)?;
     let stop = stop_flag();
-    let bar = if args.quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new(0)
-    };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} conditions, ETA {eta} {msg}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = progress_bar(args.quiet);
     let wall = Instant::now();
     let dir = args.out.clone();
     let outcome = run_sweep(&plan, &stop, &|done, total, row| {
@@ -93,30 +40,105 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
         outcome.skipped,
         outcome.ran,
         wall.elapsed().as_secs_f64(),
-        jobs
+        plan.jobs
     );
     for line in quadgait_run::run::sweep::summary_lines(&outcome.rows) {
         sayln!("  {line}");
     }
-    if args.ensemble.members.is_some() && shard.count == 1 {
-        write_ensemble_table(&plan, &outcome.rows)?;
-    }
-    if shard.count > 1 {
-        // Shards share the directory on a cluster: one chart per shard would race and show a
-        // part of the sweep. `merge --chart` draws the whole.
-        sayln!(
-            "shard {}/{}: merge the shard tables to draw fig12.png",
-            shard.index,
-            shard.count
-        );
-    } else {
-        draw_sweep_charts(&args.out, &plan.param_keys(), &outcome.rows)?;
-    }
+    finish_sweep(&args, &plan, &outcome.rows)?;
     if outcome.interrupted {
         eprintln!("interrupted: rerun the same command to resume");
         return Ok(ExitCode::from(130));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The plan `args` ask for, or the one line saying why they do not make one.
+fn sweep_plan(args: &SweepArgs) -> Result<Result<quadgait_run::run::sweep_run::SweepPlan, String>> {
+    if args.params.theta_deg.is_some() {
+        return Ok(Err(
+            "sweep takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg".into(),
+        ));
+    }
+    if args.axes.len() > 2 {
+        return Ok(Err(format!(
+            "at most two --param axes (a 2-D map), got {}",
+            args.axes.len()
+        )));
+    }
+    if let Some(why) = overridden_by_an_axis(&args.params, &args.axes) {
+        return Ok(Err(why));
+    }
+    let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)?;
+    let shard = match args.shard {
+        Some(s) => s,
+        None => match Shard::from_slurm_env() {
+            Some(s) => s?,
+            None => Shard::ALL,
+        },
+    };
+    let planned = ensemble_plan(
+        args.ensemble,
+        args.axes.clone(),
+        args.params.config_overrides(),
+    );
+    let (axes, overrides) = match planned {
+        Ok(v) => v,
+        Err(why) => return Ok(Err(why)),
+    };
+    Ok(Ok(quadgait_run::run::sweep_run::SweepPlan {
+        theta,
+        axes,
+        base: args.params.params(),
+        robot_path: args
+            .params
+            .robot
+            .clone()
+            .unwrap_or_else(RobotConfig::default_path),
+        overrides,
+        duration_s: args.duration_s,
+        jobs: jobs_or_all_cores(args.jobs),
+        shard,
+        out_dir: args.out.clone(),
+    }))
+}
+
+/// The sweep's progress bar on stderr (hidden with `--quiet`).
+fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
+    let bar = if quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(0)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} conditions, ETA {eta} {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// What a finished sweep writes from its table: the ensemble table and the charts, for a whole
+/// sweep. Shards share the directory on a cluster: one chart per shard would race and show a
+/// part of the sweep, so a shard says to merge (`merge --chart` draws the whole).
+fn finish_sweep(
+    args: &SweepArgs,
+    plan: &quadgait_run::run::sweep_run::SweepPlan,
+    rows: &[quadgait_run::run::sweep::SweepRow],
+) -> Result<()> {
+    if plan.shard.count > 1 {
+        sayln!(
+            "shard {}/{}: merge the shard tables to draw fig12.png",
+            plan.shard.index,
+            plan.shard.count
+        );
+        return Ok(());
+    }
+    if args.ensemble.members.is_some() {
+        write_ensemble_table(plan, rows)?;
+    }
+    draw_sweep_charts(&args.out, &plan.param_keys(), rows)
 }
 
 /// Every file a sweep writes into its folder, through the output policy: none may be a link, a
@@ -225,8 +247,9 @@ fn write_ensemble_table(
 }
 
 pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
-    use quadgait_run::run::convergence::{compare, refinements, report_lines, sweep_dir};
-    use quadgait_run::run::sweep_run::{SweepPlan, append_log, run_sweep};
+    use quadgait_run::run::convergence::{
+        compare, ensemble_report_lines, refinements, report_lines,
+    };
     if args.params.theta_deg.is_some() {
         return usage_error(
             "convergence takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg",
@@ -240,57 +263,35 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
     let user_overrides = args.params.config_overrides();
     let config = RobotConfig::load_with(&robot_path, &user_overrides)?;
     let settings = refinements(&config);
-    let jobs = jobs_or_all_cores(args.jobs);
     let stop = stop_flag();
     let mut tables = Vec::new();
     for r in &settings {
-        let planned = ensemble_plan(
-            args.ensemble,
-            Vec::new(),
-            [user_overrides.clone(), r.overrides.clone()].concat(),
-        );
-        let (axes, overrides) = match planned {
+        let overrides = [user_overrides.clone(), r.overrides.clone()].concat();
+        let (axes, overrides) = match ensemble_plan(args.ensemble, Vec::new(), overrides) {
             Ok(v) => v,
             Err(why) => return usage_error(&why),
         };
-        let plan = SweepPlan {
+        let plan = quadgait_run::run::sweep_run::SweepPlan {
             theta: SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)?,
             axes,
             base: args.params.params(),
             robot_path: robot_path.clone(),
             overrides,
             duration_s: args.duration_s,
-            jobs,
+            jobs: jobs_or_all_cores(args.jobs),
             shard: Shard::ALL,
-            out_dir: sweep_dir(&args.out, r),
+            out_dir: quadgait_run::run::convergence::sweep_dir(&args.out, r),
         };
-        let wall = Instant::now();
-        let dir = plan.out_dir.clone();
-        let outcome = run_sweep(&plan, &stop, &|done, total, row| {
-            append_log(
-                &dir,
-                &format!("{done}/{total} theta {:.2}: {:?}", row.theta_deg, row.gaits),
-            );
-        })?;
-        for note in &outcome.notes {
-            eprintln!("note: {note}");
+        match refined_sweep(&plan, r, &stop)? {
+            Some(rows) => tables.push(rows),
+            None => {
+                eprintln!("interrupted: rerun the same command to resume");
+                return Ok(ExitCode::from(130));
+            }
         }
-        sayln!(
-            "{} ({}): {} conditions ({} already there) in {:.1} s",
-            r.name,
-            r.describe,
-            outcome.planned,
-            outcome.skipped,
-            wall.elapsed().as_secs_f64()
-        );
-        if outcome.interrupted {
-            eprintln!("interrupted: rerun the same command to resume");
-            return Ok(ExitCode::from(130));
-        }
-        tables.push(outcome.rows);
     }
     let lines = match args.ensemble.members {
-        Some(_) => quadgait_run::run::convergence::ensemble_report_lines(&settings, &tables),
+        Some(_) => ensemble_report_lines(&settings, &tables),
         None => report_lines(&settings, &compare(&tables)),
     };
     let text = format!(
@@ -303,10 +304,39 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
         args.duration_s,
         lines.join("\n")
     );
-    let report = args.out.join("convergence.txt");
-    std::fs::write(&report, &text).with_context(|| format!("cannot write {}", report.display()))?;
+    quadgait_run::output::write_text_atomic(&args.out.join("convergence.txt"), &text)?;
     say(&text);
     Ok(ExitCode::SUCCESS)
+}
+
+/// One setting's sweep of `convergence`, logged to its folder; its rows, or `None` when it was
+/// interrupted.
+fn refined_sweep(
+    plan: &quadgait_run::run::sweep_run::SweepPlan,
+    r: &quadgait_run::run::convergence::Refinement,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<Option<Vec<quadgait_run::run::sweep::SweepRow>>> {
+    use quadgait_run::run::sweep_run::{append_log, run_sweep};
+    let wall = Instant::now();
+    let dir = plan.out_dir.clone();
+    let outcome = run_sweep(plan, stop, &|done, total, row| {
+        append_log(
+            &dir,
+            &format!("{done}/{total} theta {:.2}: {:?}", row.theta_deg, row.gaits),
+        );
+    })?;
+    for note in &outcome.notes {
+        eprintln!("note: {note}");
+    }
+    sayln!(
+        "{} ({}): {} conditions ({} already there) in {:.1} s",
+        r.name,
+        r.describe,
+        outcome.planned,
+        outcome.skipped,
+        wall.elapsed().as_secs_f64()
+    );
+    Ok((!outcome.interrupted).then_some(outcome.rows))
 }
 
 /// `fig12.png` always (ω0 on x, as the paper); `heatmap.png` over the swept keys when there are
@@ -316,7 +346,7 @@ fn draw_sweep_charts(
     keys: &[String],
     rows: &[quadgait_run::run::sweep::SweepRow],
 ) -> Result<()> {
-    use quadgait_run::output::charts::{fig12_chart, heatmap_chart};
+    use quadgait_run::charts::{fig12_chart, heatmap_chart};
     if rows.is_empty() {
         return Ok(());
     }
@@ -374,7 +404,7 @@ pub(super) fn merge(args: MergeArgs) -> Result<ExitCode> {
         sayln!("  {line}");
     }
     if let Some(chart) = &args.chart {
-        quadgait_run::output::charts::fig12_chart(
+        quadgait_run::charts::fig12_chart(
             chart,
             &rows,
             "Gaits maintained (> 5 LF cycles) vs unloaded angular velocity",

@@ -7,14 +7,14 @@ use std::path::Path;
 
 use quadgait::analysis::Gait;
 use quadgait::analysis::stance_intervals;
+use quadgait::charts::{
+    BACKGROUND_RGB, ChartError, EPISODE_SHADE_ALPHA, FIG12_SIZE, HEATMAP_SIZE_1D, HEATMAP_SIZE_2D,
+    RUN_CHART_SIZE, fig12_chart, fig12_marker_px, heatmap_cell_px, heatmap_chart, run_chart,
+};
 use quadgait::controller::GaitParams;
 use quadgait::model::Leg;
 use quadgait::output::OutputError;
 use quadgait::output::RUN_CSV_HEADER;
-use quadgait::output::charts::{
-    BACKGROUND_RGB, ChartError, EPISODE_SHADE_ALPHA, FIG12_SIZE, HEATMAP_SIZE_1D, HEATMAP_SIZE_2D,
-    RUN_CHART_SIZE, fig12_chart, fig12_marker_px, heatmap_cell_px, heatmap_chart, run_chart,
-};
 use quadgait::output::run_csv::{RunTrace, TimeMark, read_run_csv};
 use quadgait::run::sweep::{GaitStats, SweepRow};
 use quadgait::style::{LEG_RGB, NO_GAIT_RGB, gait_rgb};

@@ -163,11 +163,11 @@ fn sweep_and_plot_commands_write_tables_and_charts() {
     assert_eq!(rows.len(), 6);
     assert_eq!(
         png_size(&out.join("fig12.png")),
-        quadgait::output::charts::FIG12_SIZE
+        quadgait::charts::FIG12_SIZE
     );
     assert_eq!(
         png_size(&out.join("heatmap.png")),
-        quadgait::output::charts::HEATMAP_SIZE_2D
+        quadgait::charts::HEATMAP_SIZE_2D
     );
 
     let csv = dir.path().join("run.csv");
@@ -191,5 +191,5 @@ fn sweep_and_plot_commands_write_tables_and_charts() {
         "{}",
         String::from_utf8_lossy(&plot.stderr)
     );
-    assert_eq!(png_size(&png), quadgait::output::charts::RUN_CHART_SIZE);
+    assert_eq!(png_size(&png), quadgait::charts::RUN_CHART_SIZE);
 }

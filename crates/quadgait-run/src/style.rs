@@ -1,4 +1,4 @@
-//! The one look of every picture quadgait makes: the PNG charts (`output::charts`) and the app's
+//! The one look of every picture quadgait makes: the PNG charts (`charts`) and the app's
 //! live panels read their font and colours from here, so a saved figure reads like the
 //! screen. Plain RGB bytes: each drawing layer converts them to its own colour type.
 //!

@@ -1,6 +1,7 @@
 //! Which gait rule runs: `controller.kind` names it, [`Controller`] is it — one interface for
 //! the simulation, the app and the export, whichever rule the config chose.
 
+pub use crate::model::input::OutOfRange;
 use std::ops::RangeInclusive;
 
 use super::{
@@ -73,21 +74,6 @@ impl GaitController for Controller {
     }
 }
 
-/// A rule parameter outside the range in which the rule is meaningful: the input's fault.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{param} = {} {unit} must be in {range} ({basis})", crate::model::config::show_number(*.value))]
-pub struct OutOfRange {
-    /// The parameter, as typed (`theta_deg`).
-    pub param: &'static str,
-    /// The refused value.
-    pub value: f64,
-    /// Its unit.
-    pub unit: &'static str,
-    /// The accepted range as text: "(0, 30]".
-    pub range: String,
-    /// Where the range comes from.
-    pub basis: &'static str,
-}
 /// One parameter of a gait rule as every layer shows and checks it: the app's slider, the CLI's
 /// flag and `--change`/`--param` keys, the sweep's table column and the report.
 #[derive(Clone, Debug)]

@@ -8,8 +8,9 @@ use std::f64::consts::PI;
 use glam::DVec2;
 
 use super::kinematics::{JointAngles, LegGeometry};
+use crate::model::ConfigError;
 use crate::model::Leg;
-use crate::model::config::{ConfigError, RobotConfig, SwingShape};
+use crate::model::config::{RobotConfig, SwingShape};
 
 /// One target point of the cycle.
 #[derive(Clone, Copy, Debug, PartialEq)]

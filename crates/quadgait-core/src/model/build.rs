@@ -223,6 +223,27 @@ fn servo_joint(servo: &ServoConfig, anchor1: Vec3, target: f32) -> RevoluteJoint
     }
 }
 
+/// Where `leg`'s hip axis is on the body structure.
+fn hip_anchor(cfg: &super::config::RobotConfig, leg: Leg) -> Vec3 {
+    Vec3::new(
+        leg.fore_aft_sign() * (cfg.body.hip_x_mm * 1e-3) as f32,
+        leg.side_sign() * (cfg.body.leg_plane_y_mm * 1e-3) as f32,
+        0.0,
+    )
+}
+
+/// What the thighs and shanks collide with. Their floor contacts only matter once the robot has
+/// fallen, yet their hulls produce ~33 speculative contact points per step against the floor
+/// (measured), 8x the toes' 4, each a multibody constraint: `contact.leg_links_collide = false`
+/// skips them.
+fn leg_link_groups(cfg: &super::config::RobotConfig) -> InteractionGroups {
+    if cfg.contact.leg_links_collide {
+        robot_groups()
+    } else {
+        InteractionGroups::none()
+    }
+}
+
 /// One leg's links, toe and joints as inserted.
 struct LegHandles {
     thigh: RigidBodyHandle,
@@ -246,19 +267,8 @@ fn insert_leg(
     let l = &cfg.leg;
     let thigh_m = (l.thigh_length_mm * 1e-3) as f32;
     let shank_m = (l.shank_length_mm * 1e-3) as f32;
-    // Thigh and shank floor contacts only matter once the robot has fallen, yet their hulls
-    // produce ~33 speculative contact points per step against the floor (measured), 8x the toes'
-    // 4, each a multibody constraint: `contact.leg_links_collide = false` skips them.
-    let leg_link_groups = if cfg.contact.leg_links_collide {
-        robot_groups()
-    } else {
-        InteractionGroups::none()
-    };
-    let hip_anchor = Vec3::new(
-        leg.fore_aft_sign() * (cfg.body.hip_x_mm * 1e-3) as f32,
-        leg.side_sign() * (cfg.body.leg_plane_y_mm * 1e-3) as f32,
-        0.0,
-    );
+    let leg_link_groups = leg_link_groups(cfg);
+    let hip_anchor = hip_anchor(cfg, leg);
     let mut attach = |world: &mut PhysicsWorld, kind, collider, link| {
         let c = world
             .colliders

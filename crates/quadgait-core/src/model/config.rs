@@ -11,8 +11,6 @@ pub(super) use super::servo_config::{
     default_loop_velocity_gain, unlimited,
 };
 
-pub use super::config_file::{ConfigError, ConfigOverride, show_number};
-
 /// Which way a knee points (decides the inverse-kinematics branch).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use super::input::show_number;
 use super::input::{MAX_CONFIG_BYTES, Malformed, read_input_text};
 
 use super::config::{
@@ -45,7 +46,7 @@ pub enum ConfigError {
     Model(String),
     /// A gait rule's parameter is out of the rule's range.
     #[error("robot model: {0}")]
-    Rule(#[from] crate::controller::rule::OutOfRange),
+    Rule(#[from] super::input::OutOfRange),
     /// The toe trajectory asks for a point the leg cannot reach.
     #[error("robot config: trajectory point ({x_mm:.1}, {z_mm:.1}) mm is out of the leg's reach")]
     Unreachable {
@@ -237,17 +238,6 @@ fn where_in(text: &str, span: Option<std::ops::Range<usize>>) -> String {
     match section {
         Some(s) => format!("line {line} (in {s}): "),
         None => format!("line {line}: "),
-    }
-}
-
-/// A number as a person reads it: plain where that is short, else in exponent form (1e308,
-/// not three hundred digits).
-pub fn show_number(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && a.is_finite() && !(1e-4..1e6).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
     }
 }
 

@@ -55,3 +55,31 @@ impl Malformed {
         Malformed(why.into())
     }
 }
+
+/// A value outside the range in which it is meaningful (a gait rule's parameter): the input's
+/// fault, naming the value, its range and where the range comes from.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{param} = {} {unit} must be in {range} ({basis})", show_number(*.value))]
+pub struct OutOfRange {
+    /// The parameter, as typed (`theta_deg`).
+    pub param: &'static str,
+    /// The refused value.
+    pub value: f64,
+    /// Its unit.
+    pub unit: &'static str,
+    /// The accepted range as text: "(0, 30]".
+    pub range: String,
+    /// Where the range comes from.
+    pub basis: &'static str,
+}
+
+/// A number as a person reads it: plain where that is short, else in exponent form (1e308,
+/// not three hundred digits).
+pub fn show_number(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e6).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}

@@ -14,7 +14,8 @@ mod servo_config;
 
 use std::path::Path;
 
-pub use config::{ConfigError, ConfigOverride, RobotConfig};
+pub use config::RobotConfig;
+pub use config_file::{ConfigError, ConfigOverride};
 pub use mesh::{MeshError, TriMesh};
 
 /// A leg, in the order the paper's figures use everywhere: LF, LH, RF, RH.

@@ -73,7 +73,7 @@ pub struct StepSample {
 
 /// Measured state of the legs at one step: what shows whether the rule's premise holds (a
 /// swinging toe is in the air) and what the gait costs (issue 20's diagnostics; see
-/// [`crate::analysis::premise`]).
+/// `analysis::premise`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LegReadings {
     /// Height of each toe's lowest point above the floor (negative: pressed into it), LF, LH,

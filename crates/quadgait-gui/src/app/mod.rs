@@ -188,35 +188,12 @@ impl App {
             .create_surface(window.clone())
             .context("cannot create a drawing surface for the window")?;
         let gpu = Gpu::from_instance(instance, Some(&surface))?;
-        let caps = surface.get_capabilities(&gpu.adapter);
-        // An sRGB format, so egui's and the scene's colours come out as on the offscreen path.
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(wgpu::TextureFormat::is_srgb)
-            .or(caps.formats.first().copied())
-            .context("the surface supports no format")?;
         let size = window.inner_size();
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: present_mode(&caps, &gpu),
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps
-                .alpha_modes
-                .first()
-                .copied()
-                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
-            view_formats: vec![],
-            color_space: wgpu::SurfaceColorSpace::Auto,
-        };
+        let config = surface_config(&surface, &gpu, size)?;
         if size.width > 0 && size.height > 0 {
             surface.configure(&gpu.device, &config);
         }
-        let compositor = Compositor::new(&gpu.device, format, &self.robot);
+        let compositor = Compositor::new(&gpu.device, config.format, &self.robot);
         let egui_state = egui_winit::State::new(
             self.ctx.clone(),
             egui::ViewportId::ROOT,
@@ -497,4 +474,36 @@ impl ApplicationHandler<UserEvent> for App {
             }
         }
     }
+}
+
+/// The window surface's configuration at `size`: an sRGB format, so egui's and the scene's
+/// colours come out as on the offscreen path, and the present mode [`present_mode`] picks.
+fn surface_config(
+    surface: &wgpu::Surface<'_>,
+    gpu: &Gpu,
+    size: winit::dpi::PhysicalSize<u32>,
+) -> Result<wgpu::SurfaceConfiguration> {
+    let caps = surface.get_capabilities(&gpu.adapter);
+    let format = caps
+        .formats
+        .iter()
+        .copied()
+        .find(wgpu::TextureFormat::is_srgb)
+        .or(caps.formats.first().copied())
+        .context("the surface supports no format")?;
+    Ok(wgpu::SurfaceConfiguration {
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        format,
+        width: size.width.max(1),
+        height: size.height.max(1),
+        present_mode: present_mode(&caps, gpu),
+        desired_maximum_frame_latency: 2,
+        alpha_mode: caps
+            .alpha_modes
+            .first()
+            .copied()
+            .unwrap_or(wgpu::CompositeAlphaMode::Auto),
+        view_formats: vec![],
+        color_space: wgpu::SurfaceColorSpace::Auto,
+    })
 }

@@ -1,14 +1,16 @@
-//! Files: the per-step run CSV (`run_csv`, its writer and reader), the charts (`charts`), and the
-//! robot for MuJoCo (`mjcf`, `urdf`), and with the `gui` feature animated clips (`clip`).
+//! Files: the output policy (`policy`) and whole-file writes every writer shares, the per-step
+//! run CSV (`run_csv`, its writer and reader), the robot for MuJoCo (`mjcf`, `urdf`), and with the
+//! `clip` feature animated clips (`clip`).
 
-pub mod charts;
 #[cfg(feature = "clip")]
 pub mod clip;
+pub mod export_model;
 pub mod mjcf;
 mod mjcf_custom;
 pub mod policy;
 pub mod run_csv;
 pub mod urdf;
+mod xml;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

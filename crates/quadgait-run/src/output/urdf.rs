@@ -5,15 +5,16 @@
 //! contact softness and friction, the rule's tables — so those are written as XML comments, and
 //! the cross-engine check (tools/mujoco_check.py) uses the MJCF.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use glam::{Mat3, Quat, Vec3};
-use rapier3d::prelude::*;
+use glam::{Mat3, Quat};
 
-use super::mjcf::{ExportError, is_input, mesh_dir_of, vec3, write_hulls};
+use super::export_model::{ExportError, mesh_dir_of, refuse_input, vec3, write_hulls};
+use super::export_model::{ExportedGeom, ExportedJoint, ExportedLink, ExportedRobot};
+use super::xml::Xml;
 use quadgait_core::controller::GaitParams;
-use quadgait_core::model::{Leg, Robot};
+use quadgait_core::model::Robot;
+use quadgait_core::model::config::ServoConfig;
 use quadgait_core::sim::Simulation;
 
 /// Roll, pitch, yaw (URDF's fixed-axis x-y-z convention) of a rotation.
@@ -33,131 +34,113 @@ pub fn write_urdf(
 ) -> Result<Vec<PathBuf>, ExportError> {
     let cfg = &robot.config;
     let sim = Simulation::new(robot, params)?;
-    let world = sim.world();
-    let h = sim.handles();
-    if is_input(urdf_path, inputs) {
-        return Err(ExportError::WouldOverwrite(urdf_path.to_owned()));
-    }
+    refuse_input(urdf_path, inputs)?;
     let mesh_dir = mesh_dir_of(urdf_path);
     let (_, mesh_paths) = write_hulls(&sim, &mesh_dir, inputs)?;
+    let model = ExportedRobot::read(&sim, &cfg.servo)?;
     let mesh_rel = mesh_dir
         .file_name()
         .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-
-    let mut x = String::new();
+    let mut x = Xml::default();
+    x.raw("<?xml version=\"1.0\"?>");
     let s = &cfg.servo;
-    let _ = writeln!(
-        x,
-        "<?xml version=\"1.0\"?>\n<!-- Written by `quadgait export --urdf` from the rapier world \
-         quadgait builds (docs/cross-engine.md). Not expressible in URDF, so given here: position \
-         servos kp {} N m/rad, kd {} N m s/rad, torque limit {} N m, armature {} kg m2; contact \
-         friction {}; floor at z = 0; start body height {} m. -->",
+    x.raw(&format!(
+        "<!-- Written by `quadgait export --urdf` from the rapier world quadgait builds \
+         (docs/cross-engine.md). Not expressible in URDF, so given here: position servos kp {} \
+         N m/rad, kd {} N m s/rad, torque limit {} N m, armature {} kg m2; contact friction {}; \
+         floor at z = 0; start body height {} m. -->",
         s.stiffness_nm_per_rad,
         s.damping_nms_per_rad,
         s.max_torque_nm,
         s.armature_kgm2,
         cfg.contact.friction,
-        world.bodies[h.body].translation().z
-    );
-    let _ = writeln!(x, "<robot name=\"quadgait\">");
+        model.root_pose.translation.z
+    ));
+    x.open("robot", &[("name", &"quadgait")]);
     // MuJoCo's URDF reader looks meshes up by file name in meshdir; other readers ignore this.
-    let _ = writeln!(
-        x,
-        "  <mujoco><compiler meshdir=\"{mesh_rel}\" strippath=\"true\"/></mujoco>"
+    x.open("mujoco", &[]);
+    x.empty(
+        "compiler",
+        &[("meshdir", &mesh_rel), ("strippath", &"true")],
     );
-    let link = |name: &str, body: RigidBodyHandle| -> String {
-        let m = &world.bodies[body].mass_properties().local_mprops;
-        // The full tensor about the CoM in the link frame: R diag(I) Rᵀ.
-        let r = Mat3::from_quat(m.principal_inertia_local_frame);
-        let i = r * Mat3::from_diagonal(m.principal_inertia()) * r.transpose();
-        let mut l = format!(
-            "  <link name=\"{name}\">\n    <inertial>\n      <origin xyz=\"{}\" rpy=\"0 0 0\"/>\n      \
-             <mass value=\"{}\"/>\n      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" \
-             iyz=\"{}\" izz=\"{}\"/>\n    </inertial>\n",
-            vec3(m.local_com),
-            m.mass(),
-            i.x_axis.x,
-            i.y_axis.x,
-            i.z_axis.x,
-            i.y_axis.y,
-            i.z_axis.y,
-            i.z_axis.z
-        );
-        for (kind, _, c) in &h.parts {
-            let col = &world.colliders[*c];
-            if col.parent() != Some(body) {
-                continue;
-            }
-            let pose = col.position_wrt_parent().copied().unwrap_or_default();
-            let geometry = match col.shape().as_ball() {
-                Some(ball) => format!("<sphere radius=\"{}\"/>", ball.radius),
-                None => format!("<mesh filename=\"{mesh_rel}/{}.stl\"/>", kind.name()),
-            };
-            let origin = format!(
-                "<origin xyz=\"{}\" rpy=\"{}\"/>",
-                vec3(pose.translation),
-                rpy(pose.rotation)
-            );
-            let _ = writeln!(
-                l,
-                "    <visual>{origin}<geometry>{geometry}</geometry></visual>"
-            );
-            if col
-                .collision_groups()
-                .test(world.colliders[h.floor].collision_groups())
-            {
-                let _ = writeln!(
-                    l,
-                    "    <collision>{origin}<geometry>{geometry}</geometry></collision>"
-                );
-            }
-        }
-        l + "  </link>\n"
-    };
-    x += &link("body", h.body);
-    for leg in Leg::ALL {
-        let i = leg.index();
-        let chain = [
-            ("hip", h.hips[i], "body".to_owned(), h.thighs[i], "thigh"),
-            (
-                "knee",
-                h.knees[i],
-                format!("thigh_{}", leg.name()),
-                h.shanks[i],
-                "shank",
-            ),
-        ];
-        for (joint, jh, parent, body, child) in chain {
-            let Some(data) = world
-                .multibody_joints
-                .get(jh)
-                .and_then(|(mb, id)| mb.link(id))
-                .map(|l| l.joint.data)
-            else {
-                return Err(ExportError::Unsupported(format!("{joint} joint missing")));
-            };
-            let rel = data.local_frame1 * data.local_frame2.inverse();
-            let axis: Vec3 = data.local_frame2.rotation * Vec3::X;
-            let child = format!("{child}_{}", leg.name());
-            x += &link(&child, body);
-            let _ = writeln!(
-                x,
-                "  <joint name=\"{joint}_{}\" type=\"continuous\">\n    <parent link=\"{parent}\"/>\
-                 <child link=\"{child}\"/>\n    <origin xyz=\"{}\" rpy=\"{}\"/><axis xyz=\"{}\"/>\n    \
-                 <limit effort=\"{}\" velocity=\"100\"/><dynamics damping=\"{}\"/>\n  </joint>",
-                leg.name(),
-                vec3(rel.translation),
-                rpy(rel.rotation),
-                vec3(axis),
-                s.max_torque_nm,
-                s.damping_nms_per_rad
-            );
+    x.close("mujoco");
+    link(&mut x, &model.links[0], &mesh_rel);
+    for j in &model.joints {
+        link(&mut x, &model.links[j.child], &mesh_rel);
+        joint(&mut x, &model, j, s);
+    }
+    x.close("robot");
+    crate::output::write_text_atomic(urdf_path, &x.finish())?;
+    Ok(mesh_paths)
+}
+
+/// A link: its inertial (the full tensor about the CoM in the link frame, R diag(I) Rᵀ), a
+/// visual per geom and a collision per geom that touches the floor.
+fn link(x: &mut Xml, l: &ExportedLink, mesh_rel: &str) {
+    let r = Mat3::from_quat(l.inertia_frame);
+    let i = r * Mat3::from_diagonal(l.principal_inertia) * r.transpose();
+    x.open("link", &[("name", &l.name)]);
+    x.open("inertial", &[]);
+    x.empty("origin", &[("xyz", &vec3(l.com_m)), ("rpy", &"0 0 0")]);
+    x.empty("mass", &[("value", &l.mass_kg)]);
+    x.empty(
+        "inertia",
+        &[
+            ("ixx", &i.x_axis.x),
+            ("ixy", &i.y_axis.x),
+            ("ixz", &i.z_axis.x),
+            ("iyy", &i.y_axis.y),
+            ("iyz", &i.z_axis.y),
+            ("izz", &i.z_axis.z),
+        ],
+    );
+    x.close("inertial");
+    for g in &l.geoms {
+        geom(x, "visual", g, mesh_rel);
+        if g.collides {
+            geom(x, "collision", g, mesh_rel);
         }
     }
-    let _ = writeln!(x, "</robot>");
-    std::fs::write(urdf_path, x).map_err(|source| ExportError::Io {
-        path: urdf_path.to_owned(),
-        source,
-    })?;
-    Ok(mesh_paths)
+    x.close("link");
+}
+
+/// A geom as a `visual` or `collision` element.
+fn geom(x: &mut Xml, element: &str, g: &ExportedGeom, mesh_rel: &str) {
+    x.open(element, &[]);
+    x.empty(
+        "origin",
+        &[
+            ("xyz", &vec3(g.pose.translation)),
+            ("rpy", &rpy(g.pose.rotation)),
+        ],
+    );
+    x.open("geometry", &[]);
+    match g.sphere_radius_m {
+        Some(r) => x.empty("sphere", &[("radius", &r)]),
+        None => {
+            let file = format!("{mesh_rel}/{}.stl", g.kind.name());
+            x.empty("mesh", &[("filename", &file)]);
+        }
+    }
+    x.close("geometry");
+    x.close(element);
+}
+
+/// A servo joint: continuous, at its frame, about its axis, with the servo's torque limit and
+/// damping.
+fn joint(x: &mut Xml, model: &ExportedRobot, j: &ExportedJoint, s: &ServoConfig) {
+    x.open("joint", &[("name", &j.name), ("type", &"continuous")]);
+    x.empty("parent", &[("link", &model.links[j.parent].name)]);
+    x.empty("child", &[("link", &model.links[j.child].name)]);
+    x.empty(
+        "origin",
+        &[
+            ("xyz", &vec3(j.frame.translation)),
+            ("rpy", &rpy(j.frame.rotation)),
+        ],
+    );
+    x.empty("axis", &[("xyz", &vec3(j.axis))]);
+    x.empty("limit", &[("effort", &s.max_torque_nm), ("velocity", &100)]);
+    x.empty("dynamics", &[("damping", &s.damping_nms_per_rad)]);
+    x.close("joint");
 }

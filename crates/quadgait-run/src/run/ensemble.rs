@@ -107,7 +107,7 @@ pub fn ensembles(rows: &[SweepRow]) -> Vec<EnsembleRow> {
     let mut groups: BTreeMap<String, (usize, Vec<&SweepRow>)> = BTreeMap::new();
     for (i, row) in rows.iter().enumerate() {
         let params: Vec<(String, f64)> = condition_params(row);
-        let key = crate::run::sweep::condition_key(row.theta_deg, &params);
+        let key = crate::run::plan::condition_key(row.theta_deg, &params);
         groups.entry(key).or_insert((i, Vec::new())).1.push(row);
     }
     let mut out: Vec<(usize, EnsembleRow)> = groups

@@ -3,7 +3,7 @@
 
 use quadgait_core::model::input::Malformed;
 
-use super::sweep::condition_key;
+use std::fmt::Write as _;
 
 /// One swept axis: a config key (or `theta_deg`, `t1_ms`, `sigma`) from `from` to `to` by `step`.
 #[derive(Clone, Debug, PartialEq)]
@@ -190,4 +190,22 @@ impl Shard {
             format!("sweep.shard-{}-of-{}.csv", self.index, self.count)
         }
     }
+}
+
+/// A swept value as the table writes it: up to 9 decimals, no trailing zeros.
+pub(super) fn num(v: f64) -> String {
+    let mut s = format!("{v:.9}");
+    while s.contains('.') && (s.ends_with('0') || s.ends_with('.')) {
+        s.pop();
+    }
+    s
+}
+
+/// A condition's identity: θ' and every swept value, as written in the table.
+pub(super) fn condition_key(theta_deg: f64, params: &[(String, f64)]) -> String {
+    let mut k = num(theta_deg);
+    for (name, v) in params {
+        let _ = write!(k, ",{name}={}", num(*v));
+    }
+    k
 }

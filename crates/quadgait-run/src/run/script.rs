@@ -3,7 +3,7 @@
 //! them everywhere: `run`'s and `capture`'s scripts, the app's log of what the presenter did, the
 //! run CSV's sidecar (in the flags' own syntax, so `plot` reads them back) and the plots' marks.
 
-use crate::run::experiment::ParamChange;
+use quadgait_core::controller::GaitParams;
 use quadgait_core::model::input::Malformed;
 use quadgait_core::sim::{Push, Simulation};
 
@@ -177,5 +177,130 @@ pub fn apply(sim: &mut Simulation, event: &RunEvent) {
             sim.set_params(params);
         }
         RunEvent::Push(p) => sim.start_push(p),
+    }
+}
+
+/// A change of θ', T1 and/or σ' at a time into a run: what moving a slider in the app does, so a
+/// headless run can ask whether a running gait turns into another when θ' is raised or lowered.
+/// Like the slider, it takes effect at each leg's next actuation (section 3.2's rule reads the
+/// parameters only when it steps).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamChange {
+    /// Simulated time of the change, seconds from the start.
+    pub at_s: f64,
+    /// New θ', degrees, if it changes.
+    pub theta_deg: Option<f64>,
+    /// New T1, milliseconds, if it changes.
+    pub t1_ms: Option<f64>,
+    /// New σ', ms/N, if it changes.
+    pub sigma_ms_per_n: Option<f64>,
+}
+
+impl ParamChange {
+    /// `params` with this change applied.
+    pub fn apply(&self, params: GaitParams) -> GaitParams {
+        GaitParams {
+            theta_deg: self.theta_deg.unwrap_or(params.theta_deg),
+            t1_ms: self.t1_ms.unwrap_or(params.t1_ms),
+            sigma_ms_per_n: self.sigma_ms_per_n.unwrap_or(params.sigma_ms_per_n),
+        }
+    }
+
+    /// Parses `AT_S:KEY=VALUE[,KEY=VALUE…]`, keys `theta_deg`, `t1_ms`, `sigma` (the flags'
+    /// names), e.g. `300:theta_deg=1.5` or `120:t1_ms=25,sigma=10`. Each value is checked against
+    /// [`GaitParams::validate`]'s ranges.
+    pub fn parse(s: &str) -> Result<Self, Malformed> {
+        let form = "expected AT_S:KEY=VALUE[,KEY=VALUE...] with keys theta_deg, t1_ms, sigma, \
+                    e.g. 300:theta_deg=1.5";
+        let (at, rest) = s
+            .split_once(':')
+            .ok_or_else(|| Malformed(format!("'{s}': {form}")))?;
+        let at_s: f64 = at
+            .trim()
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite() && *v >= 0.0)
+            .ok_or_else(|| Malformed(format!("'{at}' is not a time >= 0 in seconds ({form})")))?;
+        let mut change = ParamChange {
+            at_s,
+            theta_deg: None,
+            t1_ms: None,
+            sigma_ms_per_n: None,
+        };
+        for item in rest.split(',') {
+            let (key, value) = item
+                .split_once('=')
+                .ok_or_else(|| Malformed(format!("'{item}': {form}")))?;
+            let value: f64 = value
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite())
+                .ok_or_else(|| Malformed(format!("'{value}' is not a number (in '{s}')")))?;
+            let slot = match key.trim() {
+                "theta_deg" => &mut change.theta_deg,
+                "t1_ms" => &mut change.t1_ms,
+                "sigma" => &mut change.sigma_ms_per_n,
+                other => {
+                    return Err(Malformed(format!(
+                        "unknown key '{other}' in '{s}' (keys: theta_deg, t1_ms, sigma)"
+                    )));
+                }
+            };
+            if slot.replace(value).is_some() {
+                return Err(Malformed(format!("'{}' given twice in '{s}'", key.trim())));
+            }
+        }
+        // The ranges (and their messages) are GaitParams' own, as for the flags.
+        change
+            .apply(GaitParams::PAPER_WALK)
+            .validate()
+            .map_err(|e| Malformed(format!("{e} (in '{s}')")))?;
+        Ok(change)
+    }
+
+    /// The change in `--change`'s syntax, read back exactly by [`ParamChange::parse`].
+    pub fn to_arg(&self) -> String {
+        let mut parts = Vec::new();
+        for (key, v) in [
+            ("theta_deg", self.theta_deg),
+            ("t1_ms", self.t1_ms),
+            ("sigma", self.sigma_ms_per_n),
+        ] {
+            if let Some(v) = v {
+                parts.push(format!("{key}={v}"));
+            }
+        }
+        format!("{}:{}", self.at_s, parts.join(","))
+    }
+
+    /// A plot mark's label: "θ′ 1.50°", "T1 25 ms", "σ′ 10".
+    pub fn short_label(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(v) = self.theta_deg {
+            parts.push(format!("θ′ {v:.2}°"));
+        }
+        if let Some(v) = self.t1_ms {
+            parts.push(format!("T1 {v} ms"));
+        }
+        if let Some(v) = self.sigma_ms_per_n {
+            parts.push(format!("σ′ {v}"));
+        }
+        parts.join(", ")
+    }
+
+    /// "at 300.0 s: theta' = 1.50 deg" (only what changes).
+    pub fn describe(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(v) = self.theta_deg {
+            parts.push(format!("theta' = {v:.2} deg"));
+        }
+        if let Some(v) = self.t1_ms {
+            parts.push(format!("T1 = {v} ms"));
+        }
+        if let Some(v) = self.sigma_ms_per_n {
+            parts.push(format!("sigma' = {v} ms/N"));
+        }
+        format!("at {:.1} s: {}", self.at_s, parts.join(", "))
     }
 }

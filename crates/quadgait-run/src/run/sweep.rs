@@ -3,7 +3,6 @@
 //! so an interrupted sweep resumes where it stopped and shards merge into the same table.
 
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::output::OutputError;
@@ -14,6 +13,7 @@ use quadgait_core::analysis::premise::Premise;
 use quadgait_core::model::input::Malformed;
 
 pub use super::plan::{Condition, Shard, SweepAxis, conditions};
+use super::plan::{condition_key, num};
 
 /// The result of one condition, as a row of `sweep.csv`.
 #[derive(Clone, Debug, PartialEq)]
@@ -171,15 +171,6 @@ pub fn header(param_keys: &[String]) -> Vec<String> {
     h
 }
 
-/// A number as written in `sweep.csv`: short, exact enough to be a key.
-fn num(v: f64) -> String {
-    let mut s = format!("{v:.9}");
-    while s.contains('.') && (s.ends_with('0') || s.ends_with('.')) {
-        s.pop();
-    }
-    s
-}
-
 impl SweepRow {
     /// The row's cells, in [`header`] order.
     pub fn to_record(&self) -> Vec<String> {
@@ -289,15 +280,6 @@ impl SweepRow {
     pub fn key(&self) -> String {
         condition_key(self.theta_deg, &self.params)
     }
-}
-
-/// A condition's identity: θ' and every swept value, as written in the table.
-pub(super) fn condition_key(theta_deg: f64, params: &[(String, f64)]) -> String {
-    let mut k = num(theta_deg);
-    for (name, v) in params {
-        let _ = write!(k, ",{name}={}", num(*v));
-    }
-    k
 }
 
 /// The extra parameter columns of a `sweep.csv` header (between `theta_deg` and `omega0_deg_s`).

@@ -324,6 +324,28 @@ impl UiState {
             ui.label(RichText::new(caveat).color(Color32::from_rgb(r, g, b)));
             ui.separator();
         }
+        self.gait_heading(ui);
+        self.premise_line(ui);
+        ui.separator();
+        self.rule_controls(ui, actions);
+        ui.separator();
+        self.simulation_controls(ui, actions);
+        ui.separator();
+        self.push_controls(ui, actions);
+        ui.separator();
+        self.view_controls(ui, actions);
+        ui.separator();
+        self.file_controls(ui, actions);
+        ui.separator();
+        ui.label(
+            RichText::new("Space pause/resume · → step · Backspace reset · F11 fullscreen")
+                .small()
+                .weak(),
+        );
+    }
+
+    /// The gait now, its cycles, and whether it is maintained.
+    fn gait_heading(&mut self, ui: &mut egui::Ui) {
         ui.heading("Gait");
         let gait = gait_name(self.gait.gait);
         ui.horizontal(|ui| {
@@ -341,10 +363,10 @@ impl UiState {
                 }
             }
         });
-        self.premise_line(ui);
-        ui.separator();
-        self.rule_controls(ui, actions);
-        ui.separator();
+    }
+
+    /// Pause, step, reset, fast-forward and the speed.
+    fn simulation_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         ui.heading("Simulation");
         ui.horizontal(|ui| {
             let label = if self.paused { "resume" } else { "pause" };
@@ -384,9 +406,10 @@ impl UiState {
                     }
                 }
             });
-        ui.separator();
-        self.push_controls(ui, actions);
-        ui.separator();
+    }
+
+    /// The camera, the UI scale and fullscreen.
+    fn view_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         ui.heading("View");
         ui.checkbox(&mut self.camera.follow, "camera follows the robot");
         ui.horizontal_wrapped(|ui| {
@@ -414,7 +437,10 @@ impl UiState {
                 actions.push(Action::ToggleFullscreen);
             }
         });
-        ui.separator();
+    }
+
+    /// Screenshot, CSV export, recording, and the latest notices.
+    fn file_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         ui.horizontal(|ui| {
             if ui.button("screenshot").clicked() {
                 actions.push(Action::Screenshot);
@@ -438,12 +464,6 @@ impl UiState {
         for n in self.notices.iter().rev().take(3) {
             ui.label(RichText::new(n).small());
         }
-        ui.separator();
-        ui.label(
-            RichText::new("Space pause/resume · → step · Backspace reset · F11 fullscreen")
-                .small()
-                .weak(),
-        );
     }
 
     fn view(
