@@ -226,10 +226,35 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
         sayln!("  {line}");
     }
     if let Some(out) = &args.out {
-        let _lock = quadgait_run::run::table_lock::lock_if_a_sweep_writes(out)
-            .map_err(anyhow::Error::msg)?;
-        quadgait_run::run::sweep::write_table(out, &head, &rows).map_err(anyhow::Error::msg)?;
+        let _lock = quadgait_run::run::table_lock::lock_if_a_sweep_writes(out)?;
+        let provenance = summary_provenance(&args)?;
+        quadgait_run::run::sweep::write_table_recorded(out, &head, &rows, &provenance)?;
         sayln!("wrote {}", out.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// What made a `summarize --out` table: the run CSVs it classified (each with its SHA-256, so a
+/// changed input is a different table), their θ' (the plan `merge` reads) and the analysis'
+/// settings.
+fn summary_provenance(args: &SummarizeArgs) -> Result<quadgait_run::run::provenance::Provenance> {
+    use sha2::Digest;
+    let mut p = quadgait_run::run::provenance::Provenance::new("summary");
+    let mut inputs = Vec::new();
+    for path in &args.runs {
+        let mut hash = sha2::Sha256::new();
+        quadgait_core::model::input::open_input(path, quadgait_core::model::input::MAX_TABLE_BYTES)
+            .and_then(|mut f| std::io::copy(&mut f, &mut hash))
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let mut input = toml::Table::new();
+        input.insert("path".into(), path.display().to_string().into());
+        input.insert("sha256".into(), format!("{:x}", hash.finalize()).into());
+        inputs.push(toml::Value::Table(input));
+    }
+    p.set("runs", inputs);
+    p.set("theta_deg", args.theta_deg.clone());
+    p.set("axes", Vec::<toml::Value>::new());
+    p.set("t1_ms", args.t1_ms);
+    p.set("contact_threshold_n", args.contact_threshold_n);
+    Ok(p)
 }

@@ -21,8 +21,8 @@ pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
     if let Some(why) = args.script.problem(&robot, params, f64::INFINITY) {
         return usage_error(&why);
     }
-    let mut record = Provenance::new("app run");
-    record.set_robot(&args.params.robot_path(), &args.params.config_overrides())?;
+    let mut provenance = Provenance::new("app run");
+    provenance.set_robot(&args.params.robot_path(), &args.params.config_overrides())?;
     let end = quadgait_gui::app::run(
         robot,
         quadgait_gui::app::AppOptions {
@@ -31,7 +31,7 @@ pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
                 paused: args.paused,
                 speed: args.speed,
                 script: args.script.script(),
-                record,
+                provenance,
             },
             size: args.size,
             fullscreen: args.fullscreen,

@@ -155,7 +155,26 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
 /// `quadgait robot --write DIR`: the embedded robots and meshes, never over existing files.
 fn write_shipped_robots(dir: &std::path::Path) -> Result<ExitCode> {
     use quadgait_core::model::assets::SHIPPED;
+    let made_dir = !dir.exists();
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let written = write_shipped_into(dir);
+    if written.is_err() && made_dir {
+        let _ = std::fs::remove_dir(dir);
+    }
+    written?;
+    sayln!(
+        "wrote {} files to {}: edit robot.toml and run with --robot {}",
+        SHIPPED.len(),
+        dir.display(),
+        dir.join("robot.toml").display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The shipped files into `dir`, which holds none of them: each written whole to a temp file,
+/// all put in place together, none if any fails.
+fn write_shipped_into(dir: &std::path::Path) -> Result<()> {
+    use quadgait_core::model::assets::SHIPPED;
     if let Some((name, _)) = SHIPPED.iter().find(|(name, _)| dir.join(name).exists()) {
         return Err(Usage::from_msg(format!(
             "{} already exists; write the shipped robots into an empty folder",
@@ -167,17 +186,20 @@ fn write_shipped_robots(dir: &std::path::Path) -> Result<ExitCode> {
         // A dangling link in DIR would otherwise be followed out of it.
         nothing_read.check(&dir.join(name))?;
     }
+    let mut pending = Vec::new();
     for (name, bytes) in &SHIPPED {
         let path = dir.join(name);
-        std::fs::write(&path, bytes).with_context(|| format!("cannot write {}", path.display()))?;
+        let tmp = quadgait_run::output::TempFile::beside(&path, "")
+            .and_then(|tmp| std::fs::write(tmp.path(), bytes).map(|()| tmp))
+            .map_err(|source| quadgait_run::output::OutputError::Io { path, source })?;
+        pending.push(tmp);
     }
-    sayln!(
-        "wrote {} files to {}: edit robot.toml and run with --robot {}",
-        SHIPPED.len(),
-        dir.display(),
-        dir.join("robot.toml").display()
-    );
-    Ok(ExitCode::SUCCESS)
+    for tmp in pending {
+        let path = tmp.dest().to_owned();
+        tmp.commit()
+            .map_err(|source| quadgait_run::output::OutputError::Io { path, source })?;
+    }
+    Ok(())
 }
 
 /// The robot's input files: its config and the meshes it names (with their sidecars, as
@@ -246,10 +268,17 @@ fn run(args: RunArgs) -> Result<ExitCode> {
             p.set("t1_ms", params.t1_ms);
             p.set("sigma_ms_per_n", params.sigma_ms_per_n);
             p.set("duration_s", args.duration_s);
-            script.record(&mut p);
-            let w = RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD)?;
+            script.write_into(&mut p);
+            // The sidecar first: a disk too full for it leaves neither file.
             p.write_for(path)?;
-            Some(w)
+            match RunCsvWriter::create(path, DEFAULT_TOLERANCE_RAD) {
+                Ok(w) => Some(w),
+                Err(e) => {
+                    let sidecar = quadgait_run::run::provenance::Provenance::sidecar_of(path);
+                    let _ = std::fs::remove_file(sidecar);
+                    return Err(e.into());
+                }
+            }
         }
         None => None,
     };
@@ -282,6 +311,11 @@ fn run(args: RunArgs) -> Result<ExitCode> {
             ExitCode::FAILURE
         }
         Ending::SinkFailed(e) => {
+            // A CSV the full disk left without a whole row is gone: so is its sidecar.
+            if let Some(path) = args.out.as_ref().filter(|p| !p.exists()) {
+                let sidecar = quadgait_run::run::provenance::Provenance::sidecar_of(path);
+                let _ = std::fs::remove_file(sidecar);
+            }
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }

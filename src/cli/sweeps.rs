@@ -238,10 +238,9 @@ fn write_ensemble_table(
     for c in &conditions {
         text += &(c.to_record().join(",") + "\n");
     }
-    quadgait_run::output::write_text_atomic(&path, &text)?;
     let mut provenance = plan.provenance().map_err(anyhow::Error::msg)?;
     provenance.set("table", "ensemble");
-    provenance.write_for(&path)?;
+    provenance.write_with(&path, &text)?;
     sayln!("wrote {}", path.display());
     Ok(())
 }

@@ -9,7 +9,7 @@ use std::sync::mpsc::{Receiver, channel};
 use std::time::Duration;
 
 use quadgait::app::ui::{Action, Restart, UiState};
-use quadgait::app::worker::{Command, Speed, Status, Telemetry, Worker, WorkerStart};
+use quadgait::app::worker::{Command, SimCommand, Speed, Status, Telemetry, Worker, WorkerStart};
 use quadgait::controller::Controller;
 use quadgait::controller::GaitParams;
 use quadgait::controller::tegotae::TegotaeParams;
@@ -58,7 +58,7 @@ fn a_parameter_change_reaches_the_running_simulation() {
         t1_ms: 25.0,
         sigma_ms_per_n: 11.5,
     };
-    w.send(Command::SetParams(trot));
+    w.send(Command::Sim(SimCommand::SetParams(trot)));
     let t = wait_for(&w, &rx, |t| t.params == trot);
     assert_eq!(t.params, trot);
     // And the simulation runs on with them.
@@ -66,11 +66,11 @@ fn a_parameter_change_reaches_the_running_simulation() {
     let t = wait_for(&w, &rx, |t| t.snapshot.t_s > t0 + 0.5);
     assert_eq!(t.params, trot);
     // An invalid one is refused, the old ones stay.
-    w.send(Command::SetParams(GaitParams {
+    w.send(Command::Sim(SimCommand::SetParams(GaitParams {
         theta_deg: -1.0,
         ..trot
-    }));
-    w.send(Command::SetSpeed(Speed::Max));
+    })));
+    w.send(Command::Sim(SimCommand::SetSpeed(Speed::Max)));
     let t = wait_for(&w, &rx, |_| true);
     assert_eq!(t.params, trot);
 }
@@ -79,18 +79,18 @@ fn a_parameter_change_reaches_the_running_simulation() {
 fn pause_stops_sim_time_and_step_advances_one_step() {
     let (w, rx) = worker(false, Speed::Max);
     wait_for(&w, &rx, |t| t.snapshot.t_s > 0.3);
-    w.send(Command::Pause);
+    w.send(Command::Sim(SimCommand::Pause));
     let paused = wait_for(&w, &rx, |t| t.status == Status::Paused);
     let t_paused = paused.snapshot.t_s;
     // Any command answers with fresh telemetry; time has not moved.
-    w.send(Command::SetSpeed(Speed::Max));
+    w.send(Command::Sim(SimCommand::SetSpeed(Speed::Max)));
     let again = wait_for(&w, &rx, |_| true);
     assert_eq!(again.status, Status::Paused);
     assert_eq!(again.snapshot.t_s, t_paused);
-    w.send(Command::Step);
+    w.send(Command::Sim(SimCommand::Step));
     let stepped = wait_for(&w, &rx, |_| true);
     assert_eq!(stepped.snapshot.step_index, paused.snapshot.step_index + 1);
-    w.send(Command::Resume);
+    w.send(Command::Sim(SimCommand::Resume));
     let resumed = wait_for(&w, &rx, |t| t.snapshot.t_s > stepped.snapshot.t_s);
     assert_eq!(resumed.status, Status::Running);
 }
@@ -99,8 +99,8 @@ fn pause_stops_sim_time_and_step_advances_one_step() {
 fn reset_restores_the_start_state() {
     let (w, rx) = worker(false, Speed::Max);
     wait_for(&w, &rx, |t| t.snapshot.t_s > 1.0);
-    w.send(Command::Pause);
-    w.send(Command::Reset);
+    w.send(Command::Sim(SimCommand::Pause));
+    w.send(Command::Sim(SimCommand::Reset));
     let t = wait_for(&w, &rx, |t| t.run_id == 1);
     let robot = Robot::load_default().expect("robot");
     let fresh = Simulation::new(&robot, GaitParams::PAPER_WALK).expect("sim");
@@ -142,7 +142,7 @@ fn a_nan_simulation_is_reported_and_reset_recovers() {
         "{why}"
     );
     assert!(w.is_alive(), "a failed simulation does not end the worker");
-    w.send(Command::Reset);
+    w.send(Command::Sim(SimCommand::Reset));
     let t = wait_for(&w, &rx, |t| {
         t.run_id == 1 && t.status == Status::Running && t.snapshot.t_s > 0.1
     });
@@ -170,7 +170,7 @@ fn export_writes_the_run_so_far_in_the_run_schema() {
     let path = dir.path().join("run.csv");
     let (w, rx) = worker(false, Speed::Max);
     wait_for(&w, &rx, |t| t.snapshot.t_s > 0.5);
-    w.send(Command::Pause);
+    w.send(Command::Sim(SimCommand::Pause));
     let t = wait_for(&w, &rx, |t| t.status == Status::Paused);
     w.send(Command::ExportCsv(path.clone()));
     let n = wait_for(&w, &rx, |t| !t.notices.is_empty());
@@ -236,14 +236,14 @@ fn the_theta_slider_sends_new_params_that_the_worker_applies() {
     let mut h = harness();
     h.run();
     let last = slide(&mut h, "θ′", 1.23, |a| match a {
-        Action::SetParams(p) => Some(*p),
+        Action::Sim(SimCommand::SetParams(p)) => Some(*p),
         _ => None,
     });
     assert!((last.theta_deg - 1.23).abs() < 1e-9, "{last:?}");
     assert_eq!((last.t1_ms, last.sigma_ms_per_n), (20.0, 8.0));
     // The worker applies what the UI sent.
     let (w, rx) = worker(true, Speed::RealTime(1.0));
-    w.send(Command::SetParams(last));
+    w.send(Command::Sim(SimCommand::SetParams(last)));
     let t = wait_for(&w, &rx, |t| t.params == last);
     assert_eq!(t.params.theta_deg, 1.23);
 }
@@ -257,19 +257,25 @@ fn the_trot_button_and_keyboard_shortcuts_become_actions() {
     assert!(
         h.state()
             .actions
-            .contains(&Action::SetParams(GaitParams::PAPER_TROT))
+            .contains(&Action::Sim(SimCommand::SetParams(GaitParams::PAPER_TROT)))
     );
     h.state_mut().actions.clear();
     h.key_press(egui::Key::Space);
     h.run();
-    assert_eq!(h.state().actions, vec![Action::Pause]);
+    assert_eq!(h.state().actions, vec![Action::Sim(SimCommand::Pause)]);
     assert!(h.state().ui.paused);
     h.state_mut().actions.clear();
     h.key_press(egui::Key::ArrowRight);
     h.run();
     h.key_press(egui::Key::Backspace);
     h.run();
-    assert_eq!(h.state().actions, vec![Action::Step, Action::Reset]);
+    assert_eq!(
+        h.state().actions,
+        vec![
+            Action::Sim(SimCommand::Step),
+            Action::Sim(SimCommand::Reset)
+        ]
+    );
 }
 
 #[test]
@@ -304,7 +310,7 @@ fn the_robot_buttons_load_the_one_iteration_variant_which_says_it_is_not_converg
     let before = wait_for(&w, &rx, |t| t.snapshot.t_s > 0.5);
     w.send(Command::LoadRobot {
         robot: Box::new(variant),
-        record: Box::new(quadgait::run::provenance::Provenance::new("app run")),
+        provenance: Box::new(quadgait::run::provenance::Provenance::new("app run")),
         params: GaitParams::PAPER_WALK,
         script: quadgait::run::script::Script::default(),
     });
@@ -328,7 +334,7 @@ fn with_the_tegotae_rule_the_panel_shows_omega_and_sigma_and_the_worker_applies_
         "θ′ slider shown for Tegotae"
     );
     let last: TegotaeParams = slide(&mut h, "ω (rad/s)", 4.2, |a| match a {
-        Action::SetTegotae(p) => Some(*p),
+        Action::Sim(SimCommand::SetTegotae(p)) => Some(*p),
         _ => None,
     });
     assert!((last.omega_rad_s - 4.2).abs() < 1e-9, "{last:?}");
@@ -350,8 +356,8 @@ fn with_the_tegotae_rule_the_panel_shows_omega_and_sigma_and_the_worker_applies_
         },
     )
     .expect("spawns");
-    w.send(Command::SetTegotae(last));
-    w.send(Command::Reset);
+    w.send(Command::Sim(SimCommand::SetTegotae(last)));
+    w.send(Command::Sim(SimCommand::Reset));
     let (seen_tx, seen_rx) = channel();
     w.send(Command::Probe(Box::new(move |sim: &mut Simulation| {
         if let Controller::Tegotae(c) = sim.controller() {

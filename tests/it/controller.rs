@@ -2,7 +2,7 @@
 //! and the two readings of "the period has elapsed" on a 10 ms clock.
 
 use crate::common::robot_with;
-use quadgait::controller::{GaitController, GaitParams, PaperController};
+use quadgait::controller::{GaitParams, GaitRule, PaperController};
 use quadgait::model::config::TimingMode;
 use quadgait::model::{Leg, Robot};
 

@@ -8,7 +8,7 @@ use std::sync::atomic::AtomicBool;
 use glam::DVec3;
 use quadgait::analysis::{DEFAULT_TOLERANCE_RAD, GaitAnalyzer};
 use quadgait::app::ui::Action;
-use quadgait::app::worker::{Command, Ray, Speed, Worker, WorkerStart};
+use quadgait::app::worker::{Command, Ray, SimCommand, Speed, Worker, WorkerStart};
 use quadgait::charts::{gait_band_pixel, run_chart};
 use quadgait::controller::GaitParams;
 use quadgait::model::Robot;
@@ -28,7 +28,7 @@ use egui_kittest::kittest::Queryable;
 fn the_drag_spring_pulls_only_while_grabbed_and_the_export_records_it() {
     let (w, rx) = worker(true, Speed::RealTime(1.0));
     for _ in 0..20 {
-        w.send(Command::Step);
+        w.send(Command::Sim(SimCommand::Step));
     }
     let t = wait_for(&w, &rx, |t| t.snapshot.step_index == 20);
     let body = t.snapshot.body_position_m.as_dvec3();
@@ -36,17 +36,17 @@ fn the_drag_spring_pulls_only_while_grabbed_and_the_export_records_it() {
         origin_m: body + DVec3::new(0.0, 0.0, 0.5 + lift_m),
         direction: DVec3::NEG_Z,
     };
-    w.send(Command::Grab(down(0.0)));
-    w.send(Command::DragTo(down(0.03)));
+    w.send(Command::Sim(SimCommand::Grab(down(0.0))));
+    w.send(Command::Sim(SimCommand::DragTo(down(0.03))));
     for _ in 0..30 {
-        w.send(Command::Step);
+        w.send(Command::Sim(SimCommand::Step));
     }
     let pulled = wait_for(&w, &rx, |t| t.snapshot.step_index == 50);
     assert_eq!(pulled.snapshot.applied_forces.len(), 1, "the pull is drawn");
     assert!(pulled.snapshot.applied_forces[0].force_n.z > 0.5);
-    w.send(Command::Release);
+    w.send(Command::Sim(SimCommand::Release));
     for _ in 0..30 {
-        w.send(Command::Step);
+        w.send(Command::Sim(SimCommand::Step));
     }
     let released = wait_for(&w, &rx, |t| t.snapshot.step_index == 80);
     assert!(released.snapshot.applied_forces.is_empty());
@@ -81,7 +81,7 @@ fn the_push_button_pushes_along_the_robot_and_the_export_lists_the_push() {
         .actions
         .iter()
         .filter_map(|a| match a {
-            Action::Push(p) => Some(*p),
+            Action::Sim(SimCommand::Push(p)) => Some(*p),
             _ => None,
         })
         .collect();
@@ -95,10 +95,10 @@ fn the_push_button_pushes_along_the_robot_and_the_export_lists_the_push() {
     // The worker applies it at its own time and records it for the export.
     let (w, rx) = worker(true, Speed::RealTime(1.0));
     for _ in 0..5 {
-        w.send(Command::Step);
+        w.send(Command::Sim(SimCommand::Step));
     }
-    w.send(Command::Push(sent[0]));
-    w.send(Command::Step);
+    w.send(Command::Sim(SimCommand::Push(sent[0])));
+    w.send(Command::Sim(SimCommand::Step));
     let t = wait_for(&w, &rx, |t| t.snapshot.step_index == 6);
     let dir = tempfile::tempdir().expect("tempdir");
     let csv = dir.path().join("pushed.csv");
@@ -119,7 +119,7 @@ fn f11_toggles_fullscreen_and_fast_forward_returns_to_the_speed_asked_for() {
     h.run();
     assert!(h.state().actions.contains(&Action::ToggleFullscreen));
     let (w, rx) = worker(false, Speed::RealTime(1.0));
-    w.send(Command::FastForward);
+    w.send(Command::Sim(SimCommand::FastForward));
     let racing = wait_for(&w, &rx, |t| t.fast_forward);
     assert_eq!(racing.speed, Speed::Max);
     let done = wait_for(&w, &rx, |t| !t.fast_forward);
@@ -329,7 +329,7 @@ fn the_held_trot_button_restarts_with_the_trot_already_maintained() {
     let before = wait_for(&w, &rx, |_| true);
     w.send(Command::LoadRobot {
         robot: Box::new(Robot::load(&restart.robot).expect("robot")),
-        record: Box::new(quadgait::run::provenance::Provenance::new("app run")),
+        provenance: Box::new(quadgait::run::provenance::Provenance::new("app run")),
         params,
         script: Script {
             events: Vec::new(),

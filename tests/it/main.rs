@@ -15,6 +15,7 @@ mod emergence;
 mod ensemble;
 mod exit_codes;
 mod export;
+mod full_disk;
 mod fuzz;
 mod inputs;
 mod kinematics;

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 
 use glam::{DVec2, DVec3};
 use quadgait::analysis::premise::PremiseStats;
-use quadgait::controller::{GaitController, GaitParams, Phase};
+use quadgait::controller::{GaitParams, GaitRule, Phase};
 use quadgait::model::config::PositionLoop;
 use quadgait::sim::{LegReadings, Simulation, StepSample};
 

@@ -1,7 +1,7 @@
 //! Standing still with the joints held at the start pose, the four toes carry the robot's weight:
 //! the sensed normal forces sum to m·g within 3 %, and the servos hold their angles.
 
-use quadgait::controller::{GaitController, GaitParams};
+use quadgait::controller::{GaitParams, GaitRule};
 use quadgait::model::Robot;
 use quadgait::sim::Simulation;
 

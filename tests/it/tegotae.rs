@@ -11,7 +11,7 @@ use glam::DVec2;
 use quadgait::controller::Controller;
 use quadgait::controller::tegotae::{ToePath, reachable_toe};
 use quadgait::controller::{
-    GaitController, GaitParams, LegGeometry, Phase, TegotaeController, TegotaeParams, Trajectory,
+    GaitParams, GaitRule, LegGeometry, Phase, TegotaeController, TegotaeParams, Trajectory,
 };
 use quadgait::model::config::{ControllerKind, TegotaeConfig};
 use quadgait::model::{ConfigError, ConfigOverride, Leg, Robot, RobotConfig};

@@ -102,7 +102,7 @@ impl Phase {
 }
 
 /// A gait rule: the one interface the simulation calls each step (sense → joint targets).
-pub trait GaitController: Send {
+pub trait GaitRule: Send {
     /// Runs the rule at time `t_s` with the toe normal forces sensed this step (leg order LF, LH,
     /// RF, RH). Each leg's rule may use only its own entry.
     fn actuate(&mut self, t_s: f64, normal_forces_n: [f64; 4]);

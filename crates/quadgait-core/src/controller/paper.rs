@@ -2,7 +2,7 @@
 //! its joints rotate by θ' toward the next target point, and T'_i = T1 + N_i·σ' is recomputed
 //! from that leg's toe force. All periods are 0 at start, so every leg moves at once.
 
-use super::{GaitController, GaitParams, JointAngles, Phase, Trajectory};
+use super::{GaitParams, GaitRule, JointAngles, Phase, Trajectory};
 use crate::model::config::{JointStepping, RobotConfig, TimingMode};
 use crate::model::{ConfigError, Leg};
 
@@ -170,7 +170,7 @@ impl PaperController {
     }
 }
 
-impl GaitController for PaperController {
+impl GaitRule for PaperController {
     fn actuate(&mut self, t_s: f64, normal_forces_n: [f64; 4]) {
         let theta_rad = self.params.theta_deg.to_radians();
         for (rule, force_n) in self.legs.iter_mut().zip(normal_forces_n) {

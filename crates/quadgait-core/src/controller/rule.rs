@@ -5,8 +5,7 @@ pub use crate::model::input::OutOfRange;
 use std::ops::RangeInclusive;
 
 use super::{
-    GaitController, GaitParams, JointAngles, PaperController, Phase, TegotaeController,
-    TegotaeParams,
+    GaitParams, GaitRule, JointAngles, PaperController, Phase, TegotaeController, TegotaeParams,
 };
 use crate::model::ConfigError;
 use crate::model::config::ControllerKind;
@@ -37,14 +36,14 @@ impl Controller {
         }
     }
 
-    fn rule(&self) -> &dyn GaitController {
+    fn rule(&self) -> &dyn GaitRule {
         match self {
             Controller::Paper(c) => c,
             Controller::Tegotae(c) => c,
         }
     }
 
-    fn rule_mut(&mut self) -> &mut dyn GaitController {
+    fn rule_mut(&mut self) -> &mut dyn GaitRule {
         match self {
             Controller::Paper(c) => c,
             Controller::Tegotae(c) => c,
@@ -52,7 +51,7 @@ impl Controller {
     }
 }
 
-impl GaitController for Controller {
+impl GaitRule for Controller {
     fn actuate(&mut self, t_s: f64, normal_forces_n: [f64; 4]) {
         self.rule_mut().actuate(t_s, normal_forces_n);
     }

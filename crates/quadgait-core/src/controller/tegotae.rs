@@ -34,7 +34,7 @@ use std::f64::consts::TAU;
 
 use glam::DVec2;
 
-use super::{GaitController, GaitParams, JointAngles, LegGeometry, Phase};
+use super::{GaitParams, GaitRule, JointAngles, LegGeometry, Phase};
 use crate::model::config::{RobotConfig, TegotaeConfig};
 use crate::model::{ConfigError, Leg};
 
@@ -230,7 +230,7 @@ impl TegotaeLeg {
 /// Four decoupled Tegotae oscillators driving the robot's legs.
 #[derive(Clone, Debug)]
 pub struct TegotaeController {
-    /// The paper rule's parameters, kept untouched for [`GaitController::params`]; unused here.
+    /// The paper rule's parameters, kept untouched for [`GaitRule::params`]; unused here.
     paper_params: GaitParams,
     params: TegotaeParams,
     dt_s: f64,
@@ -311,7 +311,7 @@ impl TegotaeController {
     }
 }
 
-impl GaitController for TegotaeController {
+impl GaitRule for TegotaeController {
     /// One Euler step of Δt = `physics.dt_ms` per call (the simulation calls it once per step, at
     /// the step's start time `_t_s`), each leg with its own force only, then inverse kinematics.
     fn actuate(&mut self, _t_s: f64, normal_forces_n: [f64; 4]) {

@@ -60,33 +60,49 @@ pub const MAX_HULL_POINTS: usize = 1024;
 /// device or a huge file is refused before it is read into memory.
 pub const MAX_STL_BYTES: u64 = 64 * 1024 * 1024;
 
+/// The bytes of the STL at `path`: a regular file of at most [`MAX_STL_BYTES`], read no further
+/// ([`super::input::open_input`]). A binary STL must hold the triangles its header declares
+/// (84 + 50·count bytes): a header claiming billions of triangles is refused here rather than
+/// trusted by the parser's allocation.
+fn read_stl_bytes(path: &Path) -> Result<Vec<u8>, MeshError> {
+    use std::io::Read;
+    let unusable = |why: String| MeshError::Degenerate {
+        path: path.to_owned(),
+        why,
+    };
+    let mut bytes = Vec::new();
+    super::input::open_input(path, MAX_STL_BYTES)
+        .and_then(|mut f| f.read_to_end(&mut bytes))
+        .map_err(|source| match source.kind() {
+            std::io::ErrorKind::InvalidInput => unusable(source.to_string()),
+            _ => MeshError::Open {
+                path: path.to_owned(),
+                source,
+            },
+        })?;
+    let ascii = bytes.starts_with(b"solid");
+    if !ascii && bytes.len() >= 84 {
+        let count = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]);
+        let expected = 84 + 50 * u64::from(count);
+        if expected > bytes.len() as u64 {
+            return Err(unusable(format!(
+                "its header declares {count} triangles ({expected} bytes) in {} bytes",
+                bytes.len()
+            )));
+        }
+    }
+    Ok(bytes)
+}
+
 impl TriMesh {
     /// Reads an STL (ASCII or binary) whose coordinates are in millimetres.
     pub fn load_stl_mm(path: &Path) -> Result<Self, MeshError> {
-        let mut file = std::fs::File::open(path).map_err(|source| MeshError::Open {
-            path: path.to_owned(),
-            source,
-        })?;
-        let unusable = |why: String| MeshError::Degenerate {
-            path: path.to_owned(),
-            why,
-        };
-        let meta = file.metadata().map_err(|source| MeshError::Open {
-            path: path.to_owned(),
-            source,
-        })?;
-        if !meta.is_file() {
-            return Err(unusable("not a regular file".into()));
-        }
-        if meta.len() > MAX_STL_BYTES {
-            return Err(unusable(format!(
-                "{} bytes, more than the {MAX_STL_BYTES} read",
-                meta.len()
-            )));
-        }
-        let indexed = stl_io::read_stl(&mut file).map_err(|source| MeshError::Corrupt {
-            path: path.to_owned(),
-            source,
+        let bytes = read_stl_bytes(path)?;
+        let indexed = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).map_err(|source| {
+            MeshError::Corrupt {
+                path: path.to_owned(),
+                source,
+            }
         })?;
         let vertices: Vec<Vec3> = indexed
             .vertices

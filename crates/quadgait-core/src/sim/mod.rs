@@ -8,7 +8,7 @@
 use glam::DVec3;
 use rapier3d::prelude::*;
 
-use crate::controller::{Controller, GaitController, GaitParams, JointAngles, Phase};
+use crate::controller::{Controller, GaitParams, GaitRule, JointAngles, Phase};
 use crate::model::build::{RobotHandles, build_world};
 use crate::model::config::{ControllerConfig, SensedForce};
 use crate::model::{ConfigError, Leg, Robot};
@@ -200,7 +200,7 @@ impl Simulation {
         self.controller.set_params(params);
     }
 
-    /// The gait rule, whichever it is: a [`GaitController`] (bring the trait into scope for
+    /// The gait rule, whichever it is: a [`GaitRule`] (bring the trait into scope for
     /// `joint_targets()`, `phases()`, ...), and an enum for rule-specific state.
     pub fn controller(&self) -> &Controller {
         &self.controller

@@ -146,16 +146,16 @@ pub struct CaptureSpec {
 }
 
 /// Where captured frames go: PNG files, or one clip.
-enum Frames {
+enum FrameSink {
     Png { out: PathBuf, sequence: bool },
     Clip(ClipWriter),
 }
 
-impl Frames {
+impl FrameSink {
     fn of(spec: &CaptureSpec) -> Result<Self> {
         Ok(match ClipFormat::of(&spec.out) {
-            Some(_) => Frames::Clip(ClipWriter::create(&spec.out, spec.size, spec.fps)?),
-            None => Frames::Png {
+            Some(_) => FrameSink::Clip(ClipWriter::create(&spec.out, spec.size, spec.fps)?),
+            None => FrameSink::Png {
                 out: spec.out.clone(),
                 sequence: spec.times_s.len() > 1,
             },
@@ -165,7 +165,7 @@ impl Frames {
     /// Writes frame `i`; returns the PNG it wrote, if it wrote one.
     fn write(&mut self, i: usize, image: &Image) -> Result<Option<PathBuf>> {
         match self {
-            Frames::Png { out, sequence } => {
+            FrameSink::Png { out, sequence } => {
                 let path = if *sequence {
                     sequence_path(out, i)
                 } else {
@@ -174,7 +174,7 @@ impl Frames {
                 image.save_png(&path)?;
                 Ok(Some(path))
             }
-            Frames::Clip(clip) => {
+            FrameSink::Clip(clip) => {
                 clip.write_frame(&image.rgba)?;
                 Ok(None)
             }
@@ -183,7 +183,7 @@ impl Frames {
 
     /// Finishes a clip; returns the files written.
     fn finish(self, mut pngs: Vec<PathBuf>, spec: &CaptureSpec) -> Result<Vec<PathBuf>> {
-        if let Frames::Clip(clip) = self {
+        if let FrameSink::Clip(clip) = self {
             clip.finish()?;
             pngs.push(spec.out.clone());
         }
@@ -203,7 +203,7 @@ pub fn capture(
     if spec.times_s.is_empty() {
         bail!("no frame times");
     }
-    let mut frames = Frames::of(spec)?;
+    let mut frames = FrameSink::of(spec)?;
     let mut written = Vec::new();
     if !spec.with_ui {
         let mut scene = OffscreenScene::new(robot, spec.size)?;

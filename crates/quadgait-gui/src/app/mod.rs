@@ -228,13 +228,7 @@ impl App {
     fn apply(&mut self, action: Action) {
         let Some(worker) = &self.worker else { return };
         match action {
-            Action::SetParams(p) => worker.send(Command::SetParams(p)),
-            Action::Pause => worker.send(Command::Pause),
-            Action::Resume => worker.send(Command::Resume),
-            Action::Step => worker.send(Command::Step),
-            Action::Reset => worker.send(Command::Reset),
-            Action::SetSpeed(s) => worker.send(Command::SetSpeed(s)),
-            Action::SetTegotae(p) => worker.send(Command::SetTegotae(p)),
+            Action::Sim(c) => worker.send(Command::Sim(c)),
             Action::ExportCsv => {
                 let t = self.ui.snapshot.as_ref().map_or(0.0, |s| s.t_s);
                 worker.send(Command::ExportCsv(PathBuf::from(format!(
@@ -243,11 +237,6 @@ impl App {
                 ))));
             }
             Action::Screenshot => self.screenshot_requested = true,
-            Action::Push(p) => worker.send(Command::Push(p)),
-            Action::Grab(ray) => worker.send(Command::Grab(ray)),
-            Action::DragTo(ray) => worker.send(Command::DragTo(ray)),
-            Action::Release => worker.send(Command::Release),
-            Action::FastForward => worker.send(Command::FastForward),
             Action::ToggleFullscreen => {
                 if let Some(gfx) = &self.gfx {
                     let full = gfx.window.fullscreen().is_some();
@@ -332,8 +321,8 @@ impl App {
             }
         };
         self.ui.set_robot(&robot.config);
-        let mut record = quadgait_run::run::provenance::Provenance::new("app run");
-        if let Err(e) = record.set_robot(&r.robot, &[]) {
+        let mut provenance = quadgait_run::run::provenance::Provenance::new("app run");
+        if let Err(e) = provenance.set_robot(&r.robot, &[]) {
             self.ui
                 .notices
                 .push(format!("the export will not record the robot: {e}"));
@@ -351,7 +340,7 @@ impl App {
         });
         worker.send(Command::LoadRobot {
             robot: Box::new(robot.clone()),
-            record: Box::new(record),
+            provenance: Box::new(provenance),
             params,
             script: quadgait_run::run::script::Script {
                 events: Vec::new(),

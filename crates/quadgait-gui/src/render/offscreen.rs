@@ -164,7 +164,8 @@ impl Image {
         ]
     }
 
-    /// Writes the image as an 8-bit RGBA PNG (sRGB).
+    /// Writes the image as an 8-bit RGBA PNG (sRGB), through a temp file renamed into place once
+    /// whole, so a full disk leaves no broken PNG.
     pub fn save_png(&self, path: &Path) -> Result<(), ImageError> {
         let io = |source| ImageError::Io {
             path: path.to_owned(),
@@ -174,14 +175,19 @@ impl Image {
             path: path.to_owned(),
             why: e.to_string(),
         };
-        let file = std::fs::File::create(path).map_err(io)?;
-        let mut enc = png::Encoder::new(std::io::BufWriter::new(file), self.width, self.height);
+        let tmp = quadgait_run::output::TempFile::beside(path, "").map_err(io)?;
+        let file = std::fs::File::create(tmp.path()).map_err(io)?;
+        let mut buffered = std::io::BufWriter::new(file);
+        let mut enc = png::Encoder::new(&mut buffered, self.width, self.height);
         enc.set_color(png::ColorType::Rgba);
         enc.set_depth(png::BitDepth::Eight);
         enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         let mut writer = enc.write_header().map_err(png)?;
         writer.write_image_data(&self.rgba).map_err(png)?;
-        writer.finish().map_err(png)
+        writer.finish().map_err(png)?;
+        let file = buffered.into_inner().map_err(|e| io(e.into_error()))?;
+        file.sync_all().map_err(io)?;
+        tmp.commit().map_err(io)
     }
 
     /// Reads an 8-bit RGB or RGBA PNG.

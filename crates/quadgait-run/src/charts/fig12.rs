@@ -31,7 +31,7 @@ fn fig12_band(gait: Option<Gait>) -> f64 {
     }
 }
 
-fn fig12_frame(rows: &[SweepRow]) -> Frame {
+fn fig12_frame(rows: &[SweepRow]) -> PlotArea {
     let (lo, hi) = rows
         .iter()
         .map(|r| r.omega0_deg_s)
@@ -130,7 +130,7 @@ pub fn fig12_chart(path: &Path, rows: &[SweepRow], title: &str) -> Result<(), Ch
 
 /// The markers' radius: as large as 6 px while neighbouring conditions keep a pixel between
 /// them.
-fn marker_radius_px(rows: &[SweepRow], frame: &Frame) -> i32 {
+fn marker_radius_px(rows: &[SweepRow], frame: &PlotArea) -> i32 {
     let mut omegas: Vec<f64> = rows
         .iter()
         .map(|r| r.omega0_deg_s)
@@ -167,7 +167,7 @@ fn draw_conditions<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut Chart<'_, DB>,
     rows: &[SweepRow],
-    frame: &Frame,
+    frame: &PlotArea,
     r: i32,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     for row in rows.iter().filter(|r| r.omega0_deg_s.is_finite()) {

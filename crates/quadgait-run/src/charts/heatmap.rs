@@ -121,7 +121,7 @@ struct Heatmap {
     layout: Layout,
     x: CellAxis,
     y: Option<CellAxis>,
-    frame: Frame,
+    frame: PlotArea,
     /// (x index, y index, row indices in input order).
     cells: Vec<(usize, usize, Vec<usize>)>,
 }

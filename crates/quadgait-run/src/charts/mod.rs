@@ -129,9 +129,9 @@ struct Layout {
 
 impl Layout {
     /// The plotting area's pixel rectangle when the panel spans rows `panel` of the image body.
-    fn frame(&self, panel: Range<u32>, x: Range<f64>, y: Range<f64>) -> Frame {
+    fn frame(&self, panel: Range<u32>, x: Range<f64>, y: Range<f64>) -> PlotArea {
         let [mt, mb, ml, mr] = self.margin.map(|m| m as i32);
-        Frame {
+        PlotArea {
             left: ml + self.label_left as i32,
             right: (self.size.0 - self.legend_w) as i32 - mr,
             top: panel.start as i32 + mt,
@@ -165,7 +165,7 @@ type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoor
 /// A plotting area: its pixel rectangle (right and bottom exclusive) and data ranges, mapping
 /// data to pixels exactly as plotters' chart does.
 #[derive(Clone, Debug)]
-struct Frame {
+struct PlotArea {
     left: i32,
     right: i32,
     top: i32,
@@ -174,7 +174,7 @@ struct Frame {
     y: Range<f64>,
 }
 
-impl Frame {
+impl PlotArea {
     fn px(&self, x: f64, y: f64) -> (i32, i32) {
         Cartesian2d::<RangedCoordf64, RangedCoordf64>::new(
             self.x.clone(),
@@ -283,31 +283,22 @@ where
     if !is_png {
         return Err(write_err("a chart's file name must end in .png".into()));
     }
-    crate::output::ensure_replaceable(path).map_err(|e| write_err(e.to_string()))?;
-    ensure_font(path)?;
     // The temp name ends in .png too: plotters picks the encoder by extension.
-    let tmp = crate::output::temp_beside(path, ".png");
-    std::fs::File::create(&tmp).map_err(|e| write_err(e.to_string()))?;
-    let fail = |e: ChartError| {
-        let _ = std::fs::remove_file(&tmp);
-        Err(e)
-    };
-    let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+    let tmp =
+        crate::output::TempFile::beside(path, ".png").map_err(|e| write_err(e.to_string()))?;
+    ensure_font(path)?;
+    std::fs::File::create(tmp.path()).map_err(|e| write_err(e.to_string()))?;
+    let root = BitMapBackend::new(tmp.path(), size).into_drawing_area();
     let drawn = root.fill(&rgb(BACKGROUND_RGB)).and_then(|()| draw(&root));
     if let Err(e) = drawn {
-        drop(root);
-        return fail(ChartError::Draw {
+        return Err(ChartError::Draw {
             path: path.to_owned(),
             why: e.to_string(),
         });
     }
-    if let Err(e) = root.present() {
-        return fail(write_err(e.to_string()));
-    }
+    root.present().map_err(|e| write_err(e.to_string()))?;
     drop(root);
-    if let Err(e) = std::fs::rename(&tmp, path) {
-        return fail(write_err(e.to_string()));
-    }
+    tmp.commit().map_err(|e| write_err(e.to_string()))?;
     Ok(())
 }
 

@@ -112,7 +112,7 @@ fn phase_panel<DB: DrawingBackend>(
     (area, legend): Panel<DB>,
     trace: &RunTrace,
     n: usize,
-    top: &Frame,
+    top: &PlotArea,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let mut chart = RUN_LAYOUT.chart(&area, top.x.clone(), top.y.clone())?;
     chart
@@ -191,7 +191,7 @@ fn draw_marks<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut Chart<'_, DB>,
     trace: &RunTrace,
-    top: &Frame,
+    top: &PlotArea,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let mut marks: Vec<&TimeMark> = trace
         .marks
@@ -231,7 +231,7 @@ fn draw_marks<DB: DrawingBackend>(
 fn draw_episode_labels<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     trace: &RunTrace,
-    top: &Frame,
+    top: &PlotArea,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     for e in &trace.episodes {
         let text = format!("{} ({} cycles)", label(e.gait), e.cycles);
@@ -258,7 +258,7 @@ fn footfall_panel<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     (area, legend): Panel<DB>,
     trace: &RunTrace,
-    bottom: &Frame,
+    bottom: &PlotArea,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let mut feet = RUN_LAYOUT.chart(&area, bottom.x.clone(), bottom.y.clone())?;
     feet.configure_mesh()

@@ -7,6 +7,8 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 
+use super::TempFile;
+
 /// What a clip's file name asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ClipFormat {
@@ -59,7 +61,8 @@ enum Sink {
 /// A clip being written, frame by frame.
 pub struct ClipWriter {
     path: PathBuf,
-    tmp: PathBuf,
+    /// Where the clip is written until it is finished (`None` once renamed into place).
+    tmp: Option<TempFile>,
     size: (u32, u32),
     fps: f64,
     frames: u64,
@@ -78,11 +81,11 @@ impl ClipWriter {
             why,
         };
         let format = ClipFormat::of(path).ok_or_else(|| fail("not a .gif or .mp4".into()))?;
-        crate::output::ensure_replaceable(path).map_err(|e| fail(e.to_string()))?;
-        let tmp = crate::output::temp_beside(path, &format!(".{}", extension(format)));
+        let tmp = TempFile::beside(path, &format!(".{}", extension(format)))
+            .map_err(|e| fail(e.to_string()))?;
         let sink = match format {
             ClipFormat::Gif => {
-                let file = std::fs::File::create(&tmp).map_err(|e| fail(e.to_string()))?;
+                let file = std::fs::File::create(tmp.path()).map_err(|e| fail(e.to_string()))?;
                 let (w, h) = (size.0 as u16, size.1 as u16);
                 let mut enc = gif::Encoder::new(BufWriter::new(file), w, h, &[])
                     .map_err(|e| fail(e.to_string()))?;
@@ -90,11 +93,11 @@ impl ClipWriter {
                     .map_err(|e| fail(e.to_string()))?;
                 Sink::Gif(enc)
             }
-            ClipFormat::Mp4 => ffmpeg(path, &tmp, size, fps)?,
+            ClipFormat::Mp4 => ffmpeg(path, tmp.path(), size, fps)?,
         };
         Ok(ClipWriter {
             path: path.to_owned(),
-            tmp,
+            tmp: Some(tmp),
             size,
             fps,
             frames: 0,
@@ -138,7 +141,7 @@ impl ClipWriter {
 
     /// Finishes the clip and moves it into place; returns the number of frames.
     pub fn finish(mut self) -> Result<u64, ClipError> {
-        let (path, tmp) = (self.path.clone(), self.tmp.clone());
+        let path = self.path.clone();
         let fail = |why: String| ClipError::Write {
             path: path.clone(),
             why,
@@ -159,7 +162,11 @@ impl ClipWriter {
                 }
             }
         }
-        std::fs::rename(&tmp, &path).map_err(|e| fail(e.to_string()))?;
+        let tmp = self
+            .tmp
+            .take()
+            .ok_or_else(|| fail("the clip is finished".into()))?;
+        tmp.commit().map_err(|e| fail(e.to_string()))?;
         Ok(self.frames)
     }
 
@@ -173,12 +180,12 @@ impl ClipWriter {
 
 impl Drop for ClipWriter {
     fn drop(&mut self) {
-        // Finished clips were renamed away; an abandoned one leaves nothing behind.
+        // Finished clips were renamed away; an abandoned one leaves nothing behind (its
+        // `TempFile` removes itself once ffmpeg has stopped writing to it).
         if let Some(Sink::Ffmpeg(child, _)) = &mut self.sink {
             let _ = child.kill();
             let _ = child.wait();
         }
-        let _ = std::fs::remove_file(&self.tmp);
     }
 }
 

@@ -6,10 +6,12 @@
 
 use std::path::{Path, PathBuf};
 
+use super::TempFile;
+
 use glam::{Quat, Vec3};
 use rapier3d::prelude::*;
 
-use quadgait_core::controller::GaitController;
+use quadgait_core::controller::GaitRule;
 use quadgait_core::model::RobotConfig;
 use quadgait_core::model::config::ServoConfig;
 use quadgait_core::model::{Leg, PartKind};
@@ -310,21 +312,64 @@ pub(crate) fn refuse_input(out: &Path, inputs: &[PathBuf]) -> Result<(), ExportE
     Ok(())
 }
 
-/// Writes one STL per part kind that collides as a hull into `mesh_dir` (the four legs' hulls
-/// are the same shape in the same local frame), never over one of `inputs`.
+/// The hull meshes of an export: written whole to temp files beside their places, put in place
+/// together with the model by [`PendingMeshes::commit`]. Dropped uncommitted (any failure on
+/// the way) they leave nothing behind, nor the mesh folder where the export made it.
+pub(crate) struct PendingMeshes {
+    /// The part kinds written, in order.
+    pub kinds: Vec<PartKind>,
+    /// Where each goes.
+    pub paths: Vec<PathBuf>,
+    temps: Vec<TempFile>,
+    made_dir: Option<PathBuf>,
+}
+
+impl PendingMeshes {
+    /// Puts the meshes in place, then `model`: the model never names a mesh that is not there.
+    pub fn commit(mut self, model: TempFile) -> Result<Vec<PathBuf>, ExportError> {
+        let io = |path: &Path| {
+            let path = path.to_owned();
+            move |source| ExportError::Io { path, source }
+        };
+        for (t, path) in std::mem::take(&mut self.temps).into_iter().zip(&self.paths) {
+            t.commit().map_err(io(path))?;
+        }
+        let model_path = model.dest().to_owned();
+        model.commit().map_err(io(&model_path))?;
+        self.made_dir = None;
+        Ok(std::mem::take(&mut self.paths))
+    }
+}
+
+impl Drop for PendingMeshes {
+    fn drop(&mut self) {
+        self.temps.clear();
+        if let Some(dir) = &self.made_dir {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
+}
+
+/// Writes one STL per part kind that collides as a hull for `mesh_dir` (the four legs' hulls
+/// are the same shape in the same local frame), never over one of `inputs`; nothing is in place
+/// until the [`PendingMeshes`] are committed.
 pub(crate) fn write_hulls(
     sim: &Simulation,
     mesh_dir: &Path,
     inputs: &[PathBuf],
-) -> Result<(Vec<PartKind>, Vec<PathBuf>), ExportError> {
+) -> Result<PendingMeshes, ExportError> {
     let world = sim.world();
-    let mut mesh_paths = Vec::new();
-    let mut written: Vec<PartKind> = Vec::new();
+    let mut pending = PendingMeshes {
+        kinds: Vec::new(),
+        paths: Vec::new(),
+        temps: Vec::new(),
+        made_dir: None,
+    };
     for (kind, _, c) in &sim.handles().parts {
         let Some(hull) = world.colliders[*c].shape().as_convex_polyhedron() else {
             continue;
         };
-        if written.contains(kind) {
+        if pending.kinds.contains(kind) {
             continue;
         }
         let path = mesh_dir.join(format!("{}.stl", kind.name()));
@@ -333,12 +378,17 @@ pub(crate) fn write_hulls(
             path: path.clone(),
             source,
         };
-        std::fs::create_dir_all(mesh_dir).map_err(io)?;
-        write_hull_stl(&path, hull).map_err(io)?;
-        mesh_paths.push(path);
-        written.push(*kind);
+        if !mesh_dir.exists() {
+            std::fs::create_dir_all(mesh_dir).map_err(io)?;
+            pending.made_dir = Some(mesh_dir.to_owned());
+        }
+        let tmp = TempFile::beside(&path, "").map_err(io)?;
+        write_hull_stl(tmp.path(), hull).map_err(io)?;
+        pending.temps.push(tmp);
+        pending.paths.push(path);
+        pending.kinds.push(*kind);
     }
-    Ok((written, mesh_paths))
+    Ok(pending)
 }
 
 /// A convex hull as a binary STL in metres, outward normals from the winding.
@@ -356,5 +406,6 @@ fn write_hull_stl(path: &Path, hull: &ConvexPolyhedron) -> std::io::Result<()> {
         })
         .collect();
     let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
-    stl_io::write_stl(&mut file, tris.iter())
+    stl_io::write_stl(&mut file, tris.iter())?;
+    file.into_inner().map_err(|e| e.into_error())?.sync_all()
 }

@@ -57,7 +57,7 @@ pub fn write_mjcf(
     let sim = Simulation::new(robot, params)?;
     refuse_input(mjcf_path, inputs)?;
     let mesh_dir = mesh_dir_of(mjcf_path);
-    let (written, mesh_paths) = write_hulls(&sim, &mesh_dir, inputs)?;
+    let meshes = write_hulls(&sim, &mesh_dir, inputs)?;
     let model = ExportedRobot::read(&sim, &cfg.servo)?;
     let solref = contact_solref(cfg);
     let mut x = Xml::default();
@@ -66,7 +66,7 @@ pub fn write_mjcf(
          CoMs, inertias and hulls are rapier's. See docs/cross-engine.md. -->",
     );
     x.open("mujoco", &[("model", &"quadgait")]);
-    header(&mut x, cfg, &mesh_dir, &written);
+    header(&mut x, cfg, &mesh_dir, &meshes.kinds);
     worldbody(&mut x, &model, cfg, solref);
     x.open("actuator", &[]);
     for a in &model.actuators {
@@ -76,7 +76,8 @@ pub fn write_mjcf(
     keyframe(&mut x, &model);
     super::mjcf_custom::custom(&mut x, robot, params, &sim, solref)?;
     x.close("mujoco");
-    crate::output::write_text_atomic(mjcf_path, &x.finish())?;
+    let model = crate::output::write_text_pending(mjcf_path, &x.finish())?;
+    let mesh_paths = meshes.commit(model)?;
     Ok(MjcfExport {
         mjcf_path: mjcf_path.to_owned(),
         mesh_paths,

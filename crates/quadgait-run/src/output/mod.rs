@@ -40,34 +40,79 @@ pub enum OutputError {
     },
 }
 
-/// Writes a whole text file (small outputs).
-pub fn write_text(path: &Path, text: &str) -> Result<(), OutputError> {
-    std::fs::File::create(path)
-        .and_then(|mut f| f.write_all(text.as_bytes()))
+/// Writes a whole text file through a [`TempFile`] renamed over `path`, so a reader never sees
+/// it half written. Refuses to replace anything but a regular file (a symlink, a device such as
+/// `/dev/full`); the temp file is removed when any step fails.
+pub fn write_text_atomic(path: &Path, text: &str) -> Result<(), OutputError> {
+    write_text_pending(path, text)?
+        .commit()
         .map_err(|source| OutputError::Io {
             path: path.to_owned(),
             source,
         })
 }
 
-/// Writes a whole text file through a temp file in the same folder renamed over `path`, so a
-/// reader never sees it half written. Refuses to replace anything but a regular file (a
-/// symlink, a device such as `/dev/full`); the temp file is removed when any step fails.
-pub fn write_text_atomic(path: &Path, text: &str) -> Result<(), OutputError> {
+/// [`write_text_atomic`] up to the rename: the text written whole and flushed to its temp file,
+/// for a writer that puts several files in place together (an export and its meshes).
+pub fn write_text_pending(path: &Path, text: &str) -> Result<TempFile, OutputError> {
     let io = |source| OutputError::Io {
         path: path.to_owned(),
         source,
     };
-    ensure_replaceable(path).map_err(io)?;
-    let tmp = temp_beside(path, "");
-    let written = std::fs::File::create(&tmp)
+    let tmp = TempFile::beside(path, "").map_err(io)?;
+    std::fs::File::create(tmp.path())
         .and_then(|mut f| f.write_all(text.as_bytes()).and_then(|()| f.sync_all()))
-        .and_then(|()| std::fs::rename(&tmp, path));
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io(e));
+        .map_err(io)?;
+    Ok(tmp)
+}
+
+/// A file being written beside its destination under a hidden temp name, renamed over the
+/// destination by [`TempFile::commit`] only once it is whole, and removed if dropped before:
+/// what every whole-file output (tables, sidecars, charts, clips) is written through, so a failed
+/// write, a full disk or a signal never leaves a broken file under the asked-for name.
+#[derive(Debug)]
+pub struct TempFile {
+    tmp: PathBuf,
+    dest: PathBuf,
+    committed: bool,
+}
+
+impl TempFile {
+    /// The temp file for `dest` ([`temp_beside`] with `suffix`), if `dest` may be replaced
+    /// ([`ensure_replaceable`]). Nothing is created yet.
+    pub fn beside(dest: &Path, suffix: &str) -> std::io::Result<Self> {
+        ensure_replaceable(dest)?;
+        Ok(TempFile {
+            tmp: temp_beside(dest, suffix),
+            dest: dest.to_owned(),
+            committed: false,
+        })
     }
-    Ok(())
+
+    /// Where to write.
+    pub fn path(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// Where it goes once committed.
+    pub fn dest(&self) -> &Path {
+        &self.dest
+    }
+
+    /// Renames the finished file over the destination.
+    pub fn commit(mut self) -> std::io::Result<()> {
+        std::fs::rename(&self.tmp, &self.dest)?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
 }
 
 /// An error unless `path` is absent or a regular file: what an output may be renamed over (never
@@ -83,7 +128,7 @@ pub fn ensure_replaceable(path: &Path) -> std::io::Result<()> {
 
 /// The temp file an output of `path` is written to before it is renamed over it: hidden, in the
 /// same folder (so the rename is atomic), unique to this process, ending in `suffix`.
-pub fn temp_beside(path: &Path, suffix: &str) -> PathBuf {
+fn temp_beside(path: &Path, suffix: &str) -> PathBuf {
     let name = path.file_name().unwrap_or_default().to_string_lossy();
     path.with_file_name(format!(".{name}.tmp-{}{suffix}", std::process::id()))
 }

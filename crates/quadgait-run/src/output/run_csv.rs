@@ -151,12 +151,18 @@ impl RunCsvWriter {
     }
 
     /// After a failed write (a full disk): drops the buffer unwritten and cuts the file back to
-    /// the rows known whole, so no row is left half written.
+    /// the rows known whole, so no row is left half written; a file without even its header
+    /// whole is removed (nothing was computed that it could keep).
     fn failed(&mut self, source: std::io::Error) -> OutputError {
         self.first_failure.get_or_insert_with(|| source.to_string());
         if let Some(out) = self.out.take() {
             let (file, _unwritten) = out.into_parts();
-            let _ = file.set_len(self.flushed_bytes);
+            if self.flushed_bytes == 0 {
+                drop(file);
+                let _ = std::fs::remove_file(&self.path);
+            } else {
+                let _ = file.set_len(self.flushed_bytes);
+            }
         }
         OutputError::Io {
             path: self.path.clone(),

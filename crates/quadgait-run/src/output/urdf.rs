@@ -36,7 +36,7 @@ pub fn write_urdf(
     let sim = Simulation::new(robot, params)?;
     refuse_input(urdf_path, inputs)?;
     let mesh_dir = mesh_dir_of(urdf_path);
-    let (_, mesh_paths) = write_hulls(&sim, &mesh_dir, inputs)?;
+    let meshes = write_hulls(&sim, &mesh_dir, inputs)?;
     let model = ExportedRobot::read(&sim, &cfg.servo)?;
     let mesh_rel = mesh_dir
         .file_name()
@@ -70,8 +70,8 @@ pub fn write_urdf(
         joint(&mut x, &model, j, s);
     }
     x.close("robot");
-    crate::output::write_text_atomic(urdf_path, &x.finish())?;
-    Ok(mesh_paths)
+    let model = crate::output::write_text_pending(urdf_path, &x.finish())?;
+    meshes.commit(model)
 }
 
 /// A link: its inertial (the full tensor about the CoM in the link frame, R diag(I) Rᵀ), a

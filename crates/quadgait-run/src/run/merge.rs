@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::output::OutputError;
 use crate::run::provenance::{Provenance, ProvenanceError, SettingsDiff};
 use crate::run::sweep::{
-    SweepAxis, SweepFileError, SweepRow, conditions, read_table, sort_rows, write_table,
+    SweepAxis, SweepFileError, SweepRow, conditions, read_table, sort_rows, write_table_recorded,
 };
 
 /// What a merge wrote.
@@ -114,8 +114,7 @@ pub fn merge_shards(inputs: &[PathBuf], out: &Path) -> Result<MergeOutcome, Merg
         return Err(MergeError::NotInPlan(stray.clone()));
     }
     let missing = planned.into_iter().filter(|k| !have.contains(k)).collect();
-    write_table(out, &header, &rows)?;
-    provenance.write_for(out)?;
+    write_table_recorded(out, &header, &rows, &provenance)?;
     Ok(MergeOutcome {
         rows,
         missing,

@@ -128,9 +128,26 @@ impl Provenance {
         crate::output::write_text_atomic(&path, &self.to_text(table)).map_err(|e| {
             ProvenanceError::Write {
                 path: path.clone(),
-                why: e.to_string(),
+                why: reason(&e),
             }
         })
+    }
+
+    /// Writes `table_text` to `table` and this record to its sidecar together: both whole in temp
+    /// files first, then the sidecar renamed into place, then the table, so a failure (a full
+    /// disk, a name too long for the sidecar) leaves neither half of the pair.
+    pub fn write_with(&self, table: &Path, table_text: &str) -> Result<(), ProvenanceError> {
+        let fail = |path: &Path, why: String| ProvenanceError::Write {
+            path: path.to_owned(),
+            why,
+        };
+        let sidecar = Self::sidecar_of(table);
+        let record = crate::output::write_text_pending(&sidecar, &self.to_text(table))
+            .map_err(|e| fail(&sidecar, reason(&e)))?;
+        let rows = crate::output::write_text_pending(table, table_text)
+            .map_err(|e| fail(table, reason(&e)))?;
+        record.commit().map_err(|e| fail(&sidecar, e.to_string()))?;
+        rows.commit().map_err(|e| fail(table, e.to_string()))
     }
 
     /// Reads the sidecar of `table`; `Ok(None)` when there is none.
@@ -316,4 +333,12 @@ fn first_difference(prefix: &str, a: &toml::Table, b: &toml::Table) -> Option<Se
         }
     }
     None
+}
+
+/// Why a write failed, without the path [`ProvenanceError`] names itself.
+fn reason(e: &crate::output::OutputError) -> String {
+    match e {
+        crate::output::OutputError::Io { source, .. } => source.to_string(),
+        crate::output::OutputError::Read { why, .. } => why.clone(),
+    }
 }

@@ -104,7 +104,7 @@ impl Script {
 
     /// The events as the sidecar records them: `change = [...]`, `push = [...]` in the flags'
     /// syntax, and the warm start.
-    pub fn record(&self, p: &mut crate::run::provenance::Provenance) {
+    pub fn write_into(&self, p: &mut crate::run::provenance::Provenance) {
         for (kind, key) in SIDECAR_KEYS {
             let args: Vec<String> = self
                 .events

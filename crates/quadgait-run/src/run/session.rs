@@ -85,7 +85,7 @@ impl Session {
     }
 
     /// Records an event applied outside the script (the app's sliders and push button).
-    pub fn record(&mut self, event: RunEvent) {
+    pub fn add_event(&mut self, event: RunEvent) {
         self.events.push(event);
     }
 
@@ -109,7 +109,7 @@ impl Session {
         &self.analyzer
     }
 
-    /// Every event applied, in order: the script's and those recorded.
+    /// Every event applied, in order: the script's and those added.
     pub fn events(&self) -> &[RunEvent] {
         &self.events
     }

@@ -358,6 +358,28 @@ pub fn sort_rows(rows: &mut [SweepRow]) {
 /// then renamed over `path` — only over a regular file or a new path (never a link or a device);
 /// the temp file is removed when any step fails.
 pub fn write_table(path: &Path, header: &[String], rows: &[SweepRow]) -> Result<(), OutputError> {
+    crate::output::write_text_atomic(path, &table_text(path, header, rows)?)
+}
+
+/// [`write_table`] with its sidecar: both written whole first, the sidecar put in place, then the
+/// table ([`Provenance::write_with`]), so the table is never without the record of what made it.
+pub fn write_table_recorded(
+    path: &Path,
+    header: &[String],
+    rows: &[SweepRow],
+    provenance: &crate::run::provenance::Provenance,
+) -> Result<(), crate::run::provenance::ProvenanceError> {
+    let text = table_text(path, header, rows).map_err(|e| {
+        crate::run::provenance::ProvenanceError::Write {
+            path: path.to_owned(),
+            why: e.to_string(),
+        }
+    })?;
+    provenance.write_with(path, &text)
+}
+
+/// A table's CSV text: header, then the rows as given.
+fn table_text(path: &Path, header: &[String], rows: &[SweepRow]) -> Result<String, OutputError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let encoded = std::iter::once(header.to_vec())
         .chain(rows.iter().map(SweepRow::to_record))
@@ -365,11 +387,10 @@ pub fn write_table(path: &Path, header: &[String], rows: &[SweepRow]) -> Result<
         .map_err(std::io::Error::other)
         .and_then(|()| w.into_inner().map_err(std::io::Error::other))
         .and_then(|bytes| String::from_utf8(bytes).map_err(std::io::Error::other));
-    let text = encoded.map_err(|source| OutputError::Io {
+    encoded.map_err(|source| OutputError::Io {
         path: path.to_owned(),
         source,
-    })?;
-    crate::output::write_text_atomic(path, &text)
+    })
 }
 
 #[cfg(test)]

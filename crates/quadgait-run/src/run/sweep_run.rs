@@ -14,6 +14,7 @@ use crate::run::experiment::{ConditionResult, Ending, run_condition};
 use crate::run::provenance::{Provenance, ProvenanceError};
 use crate::run::sweep::{
     Condition, Shard, SweepAxis, SweepRow, conditions, header, read_table, sort_rows, write_table,
+    write_table_recorded,
 };
 pub use crate::run::sweep_error::{Mismatch, SweepError};
 use crate::run::table_lock::lock_table;
@@ -118,11 +119,32 @@ pub fn run_sweep(
 ) -> Result<SweepOutcome, SweepError> {
     let base_robot = Robot::load_with(&plan.robot_path, &plan.overrides)?;
     check_plan(plan)?;
+    let made_dir = !plan.out_dir.exists();
     std::fs::create_dir_all(&plan.out_dir).map_err(|source| SweepError::CreateDir {
         path: plan.out_dir.clone(),
         source,
     })?;
     let table = plan.out_dir.join(plan.shard.file_name());
+    let outcome = sweep_into(plan, &base_robot, &table, stop, progress);
+    if outcome.is_err() && made_dir && !table.exists() {
+        // A folder this sweep made and could not put a table in (a full disk) is not left
+        // behind with only the lock file in it.
+        let _ = std::fs::remove_file(crate::run::table_lock::lock_path(&table));
+        let _ = std::fs::remove_file(Provenance::sidecar_of(&table));
+        let _ = std::fs::remove_dir(&plan.out_dir);
+    }
+    outcome
+}
+
+/// [`run_sweep`] once its folder is there: the table's lock, the resume, the workers, the
+/// sorted table.
+fn sweep_into(
+    plan: &SweepPlan,
+    base_robot: &Robot,
+    table: &Path,
+    stop: &AtomicBool,
+    progress: &(dyn Fn(usize, usize, &SweepRow) + Sync),
+) -> Result<SweepOutcome, SweepError> {
     let head = header(&plan.param_keys());
     let mine: Vec<Condition> = conditions(&plan.theta, &plan.axes)
         .into_iter()
@@ -130,25 +152,25 @@ pub fn run_sweep(
         .collect();
     // Check every condition builds before spending hours on the first ones.
     for c in &mine {
-        plan.build(&base_robot, c).map_err(condition_error(c))?;
+        plan.build(base_robot, c).map_err(condition_error(c))?;
     }
-    let _lock = lock_table(&table)?;
-    let (rows, notes) = resume(plan, &table, &head, &mine)?;
+    let _lock = lock_table(table)?;
+    let (rows, notes) = resume(plan, table, &head, &mine)?;
     let done: BTreeSet<String> = rows.iter().map(SweepRow::key).collect();
     let todo: Vec<&Condition> = mine.iter().filter(|c| !done.contains(&c.key())).collect();
     let skipped = mine.len() - todo.len();
     let file = std::fs::OpenOptions::new()
         .append(true)
-        .open(&table)
+        .open(table)
         .map_err(|source| OutputError::Io {
-            path: table.clone(),
+            path: table.to_owned(),
             source,
         })?;
     let workers = Workers {
         plan,
-        base_robot: &base_robot,
+        base_robot,
         todo,
-        table: &table,
+        table,
         stop,
         next: AtomicUsize::new(0),
         finished: AtomicUsize::new(skipped),
@@ -159,7 +181,7 @@ pub fn run_sweep(
     let rows = workers.finish(&head)?;
     let total = mine.len();
     Ok(SweepOutcome {
-        table,
+        table: table.to_owned(),
         planned: total,
         skipped,
         ran: rows.len() - skipped,
@@ -185,8 +207,7 @@ fn resume(
 ) -> Result<(Vec<SweepRow>, Vec<String>), SweepError> {
     let provenance = plan.provenance()?;
     let (rows, notes) = existing_rows(table, head, &provenance, mine)?;
-    write_table(table, head, &rows)?;
-    provenance.write_for(table)?;
+    write_table_recorded(table, head, &rows, &provenance)?;
     Ok((rows, notes))
 }
 

@@ -8,10 +8,15 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum LockError {
     /// Another process holds it.
-    #[error("another quadgait (pid {pid}) is writing {table}; wait for it, or use another --out")]
+    #[error(
+        "another quadgait ({}) is writing {}; wait for it, or use another --out",
+        holder(.pid),
+        .table.display()
+    )]
     Held {
-        /// The holder's process id as its lock file says (blank while it is being written).
-        pid: String,
+        /// The holder's process id as its lock file says (`None` while the holder, just started,
+        /// has not written it yet).
+        pid: Option<String>,
         /// The table it writes.
         table: PathBuf,
     },
@@ -64,6 +69,14 @@ pub fn lock_if_a_sweep_writes(out: &Path) -> Result<Option<std::fs::File>, LockE
     Ok(Some(file))
 }
 
+/// The holder as the message names it.
+fn holder(pid: &Option<String>) -> String {
+    match pid {
+        Some(pid) => format!("pid {pid}"),
+        None => "starting up, its pid not written yet".into(),
+    }
+}
+
 fn io(action: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> LockError {
     let path = path.to_owned();
     move |source| LockError::Io {
@@ -73,7 +86,8 @@ fn io(action: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> LockE
     }
 }
 
-fn lock_path(table: &Path) -> PathBuf {
+/// The lock file of `table`: `TABLE.lock` beside it.
+pub(crate) fn lock_path(table: &Path) -> PathBuf {
     let mut name = table.file_name().unwrap_or_default().to_os_string();
     name.push(".lock");
     table.with_file_name(name)
@@ -84,9 +98,9 @@ fn try_lock(file: &mut std::fs::File, path: &Path, table: &Path) -> Result<(), L
         Ok(()) => Ok(()),
         Err(std::fs::TryLockError::WouldBlock) => Err(LockError::Held {
             pid: std::fs::read_to_string(path)
-                .unwrap_or_default()
-                .trim()
-                .to_owned(),
+                .ok()
+                .map(|text| text.trim().to_owned())
+                .filter(|pid| !pid.is_empty()),
             table: table.to_owned(),
         }),
         Err(std::fs::TryLockError::Error(e)) => Err(io("lock", path)(e)),

@@ -16,7 +16,7 @@ pub use plots::{History, LEG_COLOURS, MAX_HISTORY, MAX_PLOT_POINTS, SPANS_S};
 
 use egui::{Color32, RichText};
 
-use crate::app::worker::{Ray, SPEEDS, Speed, Status, Telemetry};
+use crate::app::worker::{SPEEDS, SimCommand, Speed, Status, Telemetry};
 use crate::render::{Camera, CameraPreset};
 use quadgait_core::analysis::CurrentGait;
 use quadgait_core::analysis::Cycle;
@@ -45,36 +45,14 @@ pub fn install_fonts(ctx: &egui::Context) {
 /// What the user asked for in one frame.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Action {
-    /// The sliders changed.
-    SetParams(GaitParams),
-    /// Space, or the button.
-    Pause,
-    /// Space again.
-    Resume,
-    /// → while paused.
-    Step,
-    /// Backspace.
-    Reset,
-    /// The speed box.
-    SetSpeed(Speed),
+    /// What the panels ask of the running simulation, passed to the worker as it is.
+    Sim(SimCommand),
     /// Save the composited frame as PNG.
     Screenshot,
     /// Save the run so far as CSV.
     ExportCsv,
     /// Restart on a robot config (the robot and condition buttons).
     Restart(Restart),
-    /// The Tegotae sliders changed (`controller.kind = "tegotae"`).
-    SetTegotae(quadgait_core::controller::tegotae::TegotaeParams),
-    /// A push button (the push's `at_s` is the worker's to set).
-    Push(quadgait_core::sim::Push),
-    /// Ctrl+drag or right-drag began on the 3D view: grab what is under the pointer.
-    Grab(Ray),
-    /// The pull's pointer moved.
-    DragTo(Ray),
-    /// The pull ended.
-    Release,
-    /// Run flat out until the gait is maintained.
-    FastForward,
     /// F11.
     ToggleFullscreen,
     /// Start or stop recording a clip of the window.
@@ -271,19 +249,19 @@ impl UiState {
             actions.push(self.toggle_pause());
         }
         if right && self.paused {
-            actions.push(Action::Step);
+            actions.push(Action::Sim(SimCommand::Step));
         }
         if back {
-            actions.push(Action::Reset);
+            actions.push(Action::Sim(SimCommand::Reset));
         }
     }
 
     fn toggle_pause(&mut self) -> Action {
         self.paused = !self.paused;
         if self.paused {
-            Action::Pause
+            Action::Sim(SimCommand::Pause)
         } else {
-            Action::Resume
+            Action::Sim(SimCommand::Resume)
         }
     }
 
@@ -378,10 +356,10 @@ impl UiState {
                 .on_hover_text("→")
                 .clicked()
             {
-                actions.push(Action::Step);
+                actions.push(Action::Sim(SimCommand::Step));
             }
             if ui.button("reset").on_hover_text("Backspace").clicked() {
-                actions.push(Action::Reset);
+                actions.push(Action::Sim(SimCommand::Reset));
             }
         });
         let ff = if self.fast_forward {
@@ -394,7 +372,7 @@ impl UiState {
             .on_hover_text("run at max speed until the gait label says maintained, then return")
             .clicked()
         {
-            actions.push(Action::FastForward);
+            actions.push(Action::Sim(SimCommand::FastForward));
         }
         egui::ComboBox::from_label("speed")
             .selected_text(self.speed.label())
@@ -402,7 +380,7 @@ impl UiState {
                 for s in SPEEDS {
                     if ui.selectable_label(self.speed == s, s.label()).clicked() {
                         self.speed = s;
-                        actions.push(Action::SetSpeed(s));
+                        actions.push(Action::Sim(SimCommand::SetSpeed(s)));
                     }
                 }
             });

@@ -7,7 +7,7 @@ use egui::{Color32, Pos2, RichText, Stroke};
 use glam::{DVec3, Vec2, Vec3};
 
 use super::{Action, UiState};
-use crate::app::worker::Ray;
+use crate::app::worker::{Ray, SimCommand};
 use quadgait_core::sim::{Push, Snapshot};
 use quadgait_run::style::FORCE_RGB;
 
@@ -57,11 +57,11 @@ impl UiState {
             ] {
                 if ui.button(name).clicked() {
                     let impulse = dir * self.push_impulse_ns;
-                    actions.push(Action::Push(Push::from_impulse(
+                    actions.push(Action::Sim(SimCommand::Push(Push::from_impulse(
                         0.0,
                         impulse,
                         Push::DEFAULT_DURATION_S,
-                    )));
+                    ))));
                 }
             }
         });
@@ -93,17 +93,17 @@ impl UiState {
         let secondary = response.dragged_by(egui::PointerButton::Secondary);
         if response.drag_started() && (ctrl || secondary) {
             if let Some(p) = pointer {
-                actions.push(Action::Grab(ray(p)));
+                actions.push(Action::Sim(SimCommand::Grab(ray(p))));
                 self.pulling = true;
             }
         } else if self.pulling && response.drag_stopped() {
-            actions.push(Action::Release);
+            actions.push(Action::Sim(SimCommand::Release));
             self.pulling = false;
         } else if self.pulling
             && response.dragged()
             && let Some(p) = pointer
         {
-            actions.push(Action::DragTo(ray(p)));
+            actions.push(Action::Sim(SimCommand::DragTo(ray(p))));
         }
         self.pulling
     }

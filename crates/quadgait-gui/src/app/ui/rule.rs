@@ -3,6 +3,7 @@
 //! buttons and the robot buttons.
 
 use super::{Action, Restart, UiState};
+use crate::app::worker::SimCommand;
 use quadgait_core::controller::{GaitParams, RuleValues};
 use quadgait_core::model::RobotConfig;
 use quadgait_core::model::config::ControllerKind;
@@ -49,7 +50,7 @@ impl UiState {
         });
         let restarting = actions.iter().any(|a| matches!(a, Action::Restart(_)));
         if self.params != before && self.params.validate().is_ok() && !restarting {
-            actions.push(Action::SetParams(self.params));
+            actions.push(Action::Sim(SimCommand::SetParams(self.params)));
         }
     }
 
@@ -61,7 +62,7 @@ impl UiState {
             std::f64::consts::TAU / self.tegotae.omega_rad_s
         ));
         if self.tegotae != before && self.tegotae.validate().is_ok() {
-            actions.push(Action::SetTegotae(self.tegotae));
+            actions.push(Action::Sim(SimCommand::SetTegotae(self.tegotae)));
         }
     }
 }

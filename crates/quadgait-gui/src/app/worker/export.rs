@@ -18,7 +18,7 @@ impl WorkerState {
             w.write(s)?;
         }
         w.flush()?;
-        let mut p = self.record.clone();
+        let mut p = self.provenance.clone();
         let start = self.start_params;
         p.set("theta_deg", start.theta_deg);
         p.set("t1_ms", start.t1_ms);
@@ -28,7 +28,7 @@ impl WorkerState {
             events: self.session.events().to_vec(),
             warm_start_s: self.session.script().warm_start_s,
         };
-        script.record(&mut p);
+        script.write_into(&mut p);
         p.write_for(path)?;
         Ok(w.rows())
     }

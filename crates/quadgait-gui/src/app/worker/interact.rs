@@ -14,7 +14,7 @@ impl WorkerState {
             ..p
         };
         self.session.sim_mut().start_push(&push);
-        self.session.record(RunEvent::Push(push));
+        self.session.add_event(RunEvent::Push(push));
     }
 
     /// Grabs what the ray hits, remembering how far along the ray it was.

@@ -13,8 +13,8 @@ mod interact;
 mod protocol;
 
 pub use protocol::{
-    Command, HISTORY_CAP, MAX_PENDING_SAMPLES, Probe, Ray, SPEEDS, Speed, Status, Telemetry,
-    WorkerStart,
+    Command, HISTORY_CAP, MAX_PENDING_SAMPLES, Probe, Ray, SPEEDS, SimCommand, Speed, Status,
+    Telemetry, WorkerStart,
 };
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -62,7 +62,7 @@ impl Worker {
         let mut state = WorkerState::new(robot, session, rx, slot.clone(), Box::new(wake));
         state.paused = start.paused;
         state.speed = start.speed;
-        state.record = start.record;
+        state.provenance = start.provenance;
         state.start_params = params;
         let alive_t = alive.clone();
         let thread = std::thread::Builder::new()
@@ -143,7 +143,7 @@ struct WorkerState {
     /// How far along the camera ray the grabbed point was, metres.
     grab_depth_m: Option<f64>,
     /// The export sidecar's robot record.
-    record: Provenance,
+    provenance: Provenance,
     /// The parameters the run started with (a reset starts again from the current ones).
     start_params: GaitParams,
 }
@@ -181,7 +181,7 @@ impl WorkerState {
             cycles_published: 0,
             fast_forward_from: None,
             grab_depth_m: None,
-            record: Provenance::new("app run"),
+            provenance: Provenance::new("app run"),
             start_params: GaitParams::PAPER_WALK,
         }
     }
@@ -320,40 +320,40 @@ impl WorkerState {
 
     fn handle(&mut self, c: Command) {
         match c {
-            Command::SetParams(p) => {
+            Command::Sim(SimCommand::SetParams(p)) => {
                 if p.validate().is_ok() {
                     let sim = self.session.sim_mut();
                     let change = export::change_between(sim.time_s(), sim.params(), p);
                     sim.set_params(p);
                     if let Some(c) = change {
-                        self.session.record(RunEvent::Change(c));
+                        self.session.add_event(RunEvent::Change(c));
                     }
                 }
             }
-            Command::Push(p) => self.push(p),
-            Command::Grab(ray) => self.grab(ray),
-            Command::DragTo(ray) => self.drag_to(ray),
-            Command::Release => self.release(),
-            Command::FastForward => self.fast_forward(),
-            Command::Pause => self.paused = true,
-            Command::Resume => {
+            Command::Sim(SimCommand::Push(p)) => self.push(p),
+            Command::Sim(SimCommand::Grab(ray)) => self.grab(ray),
+            Command::Sim(SimCommand::DragTo(ray)) => self.drag_to(ray),
+            Command::Sim(SimCommand::Release) => self.release(),
+            Command::Sim(SimCommand::FastForward) => self.fast_forward(),
+            Command::Sim(SimCommand::Pause) => self.paused = true,
+            Command::Sim(SimCommand::Resume) => {
                 self.paused = false;
                 self.restart_schedule();
             }
-            Command::Step => {
+            Command::Sim(SimCommand::Step) => {
                 if self.fault.is_none() {
                     self.step_once();
                 }
             }
-            Command::Reset => self.reset(),
+            Command::Sim(SimCommand::Reset) => self.reset(),
             Command::LoadRobot {
                 robot,
-                record,
+                provenance,
                 params,
                 script,
             } => {
                 self.robot = *robot;
-                self.record = *record;
+                self.provenance = *provenance;
                 self.session.set_script(script);
                 self.tegotae = None;
                 if params.validate().is_ok() {
@@ -361,13 +361,13 @@ impl WorkerState {
                 }
                 self.reset();
             }
-            Command::SetTegotae(p) => {
+            Command::Sim(SimCommand::SetTegotae(p)) => {
                 if p.validate().is_ok() {
                     self.tegotae = Some(p);
                     self.apply_tegotae();
                 }
             }
-            Command::SetSpeed(s) => {
+            Command::Sim(SimCommand::SetSpeed(s)) => {
                 self.speed = s;
                 self.fast_forward_from = None;
                 self.restart_schedule();

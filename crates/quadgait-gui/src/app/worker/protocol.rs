@@ -48,6 +48,30 @@ pub type Probe = Box<dyn FnOnce(&mut Simulation) + Send>;
 
 /// What the UI asks of the worker.
 pub enum Command {
+    /// What the panels ask of the running simulation.
+    Sim(SimCommand),
+    /// A new run: on `robot` (the export's sidecar records it as `provenance`), with `params`, run
+    /// by `script` (its warm start simulated before the next telemetry).
+    LoadRobot {
+        /// The robot.
+        robot: Box<Robot>,
+        /// What the export records of it.
+        provenance: Box<Provenance>,
+        /// The rule's parameters.
+        params: GaitParams,
+        /// Events and warm start.
+        script: Script,
+    },
+    /// Write the run so far as CSV (the `quadgait run` schema); the result comes back as a notice.
+    ExportCsv(PathBuf),
+    /// Run a closure on the simulation (tests inject faults this way).
+    Probe(Probe),
+}
+
+/// What the panels ask of the running simulation: an `Action::Sim` of the UI, passed to the
+/// worker as it is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimCommand {
     /// New θ', T1, σ' for the running simulation (takes effect at the next actuation).
     SetParams(GaitParams),
     /// Stop advancing simulated time.
@@ -58,26 +82,10 @@ pub enum Command {
     Step,
     /// Back to the start state with the current parameters.
     Reset,
-    /// A new run: on `robot` (the export's sidecar records it as `record`), with `params`, run
-    /// by `script` (its warm start simulated before the next telemetry).
-    LoadRobot {
-        /// The robot.
-        robot: Box<Robot>,
-        /// What the export records of it.
-        record: Box<Provenance>,
-        /// The rule's parameters.
-        params: GaitParams,
-        /// Events and warm start.
-        script: Script,
-    },
     /// New ω, σ for a running Tegotae rule (ignored by the paper's rule); kept across resets.
     SetTegotae(TegotaeParams),
     /// Change the speed.
     SetSpeed(Speed),
-    /// Write the run so far as CSV (the `quadgait run` schema); the result comes back as a notice.
-    ExportCsv(PathBuf),
-    /// Run a closure on the simulation (tests inject faults this way).
-    Probe(Probe),
     /// Push the body now (the push's own `at_s` is replaced by the simulation's time).
     Push(Push),
     /// Grab the robot where this ray (from the camera through the mouse) first hits it.
@@ -110,7 +118,7 @@ pub struct WorkerStart {
     pub script: Script,
     /// What the CSV export's sidecar records of the robot (its resolved config and meshes);
     /// the worker adds the parameters and what happened.
-    pub record: Provenance,
+    pub provenance: Provenance,
 }
 
 impl Default for WorkerStart {
@@ -119,7 +127,7 @@ impl Default for WorkerStart {
             paused: false,
             speed: Speed::RealTime(1.0),
             script: Script::default(),
-            record: Provenance::new("app run"),
+            provenance: Provenance::new("app run"),
         }
     }
 }
