@@ -21,7 +21,7 @@ swing loads are kept in it as user attributes; `--report` prints them as a Markd
     pip install optuna
     python3 tools/worst_case_search.py --storage search.db --trials 50 \
         [--study NAME] [--low 0.4,0.6] [--high 1.4,1.6] [--ensemble 5] [--duration-s 600] \
-        [--work DIR] [--quadgait BIN] [--jobs N] [--seed 1]
+        [--work DIR] [--quadgait BIN] [--jobs N] [--seed 1] [--enqueue NAME=VALUE,...]
     python3 tools/worst_case_search.py --storage search.db --report
 
 The binary is `--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build
@@ -141,6 +141,20 @@ def scored(args, trial):
     return worst
 
 
+def enqueued_params(text):
+    """`name=value,...` as the trial's parameters: numbers where they read as numbers."""
+    params = {}
+    for item in text.split(","):
+        name, sep, value = item.strip().partition("=")
+        if not sep or not name:
+            qg.fail(f"--enqueue: '{item}' is not NAME=VALUE", 2)
+        try:
+            params[name] = float(value)
+        except ValueError:
+            params[name] = value
+    return params
+
+
 def constraints(trial):
     return trial.user_attrs.get("constraint", [1.0])
 
@@ -181,6 +195,9 @@ def main():
     ap.add_argument("--high", default="1.4,1.6", help="theta' of the high band, degrees")
     ap.add_argument("--ensemble", type=int, default=5)
     ap.add_argument("--duration-s", type=float, default=600.0)
+    ap.add_argument("--enqueue", action="append", default=[], metavar="NAME=VALUE,...",
+                    help="evaluate this body first (the choices as --report names them, e.g. a "
+                         "premise search's closest body); repeatable")
     qg.add_search_args(ap, work="search-work")
     args = ap.parse_args()
     optuna = qg.import_optuna()
@@ -206,6 +223,8 @@ def main():
         report(study)
         return
     args.quadgait = qg.binary(args.quadgait)
+    for body in args.enqueue:
+        study.enqueue_trial(enqueued_params(body))
     try:
         study.optimize(lambda t: objective(args, t), n_trials=args.trials)
     except (qg.Failed, qg.InputError, RuntimeError) as e:

@@ -261,7 +261,8 @@ fn slurm_arrays_from_0_or_from_1_number_the_shards_from_0() {
 }
 
 /// SIGTERM (what `timeout`, Slurm and `docker stop` send) and SIGKILL at random points of a
-/// `run --out`: every row kept is whole, and SIGTERM still prints the summary.
+/// `run --out`: every row kept is whole (under SIGKILL, all but a last one the kernel cut at a
+/// page boundary), and SIGTERM still prints the summary.
 #[test]
 fn killed_runs_keep_whole_rows_and_sigterm_ends_like_ctrl_c() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -290,12 +291,22 @@ fn killed_runs_keep_whole_rows_and_sigterm_ends_like_ctrl_c() {
         assert!(killed.success());
         let out = child.wait_with_output().expect("wait");
         let text = std::fs::read_to_string(&csv).expect("csv");
+        // SIGTERM leaves whole rows only. SIGKILL cannot be caught: the kernel may stop the
+        // write in flight at a page boundary of the file, cutting that one row; every row
+        // before it is whole.
+        let cut = !text.ends_with('\n');
         assert!(
-            text.ends_with('\n'),
-            "trial {trial} ({signal}): a torn last row"
+            !cut || (signal == "-KILL" && text.len() % 4096 == 0),
+            "trial {trial} ({signal}): a torn last row at {} bytes",
+            text.len()
         );
+        let whole = if cut {
+            &text[..text.rfind('\n').map_or(0, |i| i + 1)]
+        } else {
+            &text[..]
+        };
         assert!(
-            text.lines().all(|l| l.split(',').count() == 16),
+            whole.lines().all(|l| l.split(',').count() == 16),
             "trial {trial}: a row without 16 fields"
         );
         if signal == "-TERM" {
