@@ -1,6 +1,7 @@
 //! The command line's arguments: the clap structs of every subcommand and the value parsers that
 //! check each flag, so a bad flag is a usage error (exit 2) with one line naming the problem.
 
+use quadgait_core::model::input::Malformed;
 use std::path::PathBuf;
 
 use anyhow::Result;
@@ -244,7 +245,7 @@ pub struct PlotArgs {
     pub marks: Vec<TimeMark>,
 }
 
-fn parse_jitter_rad(s: &str) -> Result<f64, String> {
+fn parse_jitter_rad(s: &str) -> Result<f64, Malformed> {
     parse_checked(
         s,
         |v| v > 0.0 && v <= 0.1,
@@ -252,7 +253,7 @@ fn parse_jitter_rad(s: &str) -> Result<f64, String> {
     )
 }
 
-fn parse_threshold_n(s: &str) -> Result<f64, String> {
+fn parse_threshold_n(s: &str) -> Result<f64, Malformed> {
     parse_checked(
         s,
         |v| (0.0..=1000.0).contains(&v),
@@ -260,14 +261,18 @@ fn parse_threshold_n(s: &str) -> Result<f64, String> {
     )
 }
 
-fn parse_mark(s: &str) -> Result<TimeMark, String> {
+fn parse_mark(s: &str) -> Result<TimeMark, Malformed> {
     let (at, label) = s.split_once(':').unwrap_or((s, ""));
     let t_s = at
         .trim()
         .parse::<f64>()
         .ok()
         .filter(|v| v.is_finite())
-        .ok_or_else(|| format!("'{at}' is not a time in seconds (expected AT_S[:LABEL])"))?;
+        .ok_or_else(|| {
+            Malformed(format!(
+                "'{at}' is not a time in seconds (expected AT_S[:LABEL])"
+            ))
+        })?;
     Ok(TimeMark {
         t_s,
         label: label.to_owned(),
@@ -326,8 +331,12 @@ pub struct BenchArgs {
 /// Largest frame side accepted: wgpu's guaranteed 2D texture limit.
 pub const MAX_FRAME_SIDE: u32 = 8192;
 
-pub(super) fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("size must be WIDTHxHEIGHT, each 1..={MAX_FRAME_SIDE}, got {s:?}");
+pub(super) fn parse_size(s: &str) -> Result<(u32, u32), Malformed> {
+    let bad = || {
+        Malformed(format!(
+            "size must be WIDTHxHEIGHT, each 1..={MAX_FRAME_SIDE}, got {s:?}"
+        ))
+    };
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let w: u32 = w.trim().parse().map_err(|_| bad())?;
     let h: u32 = h.trim().parse().map_err(|_| bad())?;
@@ -337,62 +346,67 @@ pub(super) fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
-fn parse_f64(s: &str) -> Result<f64, String> {
+fn parse_f64(s: &str) -> Result<f64, Malformed> {
     let v: f64 = s
         .trim()
         .parse()
-        .map_err(|_| format!("'{s}' is not a number"))?;
+        .map_err(|_| Malformed(format!("'{s}' is not a number")))?;
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(format!("'{s}' is not a finite number"))
+        Err(Malformed(format!("'{s}' is not a finite number")))
     }
 }
 
 /// A value of the rule parameter `key` ([`quadgait_core::controller::rule_param`]), checked against the
 /// range the rule itself checks.
-fn parse_rule_param(s: &str, key: &str) -> Result<f64, String> {
+fn parse_rule_param(s: &str, key: &str) -> Result<f64, Malformed> {
     let param = quadgait_core::controller::rule_param(key)
-        .ok_or_else(|| format!("no rule parameter {key}"))?;
-    param.check(parse_f64(s)?).map_err(|e| e.to_string())
+        .ok_or_else(|| Malformed(format!("no rule parameter {key}")))?;
+    param
+        .check(parse_f64(s)?)
+        .map_err(|e| Malformed(e.to_string()))
 }
 
 /// A number that `valid` accepts, or the usage error `why, got <value>`.
-pub(super) fn parse_checked(s: &str, valid: fn(f64) -> bool, why: &str) -> Result<f64, String> {
+pub(super) fn parse_checked(s: &str, valid: fn(f64) -> bool, why: &str) -> Result<f64, Malformed> {
     let v = parse_f64(s)?;
     if valid(v) {
         Ok(v)
     } else {
-        Err(format!("{why}, got {v}"))
+        Err(Malformed(format!("{why}, got {v}")))
     }
 }
 
-fn parse_theta_deg(s: &str) -> Result<f64, String> {
+fn parse_theta_deg(s: &str) -> Result<f64, Malformed> {
     parse_rule_param(s, "theta_deg")
 }
 
-fn parse_t1_ms(s: &str) -> Result<f64, String> {
+fn parse_t1_ms(s: &str) -> Result<f64, Malformed> {
     parse_rule_param(s, "t1_ms")
 }
 
-fn parse_sigma(s: &str) -> Result<f64, String> {
+fn parse_sigma(s: &str) -> Result<f64, Malformed> {
     parse_rule_param(s, "sigma")
 }
 
-fn parse_controller(s: &str) -> Result<ControllerKind, String> {
-    ControllerKind::from_name(s)
-        .ok_or_else(|| format!("controller must be 'paper' or 'tegotae', got '{s}'"))
+fn parse_controller(s: &str) -> Result<ControllerKind, Malformed> {
+    ControllerKind::from_name(s).ok_or_else(|| {
+        Malformed(format!(
+            "controller must be 'paper' or 'tegotae', got '{s}'"
+        ))
+    })
 }
 
-fn parse_omega_rad_s(s: &str) -> Result<f64, String> {
+fn parse_omega_rad_s(s: &str) -> Result<f64, Malformed> {
     parse_rule_param(s, "omega_rad_s")
 }
 
-fn parse_sigma_tegotae(s: &str) -> Result<f64, String> {
+fn parse_sigma_tegotae(s: &str) -> Result<f64, Malformed> {
     parse_rule_param(s, "sigma_tegotae")
 }
 
-pub(super) fn parse_duration_s(s: &str) -> Result<f64, String> {
+pub(super) fn parse_duration_s(s: &str) -> Result<f64, Malformed> {
     parse_checked(
         s,
         |v| v > 0.0 && v <= 1.0e7,

@@ -1,5 +1,6 @@
 //! The arguments of the commands that draw: the app and `capture` (feature `gui`).
 
+use quadgait_core::model::input::Malformed;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -40,11 +41,11 @@ pub struct AppArgs {
     pub screenshot: Option<PathBuf>,
 }
 
-fn parse_ui_scale(s: &str) -> Result<f32, String> {
+fn parse_ui_scale(s: &str) -> Result<f32, Malformed> {
     parse_checked(s, |v| (0.5..=3.0).contains(&v), "UI scale must be 0.5 to 3").map(|v| v as f32)
 }
 
-fn parse_speed(s: &str) -> Result<quadgait_gui::app::worker::Speed, String> {
+fn parse_speed(s: &str) -> Result<quadgait_gui::app::worker::Speed, Malformed> {
     if s.eq_ignore_ascii_case("max") {
         return Ok(quadgait_gui::app::worker::Speed::Max);
     }
@@ -95,7 +96,7 @@ pub struct CaptureArgs {
     pub script: super::script_args::ScriptArgs,
 }
 
-fn parse_plot_span_s(s: &str) -> Result<f64, String> {
+fn parse_plot_span_s(s: &str) -> Result<f64, Malformed> {
     parse_checked(
         s,
         |v| (0.0..=1.0e6).contains(&v),
@@ -103,11 +104,11 @@ fn parse_plot_span_s(s: &str) -> Result<f64, String> {
     )
 }
 
-fn parse_fps(s: &str) -> Result<f64, String> {
+fn parse_fps(s: &str) -> Result<f64, Malformed> {
     parse_checked(s, |v| v > 0.0 && v <= 100.0, "fps must be in (0, 100]")
 }
 
-fn parse_time_s(s: &str) -> Result<f64, String> {
+fn parse_time_s(s: &str) -> Result<f64, Malformed> {
     parse_checked(
         s,
         |v| (0.0..=1.0e7).contains(&v),

@@ -2,6 +2,7 @@
 //! `capture` and the app, and the checks that refuse a script that could never act.
 
 use clap::Args;
+use quadgait_core::model::input::Malformed;
 
 use quadgait_core::controller::GaitParams;
 use quadgait_core::model::Robot;
@@ -28,12 +29,12 @@ pub struct ScriptArgs {
     pub warm_start_s: f64,
 }
 
-fn parse_warm_start_s(s: &str) -> Result<f64, String> {
+fn parse_warm_start_s(s: &str) -> Result<f64, Malformed> {
     s.trim()
         .parse::<f64>()
         .ok()
         .filter(|v| (0.0..=1.0e6).contains(v))
-        .ok_or_else(|| format!("warm start must be 0 to 1e6 seconds, got {s:?}"))
+        .ok_or_else(|| Malformed(format!("warm start must be 0 to 1e6 seconds, got {s:?}")))
 }
 
 impl ScriptArgs {

@@ -6,10 +6,7 @@ use quadgait_core::model::ConfigOverride;
 
 pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
     use quadgait_run::run::sweep_run::{append_log, run_sweep};
-    let plan = match sweep_plan(&args)? {
-        Ok(plan) => plan,
-        Err(why) => return usage_error(&why),
-    };
+    let plan = sweep_plan(&args)?;
     refuse_sweep_outputs_over_inputs(&plan)?;
     let stop = stop_flag();
     let bar = progress_bar(args.quiet);
@@ -54,20 +51,20 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
 }
 
 /// The plan `args` ask for, or the one line saying why they do not make one.
-fn sweep_plan(args: &SweepArgs) -> Result<Result<quadgait_run::run::sweep_run::SweepPlan, String>> {
+fn sweep_plan(args: &SweepArgs) -> Result<quadgait_run::run::sweep_run::SweepPlan> {
     if args.params.theta_deg.is_some() {
-        return Ok(Err(
-            "sweep takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg".into(),
+        return Err(Usage::from_msg(
+            "sweep takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg",
         ));
     }
     if args.axes.len() > 2 {
-        return Ok(Err(format!(
+        return Err(Usage::from_msg(format!(
             "at most two --param axes (a 2-D map), got {}",
             args.axes.len()
         )));
     }
     if let Some(why) = overridden_by_an_axis(&args.params, &args.axes) {
-        return Ok(Err(why));
+        return Err(Usage::from_msg(why));
     }
     let theta = SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)?;
     let shard = match args.shard {
@@ -77,16 +74,12 @@ fn sweep_plan(args: &SweepArgs) -> Result<Result<quadgait_run::run::sweep_run::S
             None => Shard::ALL,
         },
     };
-    let planned = ensemble_plan(
+    let (axes, overrides) = ensemble_plan(
         args.ensemble,
         args.axes.clone(),
         args.params.config_overrides(),
-    );
-    let (axes, overrides) = match planned {
-        Ok(v) => v,
-        Err(why) => return Ok(Err(why)),
-    };
-    Ok(Ok(quadgait_run::run::sweep_run::SweepPlan {
+    )?;
+    Ok(quadgait_run::run::sweep_run::SweepPlan {
         theta,
         axes,
         base: args.params.params(),
@@ -100,7 +93,7 @@ fn sweep_plan(args: &SweepArgs) -> Result<Result<quadgait_run::run::sweep_run::S
         jobs: jobs_or_all_cores(args.jobs),
         shard,
         out_dir: args.out.clone(),
-    }))
+    })
 }
 
 /// The sweep's progress bar on stderr (hidden with `--quiet`).
@@ -194,7 +187,7 @@ fn ensemble_plan(
     ensemble: EnsembleArgs,
     mut axes: Vec<SweepAxis>,
     mut overrides: Vec<ConfigOverride>,
-) -> Result<(Vec<SweepAxis>, Vec<ConfigOverride>), String> {
+) -> Result<(Vec<SweepAxis>, Vec<ConfigOverride>)> {
     use quadgait_run::run::ensemble::{JITTER_KEY, SEED_KEY};
     let Some(members) = ensemble.members else {
         return Ok((axes, overrides));
@@ -205,19 +198,22 @@ fn ensemble_plan(
         .chain(overrides.iter().map(|o| o.key.as_str()))
         .find(|k| *k == SEED_KEY || *k == JITTER_KEY)
     {
-        return Err(format!(
+        return Err(Usage::from_msg(format!(
             "--ensemble sets {clash} itself: leave it out of --param and --set \
              (the perturbation is --jitter-rad)"
-        ));
+        )));
     }
     if axes.len() > 1 {
-        return Err(
-            "--ensemble takes at most one --param axis (its members are the second)".into(),
-        );
+        return Err(Usage::from_msg(
+            "--ensemble takes at most one --param axis (its members are the second)",
+        ));
     }
-    axes.push(
-        SweepAxis::range(SEED_KEY, 0.0, f64::from(members - 1), 1.0).map_err(|e| e.to_string())?,
-    );
+    axes.push(SweepAxis::range(
+        SEED_KEY,
+        0.0,
+        f64::from(members - 1),
+        1.0,
+    )?);
     overrides.push(ConfigOverride::number(JITTER_KEY, ensemble.jitter_rad));
     Ok((axes, overrides))
 }
@@ -266,10 +262,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
     let mut tables = Vec::new();
     for r in &settings {
         let overrides = [user_overrides.clone(), r.overrides.clone()].concat();
-        let (axes, overrides) = match ensemble_plan(args.ensemble, Vec::new(), overrides) {
-            Ok(v) => v,
-            Err(why) => return usage_error(&why),
-        };
+        let (axes, overrides) = ensemble_plan(args.ensemble, Vec::new(), overrides)?;
         let plan = quadgait_run::run::sweep_run::SweepPlan {
             theta: SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)?,
             axes,

@@ -296,7 +296,7 @@ fn killed_runs_keep_whole_rows_and_sigterm_ends_like_ctrl_c() {
         // before it is whole.
         let cut = !text.ends_with('\n');
         assert!(
-            !cut || (signal == "-KILL" && text.len() % 4096 == 0),
+            !cut || (signal == "-KILL" && text.len().is_multiple_of(4096)),
             "trial {trial} ({signal}): a torn last row at {} bytes",
             text.len()
         );
