@@ -366,3 +366,29 @@ fn no_output_kind_changes_an_input_or_leaves_a_partial_file() {
         panic!("{e}");
     }
 }
+
+/// ffmpeg exits 0 with an MP4 it could not finish on a full disk (no `moov` index): capture
+/// checks the file and fails, leaving nothing (ffmpeg with its ffprobe, as CI installs).
+#[cfg(feature = "gui")]
+#[test]
+fn an_mp4_ffmpeg_could_not_finish_is_refused_and_removed() {
+    let Some(fs) = small_fs() else { return };
+    fs.fill(20 * 1024);
+    let out = fs.path().join("c.mp4");
+    let o = quadgait(&[
+        "capture",
+        "--at-s",
+        "0",
+        "--every-s",
+        "0.5",
+        "--until-s",
+        "20",
+        "--size",
+        "320x240",
+        "--no-ui",
+        "--out",
+        &out.to_string_lossy(),
+    ]);
+    crate::common::assert_clean_failure(&o, 1, "moov");
+    assert_nothing_partial(fs.path(), 8, &[]);
+}
