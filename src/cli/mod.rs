@@ -254,8 +254,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     }
     // A sweep writing the same table holds its lock; this run holds it too while it writes.
     let _sweep_lock = match &args.out {
-        Some(path) => quadgait_run::run::table_lock::lock_if_a_sweep_writes(path)
-            .map_err(anyhow::Error::msg)?,
+        Some(path) => quadgait_run::run::table_lock::lock_if_a_sweep_writes(path)?,
         None => None,
     };
     let mut writer = match &args.out {

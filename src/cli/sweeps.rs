@@ -234,7 +234,7 @@ fn write_ensemble_table(
     for c in &conditions {
         text += &(c.to_record().join(",") + "\n");
     }
-    let mut provenance = plan.provenance().map_err(anyhow::Error::msg)?;
+    let mut provenance = plan.provenance()?;
     provenance.set("table", "ensemble");
     provenance.write_with(&path, &text)?;
     sayln!("wrote {}", path.display());
@@ -371,9 +371,18 @@ pub(super) fn merge(args: MergeArgs) -> Result<ExitCode> {
     inputs.check_with_sidecar(&args.out)?;
     if let Some(chart) = &args.chart {
         inputs.check(chart)?;
+        // Refused before the merge, not after its table is written.
+        if !chart
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+        {
+            return usage_error(&format!(
+                "--chart {}: a chart's file name must end in .png",
+                chart.display()
+            ));
+        }
     }
-    let _lock = quadgait_run::run::table_lock::lock_if_a_sweep_writes(&args.out)
-        .map_err(anyhow::Error::msg)?;
+    let _lock = quadgait_run::run::table_lock::lock_if_a_sweep_writes(&args.out)?;
     let outcome = quadgait_run::run::merge::merge_shards(&args.inputs, &args.out)?;
     for note in &outcome.notes {
         eprintln!("note: {note}");

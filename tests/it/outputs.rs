@@ -158,3 +158,26 @@ fn a_run_csv_that_cannot_grow_keeps_whole_rows_and_fails() {
     let o = quadgait(&["summarize", "--theta-deg", "0.99", &c]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// A chart name `merge` cannot write is refused before the merged table is written, so a failed
+/// command leaves no half of its outputs.
+#[test]
+fn merge_refuses_a_chart_it_cannot_write_before_writing_its_table() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let sweep = dir.path().join("s");
+    one_condition_sweep(&sweep);
+    let out = dir.path().join("m.csv");
+    let o = quadgait(&[
+        "merge",
+        &sweep.join("sweep.csv").to_string_lossy(),
+        "--out",
+        &out.to_string_lossy(),
+        "--chart",
+        &dir.path().join("m.jpg").to_string_lossy(),
+    ]);
+    assert_clean_failure(&o, 2, ".png");
+    assert!(
+        !out.exists(),
+        "the table was written before the chart was refused"
+    );
+}
