@@ -181,3 +181,21 @@ fn merge_refuses_a_chart_it_cannot_write_before_writing_its_table() {
         "the table was written before the chart was refused"
     );
 }
+
+/// The run CSV's writer itself (what the app's "export CSV" writes through, under a name it
+/// makes up) never follows a link or writes into a FIFO.
+#[test]
+fn the_run_csv_writer_refuses_a_link_and_a_fifo() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let target = dir.path().join("keep.txt");
+    std::fs::write(&target, "keep\n").expect("target");
+    let link = dir.path().join("link.csv");
+    std::os::unix::fs::symlink(&target, &link).expect("symlink");
+    let tol = quadgait::analysis::DEFAULT_TOLERANCE_RAD;
+    assert!(quadgait::output::RunCsvWriter::create(&link, tol).is_err());
+    assert_eq!(std::fs::read_to_string(&target).expect("target"), "keep\n");
+    let fifo = dir.path().join("fifo.csv");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo makes a FIFO");
+    assert!(quadgait::output::RunCsvWriter::create(&fifo, tol).is_err());
+}

@@ -74,6 +74,9 @@ impl RunCsvWriter {
             path: path.to_owned(),
             source,
         };
+        // Never through a link, into a device, a FIFO or a folder (the app's export names its
+        // file itself, so this is its output policy too).
+        super::ensure_replaceable(path).map_err(io)?;
         let file = File::create(path).map_err(io)?;
         let mut w = RunCsvWriter {
             path: path.to_owned(),
