@@ -163,7 +163,7 @@ impl ClipWriter {
                 // ffmpeg can exit 0 with a file it could not finish (a full disk cuts its index,
                 // the `moov` box): check the file is a whole MP4 before it is put in place.
                 if let Some(tmp) = &self.tmp {
-                    mp4_is_whole(tmp.path()).map_err(fail)?;
+                    mp4_is_whole(tmp.path(), &path)?;
                 }
             }
         }
@@ -226,31 +226,35 @@ fn ffmpeg(path: &Path, tmp: &Path, size: (u32, u32), fps: f64) -> Result<Sink, C
     Ok(Sink::Ffmpeg(child, BufWriter::new(stdin)))
 }
 
-/// Whether the MP4 at `path` is whole: top-level boxes that tile the file exactly, its index
-/// (`moov`) among them. Else why not.
-fn mp4_is_whole(path: &Path) -> Result<(), String> {
-    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+/// Whether the MP4 at `path` (the clip `clip` being finished) is whole: top-level boxes that
+/// tile the file exactly, its index (`moov`) among them. Else why not, naming `clip`.
+fn mp4_is_whole(path: &Path, clip: &Path) -> Result<(), ClipError> {
+    let fail = |why: String| ClipError::Write {
+        path: clip.to_owned(),
+        why,
+    };
+    let bytes = std::fs::read(path).map_err(|e| fail(e.to_string()))?;
     let mut at = 0usize;
     let mut index = false;
     while at < bytes.len() {
         let header = bytes
             .get(at..at + 8)
-            .ok_or_else(|| format!("the MP4 ends inside a box header at byte {at}"))?;
+            .ok_or_else(|| fail(format!("the MP4 ends inside a box header at byte {at}")))?;
         let size32 = u32::from_be_bytes([header[0], header[1], header[2], header[3]]);
         let size = match size32 {
             0 => bytes.len() - at,
             1 => bytes
                 .get(at + 8..at + 16)
                 .map(|b| u64::from_be_bytes(b.try_into().unwrap_or([0; 8])) as usize)
-                .ok_or_else(|| format!("the MP4 ends inside a box header at byte {at}"))?,
+                .ok_or_else(|| fail(format!("the MP4 ends inside a box header at byte {at}")))?,
             n => n as usize,
         };
         if size < 8 || at + size > bytes.len() {
-            return Err(format!(
+            return Err(fail(format!(
                 "the MP4 is cut short: a box at byte {at} needs {size} bytes, {} are there \
                  (a full disk?)",
                 bytes.len() - at
-            ));
+            )));
         }
         index |= &header[4..8] == b"moov";
         at += size;
@@ -258,6 +262,8 @@ fn mp4_is_whole(path: &Path) -> Result<(), String> {
     if index {
         Ok(())
     } else {
-        Err("the MP4 has no index (moov box): ffmpeg could not finish it (a full disk?)".into())
+        Err(fail(
+            "the MP4 has no index (moov box): ffmpeg could not finish it (a full disk?)".into(),
+        ))
     }
 }
