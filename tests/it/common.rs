@@ -95,19 +95,21 @@ pub fn succeeds(args: &[&str]) -> Output {
     o
 }
 
-/// A one-condition sweep (θ' 1°, 1 s) into `out`, which must succeed; its table is
+/// The command line of a one-condition sweep (θ' 1°, 1 s), before its `--out` and any flags.
+pub const ONE_CONDITION_SWEEP: [&str; 8] = [
+    "sweep",
+    "--from-deg",
+    "1",
+    "--to-deg",
+    "1",
+    "--duration-s",
+    "1",
+    "--quiet",
+];
+
+/// A one-condition sweep ([`ONE_CONDITION_SWEEP`]) into `out`, which must succeed; its table is
 /// `out/sweep.csv`.
 pub fn one_condition_sweep(out: &std::path::Path) {
     let out = out.to_str().expect("utf-8 path");
-    let args = [
-        "sweep",
-        "--from-deg",
-        "1",
-        "--to-deg",
-        "1",
-        "--duration-s",
-        "1",
-        "--quiet",
-    ];
-    succeeds(&[&args[..], &["--out", out]].concat());
+    succeeds(&[&ONE_CONDITION_SWEEP[..], &["--out", out]].concat());
 }

@@ -39,19 +39,8 @@ fn an_unreachable_trajectory_exits_2_from_run_and_from_a_sweep() {
     let set = "trajectory.stance_height_mm=135";
     let o = quadgait(&["run", "--duration-s", "1", "--set", set]);
     assert_clean_failure(&o, 2, "out of the leg's reach");
-    let o = quadgait(&[
-        "sweep",
-        "--from-deg",
-        "1",
-        "--to-deg",
-        "1",
-        "--duration-s",
-        "1",
-        "--set",
-        set,
-        "--out",
-        &out,
-    ]);
+    let sweep = crate::common::ONE_CONDITION_SWEEP;
+    let o = quadgait(&[&sweep[..], &["--set", set, "--out", &out]].concat());
     assert_clean_failure(&o, 2, "out of the leg's reach");
 }
 

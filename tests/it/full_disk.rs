@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 
-use crate::common::{one_condition_sweep, quadgait, succeeds};
+use crate::common::{ONE_CONDITION_SWEEP, one_condition_sweep, quadgait, succeeds};
 
 /// A small tmpfs, unmounted on drop.
 struct SmallFs {
@@ -97,7 +97,6 @@ struct Inputs {
 impl Inputs {
     fn new() -> Self {
         let dir = tempfile::tempdir().expect("tempdir");
-        let s = |p: &Path| p.to_string_lossy().into_owned();
         let robot = dir.path().join("robot");
         succeeds(&["robot", "--write", &s(&robot)]);
         let config = robot.join("robot.toml");
@@ -127,94 +126,42 @@ impl Inputs {
 
     /// Command `i` writing `out`, and the input it reads (for the bad kinds of output).
     fn command(&self, i: usize, out: &Path) -> (Vec<String>, PathBuf) {
-        let s = |p: &Path| p.to_string_lossy().into_owned();
-        let (args, input): (Vec<String>, &Path) = match i {
+        let (config, run_csv, table) = (s(&self.config), s(&self.run_csv), s(&self.table));
+        let (args, input): (Vec<&str>, &Path) = match i {
             0 => (
-                [
-                    "run",
-                    "--duration-s",
-                    "4",
-                    "--robot",
-                    &s(&self.config),
-                    "--out",
-                ]
-                .map(String::from)
-                .to_vec(),
+                vec!["run", "--duration-s", "4", "--robot", &config, "--out"],
                 &self.config,
             ),
-            1 => (
-                ["plot", &s(&self.run_csv), "--out"]
-                    .map(String::from)
-                    .to_vec(),
-                &self.run_csv,
-            ),
+            1 => (vec!["plot", &run_csv, "--out"], &self.run_csv),
             2 => (
-                ["summarize", "--theta-deg", "1", &s(&self.run_csv), "--out"]
-                    .map(String::from)
-                    .to_vec(),
+                vec!["summarize", "--theta-deg", "1", &run_csv, "--out"],
                 &self.run_csv,
             ),
-            3 => (
-                ["merge", &s(&self.table), "--out"]
-                    .map(String::from)
-                    .to_vec(),
-                &self.table,
-            ),
-            4 => (
-                ["export", "--robot", &s(&self.config), "--mjcf"]
-                    .map(String::from)
-                    .to_vec(),
-                &self.config,
-            ),
-            5 => (
-                ["export", "--robot", &s(&self.config), "--urdf"]
-                    .map(String::from)
-                    .to_vec(),
-                &self.config,
-            ),
+            3 => (vec!["merge", &table, "--out"], &self.table),
+            4 => (vec!["export", "--robot", &config, "--mjcf"], &self.config),
+            5 => (vec!["export", "--robot", &config, "--urdf"], &self.config),
             6 => (
-                [
-                    "sweep",
-                    "--from-deg",
-                    "1",
-                    "--to-deg",
-                    "1",
-                    "--duration-s",
-                    "1",
-                    "--quiet",
-                    "--robot",
-                    &s(&self.config),
-                    "--out",
-                ]
-                .map(String::from)
-                .to_vec(),
+                [&ONE_CONDITION_SWEEP[..], &["--robot", &config, "--out"]].concat(),
                 &self.config,
             ),
-            7 => (
-                ["robot", "--write"].map(String::from).to_vec(),
-                &self.config,
-            ),
+            7 => (vec!["robot", "--write"], &self.config),
             _ => (
-                [
-                    "capture",
-                    "--robot",
-                    &s(&self.config),
-                    "--at-s",
-                    "0.1",
-                    "--size",
-                    "64x48",
-                    "--no-ui",
+                vec![
+                    "capture", "--robot", &config, "--at-s", "0.1", "--size", "64x48", "--no-ui",
                     "--out",
-                ]
-                .map(String::from)
-                .to_vec(),
+                ],
                 &self.config,
             ),
         };
-        let mut args = args;
+        let mut args: Vec<String> = args.into_iter().map(String::from).collect();
         args.push(s(out));
         (args, input.to_owned())
     }
+}
+
+/// A path as a command-line argument.
+fn s(p: &Path) -> String {
+    p.to_string_lossy().into_owned()
 }
 
 /// Commands in [`Inputs::command`]: run, plot, summarize, merge, export (MJCF, URDF), sweep,
