@@ -69,8 +69,8 @@ pub struct SummarizeArgs {
     /// T1 of the runs (for ω0), milliseconds.
     #[arg(long, default_value_t = 20.0, value_parser = parse_t1_ms)]
     pub t1_ms: f64,
-    /// Toe force above which a leg counts as in stance.
-    #[arg(long, default_value_t = 0.05)]
+    /// Toe force above which a leg counts as in stance, newtons.
+    #[arg(long, default_value_t = 0.05, value_parser = parse_threshold_n, allow_negative_numbers = true)]
     pub contact_threshold_n: f64,
     /// Also write the rows as a sweep table.
     #[arg(long, value_name = "FILE.csv")]
@@ -188,6 +188,10 @@ pub struct SweepArgs {
     /// Simulated time per condition, seconds (paper: 5000).
     #[arg(long, default_value_t = 5000.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
     pub duration_s: f64,
+    /// Count the `frac_*` shares over LF cycles starting at or after this many simulated
+    /// seconds (the gait's formation left out); 0 counts every cycle.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_shares_after_s, allow_negative_numbers = true)]
+    pub shares_after_s: f64,
     /// Also sweep KEY=FROM:TO:STEP: `t1_ms`, `sigma`, or any numeric robot-config key such as
     /// `trajectory.stance_centre_hind_mm`. Once for a line, twice for a 2-D map.
     #[arg(long = "param", value_name = "KEY=FROM:TO:STEP", value_parser = SweepAxis::parse)]
@@ -411,5 +415,13 @@ pub(super) fn parse_duration_s(s: &str) -> Result<f64, Malformed> {
         s,
         |v| v > 0.0 && v <= 1.0e7,
         "duration must be in (0, 1e7] seconds",
+    )
+}
+
+fn parse_shares_after_s(s: &str) -> Result<f64, Malformed> {
+    parse_checked(
+        s,
+        |v| (0.0..1.0e7).contains(&v),
+        "the shares' warm-up must be in [0, 1e7) seconds",
     )
 }

@@ -14,6 +14,7 @@ use std::process::ExitCode;
 use quadgait_core::controller::rule::OutOfRange;
 use quadgait_core::model::input::Malformed;
 use quadgait_core::model::{ConfigError, MeshError, RobotError};
+use quadgait_run::charts::ChartError;
 use quadgait_run::output::OutputError;
 use quadgait_run::output::mjcf::ExportError;
 use quadgait_run::output::policy::Refused;
@@ -70,13 +71,16 @@ fn is_input(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
     if let Some(e) = cause.downcast_ref::<ExportError>() {
         return Some(!matches!(e, ExportError::Io { .. }));
     }
-    if cause.is::<LockError>() {
-        return Some(false);
+    if let Some(e) = cause.downcast_ref::<LockError>() {
+        return Some(e.is_input());
     }
     if let Some(e) = cause.downcast_ref::<SweepError>() {
         return Some(e.is_input());
     }
     if let Some(e) = cause.downcast_ref::<MergeError>() {
+        return Some(e.is_input());
+    }
+    if let Some(e) = cause.downcast_ref::<ChartError>() {
         return Some(e.is_input());
     }
     None

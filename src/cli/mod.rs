@@ -93,6 +93,14 @@ fn with_stdout_checked(code: ExitCode) -> ExitCode {
     }
 }
 
+/// Whether descriptor 1 is closed (`quadgait ... >&-`): std writes to a closed standard output
+/// succeed silently, so it is asked of the descriptor table (`/dev/fd/1` names an open one),
+/// where the system has one to ask.
+fn stdout_closed() -> bool {
+    let table = std::path::Path::new("/dev/fd");
+    table.is_dir() && std::fs::metadata(table.join("1")).is_err()
+}
+
 /// Entry point: parses arguments, runs, reports one line on failure.
 pub fn main() -> ExitCode {
     // Any panic (a bug, or the physics engine failing) is reported as one line, not a backtrace.
@@ -105,6 +113,14 @@ pub fn main() -> ExitCode {
             .unwrap_or_default();
         eprintln!("error: internal failure: {msg}");
     }));
+    if stdout_closed() {
+        // Checked before anything is opened: a file opened now would take descriptor 1, and
+        // the summary would be printed into it.
+        eprintln!(
+            "error: the standard output is closed; give quadgait one (a file, a pipe or /dev/null)"
+        );
+        return ExitCode::FAILURE;
+    }
     let cli = Cli::parse();
     match dispatch(cli) {
         Ok(code) => with_stdout_checked(code),

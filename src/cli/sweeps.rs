@@ -57,6 +57,13 @@ fn sweep_plan(args: &SweepArgs) -> Result<quadgait_run::run::sweep_run::SweepPla
             "sweep takes θ' as a range (--from-deg, --to-deg, --step-deg), not --theta-deg",
         ));
     }
+    if args.shares_after_s >= args.duration_s {
+        return Err(Usage::from_msg(format!(
+            "--shares-after-s {} leaves no cycle of a {} s run to count; give less than --duration-s",
+            quadgait_core::model::input::show_number(args.shares_after_s),
+            quadgait_core::model::input::show_number(args.duration_s)
+        )));
+    }
     if args.axes.len() > 2 {
         return Err(Usage::from_msg(format!(
             "at most two --param axes (a 2-D map), got {}",
@@ -90,6 +97,7 @@ fn sweep_plan(args: &SweepArgs) -> Result<quadgait_run::run::sweep_run::SweepPla
             .unwrap_or_else(RobotConfig::default_path),
         overrides,
         duration_s: args.duration_s,
+        shares_after_s: args.shares_after_s,
         jobs: jobs_or_all_cores(args.jobs),
         shard,
         out_dir: args.out.clone(),
@@ -270,6 +278,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
             robot_path: robot_path.clone(),
             overrides,
             duration_s: args.duration_s,
+            shares_after_s: 0.0,
             jobs: jobs_or_all_cores(args.jobs),
             shard: Shard::ALL,
             out_dir: quadgait_run::run::convergence::sweep_dir(&args.out, r),

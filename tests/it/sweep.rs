@@ -18,6 +18,7 @@ fn plan(dir: &Path, shard: Shard) -> SweepPlan {
         robot_path: RobotConfig::default_path(),
         overrides: Vec::new(),
         duration_s: 8.0,
+        shares_after_s: 0.0,
         jobs: 2,
         shard,
         out_dir: dir.to_owned(),

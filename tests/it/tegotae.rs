@@ -529,6 +529,7 @@ fn sweep_routes_omega_and_sigma_into_the_tegotae_config() {
         robot_path: RobotConfig::default_path(),
         overrides: vec![ConfigOverride::parse("controller.kind=tegotae").expect("o")],
         duration_s: 1.0,
+        shares_after_s: 0.0,
         jobs: 1,
         shard: quadgait::run::sweep::Shard::ALL,
         out_dir: PathBuf::from("unused"),

@@ -223,24 +223,6 @@ fn insert_optional_defaults(table: &mut toml::Table) {
     }
 }
 
-/// "line 12 (in [servo]): " for a byte range of `text`, or nothing where there is none.
-fn where_in(text: &str, span: Option<std::ops::Range<usize>>) -> String {
-    let Some(span) = span else {
-        return String::new();
-    };
-    let before = text.get(..span.start).unwrap_or(text);
-    let line = before.matches('\n').count() + 1;
-    let section = before
-        .lines()
-        .rev()
-        .map(str::trim)
-        .find(|l| l.starts_with('[') && l.ends_with(']'));
-    match section {
-        Some(s) => format!("line {line} (in {s}): "),
-        None => format!("line {line}: "),
-    }
-}
-
 impl RobotConfig {
     /// The shipped configuration, `assets/robot.toml`: the source tree's, or the copy compiled
     /// into the binary ([`super::assets::shipped_dir`]).
@@ -314,11 +296,7 @@ impl RobotConfig {
         let mut table: toml::Table =
             toml::from_str(text).map_err(|e: toml::de::Error| ConfigError::Parse {
                 path: path.to_owned(),
-                message: format!(
-                    "{}{}",
-                    where_in(text, e.span()),
-                    e.message().replace('\n', " ")
-                ),
+                message: super::input::toml_error_line(text, &e),
             })?;
         if !overrides.is_empty() {
             insert_optional_defaults(&mut table);

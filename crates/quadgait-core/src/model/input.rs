@@ -20,7 +20,7 @@ fn refused(why: String) -> io::Error {
 /// Opens `path` for reading if it is a regular file of at most `max_bytes`; the reader stops at
 /// that size even if the file grows meanwhile.
 pub fn open_input(path: &Path, max_bytes: u64) -> io::Result<io::Take<File>> {
-    let file = File::open(path)?;
+    let file = open_without_blocking(path)?;
     let meta = file.metadata()?;
     if !meta.is_file() {
         return Err(refused("not a regular file".into()));
@@ -35,11 +35,53 @@ pub fn open_input(path: &Path, max_bytes: u64) -> io::Result<io::Take<File>> {
     Ok(file.take(max_bytes))
 }
 
+/// Opens `path` read-only without waiting on it: a FIFO with no writer would block `open(2)`
+/// forever, so the open is non-blocking and the caller checks the opened descriptor's type
+/// (`fstat`) before reading. On a regular file the flag changes nothing.
+pub fn open_without_blocking(path: &Path) -> io::Result<File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK | libc::O_NOCTTY);
+    }
+    options.open(path)
+}
+
 /// The whole of `path` as UTF-8 text, read through [`open_input`].
 pub fn read_input_text(path: &Path, max_bytes: u64) -> io::Result<String> {
     let mut text = String::new();
     open_input(path, max_bytes)?.read_to_string(&mut text)?;
     Ok(text)
+}
+
+/// A TOML parse error as one line: where (line, and the `[section]` it is in) and what, without
+/// the multi-line snippet and caret of its `Display`.
+pub fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
+    format!(
+        "{}{}",
+        where_in(text, e.span()),
+        e.message().replace('\n', " ")
+    )
+}
+
+/// "line 12 (in [servo]): " for a byte range of `text`, or nothing where there is none.
+fn where_in(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    let Some(span) = span else {
+        return String::new();
+    };
+    let before = text.get(..span.start).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let section = before
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('[') && l.ends_with(']'));
+    match section {
+        Some(s) => format!("line {line} (in {s}): "),
+        None => format!("line {line}: "),
+    }
 }
 
 /// Text the user gave — a flag's value, a `KEY=VALUE`, a `--push` or `--change` spec, a row of a

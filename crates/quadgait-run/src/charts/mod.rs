@@ -73,6 +73,12 @@ pub enum ChartError {
         /// plotters' message.
         why: String,
     },
+    /// The chart's name does not end in `.png`: the input's fault (exit 2).
+    #[error("cannot write {path}: a chart's file name must end in .png")]
+    NotPng {
+        /// The chart file.
+        path: PathBuf,
+    },
     /// The PNG could not be encoded or written.
     #[error("cannot write {path}: {why}")]
     Write {
@@ -81,6 +87,13 @@ pub enum ChartError {
         /// Why.
         why: String,
     },
+}
+
+impl ChartError {
+    /// Whether the input was wrong (a name the chart cannot have) rather than the drawing.
+    pub fn is_input(&self) -> bool {
+        matches!(self, ChartError::NotPng { .. })
+    }
 }
 
 const fn rgb(c: [u8; 3]) -> RGBColor {
@@ -281,7 +294,9 @@ where
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png"));
     if !is_png {
-        return Err(write_err("a chart's file name must end in .png".into()));
+        return Err(ChartError::NotPng {
+            path: path.to_owned(),
+        });
     }
     // The temp name ends in .png too: plotters picks the encoder by extension.
     let tmp =

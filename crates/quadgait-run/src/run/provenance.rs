@@ -170,7 +170,8 @@ impl Provenance {
             path: path.clone(),
             why,
         };
-        let mut doc: toml::Table = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
+        let mut doc: toml::Table = toml::from_str(&text)
+            .map_err(|e| err(quadgait_core::model::input::toml_error_line(&text, &e)))?;
         let mut section = |name: &str| match doc.remove(name) {
             Some(toml::Value::Table(t)) => Ok(t),
             _ => Err(err(format!("no [{name}] table"))),

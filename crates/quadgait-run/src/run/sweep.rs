@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 use crate::output::OutputError;
 use crate::run::experiment::{ConditionResult, Ending};
 use crate::run::premise_columns::{premise_cells, premise_from_cells, premise_header};
-use quadgait_core::analysis::Gait;
 use quadgait_core::analysis::premise::Premise;
+use quadgait_core::analysis::{Cycle, Gait};
 use quadgait_core::model::input::Malformed;
 
 pub use super::plan::{Condition, Shard, SweepAxis, conditions};
@@ -76,9 +76,7 @@ impl SweepRow {
             }
         }
         let cycles = r.analyzer.cycles();
-        let n = cycles.len().max(1) as f64;
-        let cycle_fraction =
-            Gait::ALL.map(|g| cycles.iter().filter(|c| c.gait == Some(g)).count() as f64 / n);
+        let cycle_fraction = shares(cycles, 0.0);
         SweepRow {
             theta_deg,
             params,
@@ -92,6 +90,15 @@ impl SweepRow {
             cycle_fraction,
             premise: Some(r.premise()),
         }
+    }
+
+    /// The row with its `frac_*` shares counted over the LF cycles that start at or after
+    /// `after_s` (0: every cycle, as [`SweepRow::from_result`] counts them).
+    pub fn with_shares_after(mut self, after_s: f64, r: &ConditionResult) -> Self {
+        if after_s > 0.0 {
+            self.cycle_fraction = shares(r.analyzer.cycles(), after_s);
+        }
+        self
     }
 
     /// The longest maintained episode's gait (the "gait held" of a heat map).
@@ -148,6 +155,14 @@ pub fn summary_lines(rows: &[SweepRow]) -> Vec<String> {
         rows.len()
     ));
     lines
+}
+
+/// Fraction of the cycles starting at or after `after_s` that are classified as each gait,
+/// `Gait::ALL` order (all 0 where no cycle starts then).
+fn shares(cycles: &[Cycle], after_s: f64) -> [f64; 6] {
+    let counted: Vec<&Cycle> = cycles.iter().filter(|c| c.start_s >= after_s).collect();
+    let n = counted.len().max(1) as f64;
+    Gait::ALL.map(|g| counted.iter().filter(|c| c.gait == Some(g)).count() as f64 / n)
 }
 
 /// Header of `sweep.csv` for the given extra keys.

@@ -91,10 +91,8 @@ impl SweepError {
             | SweepError::Table(_) => true,
             SweepError::Sidecar(e) => !matches!(e, ProvenanceError::Write { .. }),
             SweepError::Output(e) => matches!(e, OutputError::Read { .. }),
-            SweepError::CreateDir { .. }
-            | SweepError::Lock(_)
-            | SweepError::Reread(_)
-            | SweepError::Worker => false,
+            SweepError::Lock(e) => e.is_input(),
+            SweepError::CreateDir { .. } | SweepError::Reread(_) | SweepError::Worker => false,
         }
     }
 }

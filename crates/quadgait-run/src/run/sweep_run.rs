@@ -38,6 +38,10 @@ pub struct SweepPlan {
     pub overrides: Vec<ConfigOverride>,
     /// Simulated seconds per condition.
     pub duration_s: f64,
+    /// The `frac_*` columns count the LF cycles that start at or after this time (seconds from
+    /// the run's start): the gait's formation from a standing start is left out of the shares.
+    /// 0 counts every cycle (and is not recorded in the sidecar, so older tables resume).
+    pub shares_after_s: f64,
     /// Threads.
     pub jobs: usize,
     /// Part of the sweep to run.
@@ -248,7 +252,8 @@ impl Workers<'_> {
             if matches!(result.ending, Ending::Interrupted) {
                 break;
             }
-            let row = SweepRow::from_result(c.theta_deg, c.params.clone(), omega0_deg_s, &result);
+            let row = SweepRow::from_result(c.theta_deg, c.params.clone(), omega0_deg_s, &result)
+                .with_shares_after(self.plan.shares_after_s, &result);
             let Ok(mut guard) = self.sink.lock() else {
                 break;
             };
@@ -332,6 +337,9 @@ impl SweepPlan {
         p.set("t1_ms", self.base.t1_ms);
         p.set("sigma_ms_per_n", self.base.sigma_ms_per_n);
         p.set("duration_s", self.duration_s);
+        if self.shares_after_s > 0.0 {
+            p.set("shares_after_s", self.shares_after_s);
+        }
         p.set("theta_deg", self.theta.values.clone());
         let axes: Vec<toml::Value> = self.axes.iter().map(axis_record).collect();
         p.set("axes", axes);

@@ -4,7 +4,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Why a table's lock could not be taken: the run's failure (exit 1), never the input's.
+/// Why a table's lock could not be taken: the run's failure (exit 1), but for a lock file
+/// that is no file ([`LockError::is_input`]).
 #[derive(Debug, thiserror::Error)]
 pub enum LockError {
     /// Another process holds it.
@@ -20,6 +21,13 @@ pub enum LockError {
         /// The table it writes.
         table: PathBuf,
     },
+    /// Something other than a regular file is where the lock file goes (a FIFO, a device, a
+    /// folder): refused as an output the policy refuses is (exit 2).
+    #[error("{} is not a regular file; remove it, or use another --out", .path.display())]
+    NotAFile {
+        /// The lock file's place.
+        path: PathBuf,
+    },
     /// The lock file could not be opened, locked or written.
     #[error("cannot {action} {path}: {source}")]
     Io {
@@ -30,6 +38,13 @@ pub enum LockError {
         /// Why.
         source: std::io::Error,
     },
+}
+
+impl LockError {
+    /// Whether the input was wrong (something not a file where the lock goes).
+    pub fn is_input(&self) -> bool {
+        matches!(self, LockError::NotAFile { .. })
+    }
 }
 
 /// Takes the advisory lock of `table`, so a second sweep into the same table fails at once
@@ -43,9 +58,11 @@ pub fn lock_table(table: &Path) -> Result<std::fs::File, LockError> {
     #[cfg(unix)]
     {
         use std::os::unix::fs::OpenOptionsExt;
-        options.custom_flags(libc::O_NOFOLLOW);
+        // Not through a link; and not waiting on a FIFO planted there (refused below).
+        options.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK);
     }
     let mut file = options.open(&path).map_err(io("open", &path))?;
+    refuse_unless_regular(&file, &path)?;
     try_lock(&mut file, &path, table)?;
     file.set_len(0)
         .and_then(|()| writeln!(file, "{}", std::process::id()))
@@ -61,12 +78,23 @@ pub fn lock_if_a_sweep_writes(out: &Path) -> Result<Option<std::fs::File>, LockE
     if std::fs::symlink_metadata(&path).is_err() {
         return Ok(None);
     }
-    let mut file = std::fs::OpenOptions::new()
-        .read(true)
-        .open(&path)
-        .map_err(io("open", &path))?;
+    let mut file =
+        quadgait_core::model::input::open_without_blocking(&path).map_err(io("open", &path))?;
+    refuse_unless_regular(&file, &path)?;
     try_lock(&mut file, &path, out)?;
     Ok(Some(file))
+}
+
+/// A lock file that is a FIFO, device or folder is no lock: refused (the input's fault).
+fn refuse_unless_regular(file: &std::fs::File, path: &Path) -> Result<(), LockError> {
+    let meta = file.metadata().map_err(io("open", path))?;
+    if meta.is_file() {
+        Ok(())
+    } else {
+        Err(LockError::NotAFile {
+            path: path.to_owned(),
+        })
+    }
 }
 
 /// The holder as the message names it.
