@@ -93,12 +93,26 @@ fn with_stdout_checked(code: ExitCode) -> ExitCode {
     }
 }
 
-/// Whether descriptor 1 is closed (`quadgait ... >&-`): std writes to a closed standard output
-/// succeed silently, so it is asked of the descriptor table (`/dev/fd/1` names an open one),
-/// where the system has one to ask.
+/// Whether the standard output was closed when quadgait started (`quadgait ... >&-`). Rust's
+/// runtime puts /dev/null on a closed descriptor 1 before `main`, read-write; a shell's
+/// `>/dev/null` opens it write-only. So on Linux, /dev/null opened read-write on descriptor 1
+/// is a closed standard output (`1<>/dev/null` reads the same, and is refused too).
 fn stdout_closed() -> bool {
-    let table = std::path::Path::new("/dev/fd");
-    table.is_dir() && std::fs::metadata(table.join("1")).is_err()
+    let fd = std::path::Path::new("/proc/self/fd/1");
+    let Ok(target) = std::fs::read_link(fd) else {
+        return false;
+    };
+    if target != std::path::Path::new("/dev/null") {
+        return false;
+    }
+    let info = std::fs::read_to_string("/proc/self/fdinfo/1").unwrap_or_default();
+    let flags = info
+        .lines()
+        .find_map(|l| l.strip_prefix("flags:"))
+        .and_then(|f| u32::from_str_radix(f.trim(), 8).ok());
+    const ACCESS_MODE: u32 = 0o3;
+    const READ_WRITE: u32 = 0o2;
+    flags.is_some_and(|f| f & ACCESS_MODE == READ_WRITE)
 }
 
 /// Entry point: parses arguments, runs, reports one line on failure.
@@ -114,8 +128,7 @@ pub fn main() -> ExitCode {
         eprintln!("error: internal failure: {msg}");
     }));
     if stdout_closed() {
-        // Checked before anything is opened: a file opened now would take descriptor 1, and
-        // the summary would be printed into it.
+        // Every command prints a summary or a report; none is lost silently.
         eprintln!(
             "error: the standard output is closed; give quadgait one (a file, a pipe or /dev/null)"
         );
@@ -268,6 +281,10 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     if let Some(why) = args.script.problem(&robot, params, end_s) {
         return usage_error(&why);
     }
+    if let Some(path) = &args.out {
+        // Before the lock below: the policy probes a live sweep's lock, this one's included.
+        refuse_overwriting_inputs(path, &args.params.robot_path(), &robot.config)?;
+    }
     // A sweep writing the same table holds its lock; this run holds it too while it writes.
     let _sweep_lock = match &args.out {
         Some(path) => quadgait_run::run::table_lock::lock_if_a_sweep_writes(path)?,
@@ -276,7 +293,6 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     let mut writer = match &args.out {
         Some(path) => {
             let robot_path = args.params.robot_path();
-            refuse_overwriting_inputs(path, &robot_path, &robot.config)?;
             let mut p = quadgait_run::run::provenance::Provenance::new("run");
             p.set_robot(&robot_path, &args.params.config_overrides())?;
             p.set("theta_deg", params.theta_deg);
@@ -425,6 +441,10 @@ fn gait_list(gaits: &[Gait]) -> String {
 fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
     if let Some(dir) = &args.write {
         return write_shipped_robots(dir);
+    }
+    if args.list {
+        say(&report::catalogue_list());
+        return Ok(ExitCode::SUCCESS);
     }
     let path = args.robot.unwrap_or_else(RobotConfig::default_path);
     let robot = Robot::load(&path)?;
