@@ -14,7 +14,7 @@ kept beside it as user attributes. T1 = 20 ms and sigma' = 8.0 ms/N stay fixed (
 constants, `quadgait sweep`'s defaults); `--sigma-range LO,HI` frees sigma' (a stated departure).
 
 Staged budgets, pruned by Optuna's successive halving (SuccessiveHalvingPruner, reduction
-factor `--eta`; a stage-k score is reported at step eta**(k-1), so stage k is rung k-1):
+factor `--eta`, promoting from a rung only once `--bootstrap` trials reached it; a stage-k score is reported at step eta**(k-1), so stage k is rung k-1):
 
     stage 1  shipped numerics                        300 s  theta' 0.5, 1.5       warm-up 100 s
     stage 2  shipped, 2x iterations, half the step   600 s  theta' 0.4, 0.6, 1.4, 1.6  warm-up 100 s
@@ -28,12 +28,12 @@ quadgait refuses as configured (a trajectory point out of reach) is pruned at st
 reason kept. The study is an Optuna storage URL: `sqlite:///FILE.db` on one machine (a bare
 path means that), a PostgreSQL URL for several machines; a killed search resumes, and several
 workers (processes or machines) share one study. `--enqueue-shipped` queues the bodies that
-carry gaits (the shipped robots, the sag/lift points that walk, interpolations along the sag
+carry gaits, once the first rung has its bootstrap of trials, (the shipped robots, the sag/lift points that walk, interpolations along the sag
 axis between a trotting and a walking body) before the sampler draws.
 
     pip install optuna
     python3 tools/order_search.py --storage order.db --trials 1000 [--jobs 1] [--seed 1]
-        [--enqueue-shipped] [--stages 1|2|3] [--eta 20] [--work DIR] [--quadgait BIN]
+        [--enqueue-shipped] [--stages 1|2|3] [--eta 30] [--bootstrap 60] [--work DIR] [--quadgait BIN]
     python3 tools/order_search.py --storage order.db --report [--limit N] [--csv FILE]
     python3 tools/order_search.py --score-table sweep.csv --low 0.4,0.6 --high 1.4,1.6
 
@@ -171,6 +171,19 @@ def objective(args, trial, optuna):
             shutil.rmtree(trial_dir, ignore_errors=True)
 
 
+def enqueue_shipped(study, args):
+    """Queues the bodies that carry gaits once the first rung has its bootstrap of trials (a
+    trial before that is pruned at stage 1 for want of competition, whatever it scores); once
+    per study."""
+    if study.user_attrs.get("shipped_enqueued"):
+        return
+    if sum(1 for t in study.trials if "stage1" in t.user_attrs) < args.bootstrap:
+        return
+    study.set_user_attr("shipped_enqueued", True)
+    for params in order_bodies.shipped_bodies(args.quadgait):
+        study.enqueue_trial(params)
+
+
 # ---- the study ------------------------------------------------------------------------------
 
 def storage_url(text):
@@ -194,10 +207,14 @@ def open_study(optuna, args):
     if args.study in optuna.get_all_study_names(storage):
         done = len(optuna.load_study(study_name=args.study, storage=storage).trials)
     sampler = optuna.samplers.TPESampler(seed=args.seed + done, n_startup_trials=50)
-    pruner = optuna.pruners.SuccessiveHalvingPruner(min_resource=1, reduction_factor=args.eta)
+    # bootstrap_count: a rung promotes only once that many trials have reached it, so the first
+    # trials are not promoted for want of competition (without it, the first two bodies of a
+    # pilot study went on to stage 3, 60 runs of 5000 s, before 25 had finished stage 1).
+    pruner = optuna.pruners.SuccessiveHalvingPruner(min_resource=1, reduction_factor=args.eta,
+                                                    bootstrap_count=args.bootstrap)
     study = optuna.create_study(study_name=args.study, storage=storage, load_if_exists=True,
                                 direction="maximize", sampler=sampler, pruner=pruner)
-    fixed = {"eta": args.eta, "sigma_range": list(args.sigma_range or []), "stages_spec": repr(STAGES),
+    fixed = {"eta": args.eta, "bootstrap": args.bootstrap, "sigma_range": list(args.sigma_range or []), "stages_spec": repr(STAGES),
              "time_scale": args.time_scale}
     have = study.user_attrs.get("settings")
     if have is None:
@@ -212,10 +229,12 @@ def open_study(optuna, args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--storage", help="an Optuna storage URL, or an SQLite file's path")
-    ap.add_argument("--study", default="order")
+    ap.add_argument("--study", default="order-sh")
     ap.add_argument("--trials", type=int, default=0, help="trials this worker adds")
     ap.add_argument("--stages", type=int, default=3, choices=[1, 2, 3], help="the last stage to run")
-    ap.add_argument("--eta", type=int, default=20, help="successive halving's reduction factor")
+    ap.add_argument("--eta", type=int, default=30, help="successive halving's reduction factor")
+    ap.add_argument("--bootstrap", type=int, default=60,
+                    help="trials a rung needs before it promotes any (the pruner's bootstrap_count)")
     ap.add_argument("--sigma-range", default=None, metavar="LO,HI", help="search sigma' too (a departure)")
     ap.add_argument("--time-scale", type=float, default=1.0,
                     help="scale every stage's durations and warm-ups (tests; a study keeps its own)")
@@ -253,12 +272,10 @@ def main():
         return
     args.quadgait = qg.binary(args.quadgait)
     study = open_study(optuna, args)
-    if args.enqueue_shipped:
-        for params in order_bodies.shipped_bodies(args.quadgait):
-            study.enqueue_trial(params, skip_if_exists=True)
+    callbacks = [lambda study, _: enqueue_shipped(study, args)] if args.enqueue_shipped else []
     try:
         study.optimize(lambda t: objective(args, t, optuna), n_trials=args.trials,
-                       catch=(qg.Failed,))
+                       catch=(qg.Failed,), callbacks=callbacks)
     except (qg.InputError, RuntimeError) as e:
         qg.fail(e, 1)
     except KeyboardInterrupt:
