@@ -38,6 +38,8 @@ pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
             ui_scale: args.ui_scale,
             exit_after_frames: args.exit_after_frames,
             screenshot: args.screenshot,
+            report_frame_times: args.report_frame_times,
+            plot_span_s: (args.plot_span_s > 0.0).then_some(args.plot_span_s),
         },
     )?;
     for line in &end.report {
@@ -69,6 +71,7 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
         .into_iter()
         .map(|t| warm_s + t)
         .collect();
+    refuse_sequence_frames(&args, &robot, times.len())?;
     // A clip plays in real time unless --fps says otherwise (e.g. a time-lapse).
     let fps = args
         .fps
@@ -85,6 +88,27 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
     let written = quadgait_gui::app::capture::capture(&robot, params, &script, &spec)?;
     report_capture(&written, &spec, fps);
     Ok(ExitCode::SUCCESS)
+}
+
+/// A PNG sequence's frames (`OUT_0000.png` …) through the output policy, each as `--out` is:
+/// no frame may be the robot's config, a mesh, a link, a FIFO or a folder.
+fn refuse_sequence_frames(
+    args: &CaptureArgs,
+    robot: &quadgait_core::model::Robot,
+    frames: usize,
+) -> Result<()> {
+    let is_png = args
+        .out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !is_png || frames < 2 {
+        return Ok(());
+    }
+    let mut outputs = super::robot_inputs(&args.params.robot_path(), &robot.config);
+    for i in 0..frames {
+        outputs.claim(&quadgait_gui::app::capture::sequence_path(&args.out, i))?;
+    }
+    Ok(())
 }
 
 /// Why `args` ask for a capture that cannot be written as asked (the format, an MP4's odd

@@ -39,6 +39,14 @@ pub struct AppArgs {
     /// needs `--exit-after-frames`.
     #[arg(long, requires = "exit_after_frames")]
     pub screenshot: Option<PathBuf>,
+    /// On exit, report where the frame time went: the frame interval and each part of a frame
+    /// (simulation hand-off, UI build, tessellation, 3D scene, texture upload, paint + present,
+    /// recording), median and 95th percentile; needs `--exit-after-frames`.
+    #[arg(long, requires = "exit_after_frames")]
+    pub report_frame_times: bool,
+    /// The plots' span at start, seconds (0: the whole run), as the span buttons set it.
+    #[arg(long, default_value_t = 20.0, value_parser = parse_plot_span_s)]
+    pub plot_span_s: f64,
 }
 
 fn parse_ui_scale(s: &str) -> Result<f32, Malformed> {

@@ -510,3 +510,33 @@ fn without_a_display_the_app_says_what_to_do_instead() {
     assert_clean_failure(&o, 1, "quadgait capture");
     assert_clean_failure(&o, 1, "xvfb-run");
 }
+
+#[test]
+fn after_a_warm_start_the_simulation_runs_on_at_real_time() {
+    let (tx, rx) = channel();
+    let robot = Robot::load_default().expect("robot");
+    let warm_s = 30.0;
+    let start = WorkerStart {
+        speed: Speed::RealTime(1.0),
+        script: quadgait::run::script::Script {
+            events: Vec::new(),
+            warm_start_s: warm_s,
+        },
+        ..WorkerStart::default()
+    };
+    let w = Worker::spawn(robot, GaitParams::PAPER_WALK, start, move || {
+        let _ = tx.send(());
+    })
+    .expect("spawns");
+    let first = wait_for(&w, &rx, |t| t.snapshot.t_s >= warm_s - 0.01);
+    let wall = std::time::Instant::now();
+    // At real time, 0.3 s of simulated time takes 0.3 s of wall time; a schedule that counted
+    // from before the warm start would hold the robot still for the warm start's 30 s.
+    let later = wait_for(&w, &rx, |t| t.snapshot.t_s > first.snapshot.t_s + 0.3);
+    assert!(
+        wall.elapsed() < Duration::from_secs(10),
+        "0.3 s of simulated time took {:?} of wall time after the warm start",
+        wall.elapsed()
+    );
+    assert!(later.snapshot.t_s > warm_s);
+}

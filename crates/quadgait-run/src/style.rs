@@ -28,6 +28,9 @@ pub const SWING_TOUCH_RGB: [u8; 3] = [255, 255, 255];
 /// A warning that is not an error (a caveat, a paused run).
 pub const CAUTION_RGB: [u8; 3] = [230, 160, 40];
 
+/// A fall (the body tipped over): the gait band, the gait label and the status bar.
+pub const FELL_RGB: [u8; 3] = [214, 39, 40];
+
 /// Outside forces — the push and pull arrows, the push marks — in a colour no gait uses.
 pub const FORCE_RGB: [u8; 3] = [200, 30, 160];
 

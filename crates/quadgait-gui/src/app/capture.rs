@@ -244,7 +244,7 @@ pub fn capture(
         |i, session| {
             state.absorb(published.telemetry(session, samples.take()));
             // The sliders show the parameters the changes so far have set.
-            state.params = session.sim().params();
+            state.set_params_applied(session.sim().params());
             let image = draw_ui_offscreen(&gpu, &mut compositor, &ctx, &mut state, spec.size);
             written.extend(frames.write(i, &image)?);
             Ok(())

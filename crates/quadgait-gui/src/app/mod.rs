@@ -4,6 +4,7 @@
 //! surface), turning UI actions into worker commands — and never steps the physics itself.
 
 pub mod capture;
+pub mod frame_times;
 pub mod record;
 pub mod ui;
 pub mod worker;
@@ -18,7 +19,7 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
-use crate::app::ui::compose::{Compositor, EguiFrame};
+use crate::app::ui::compose::{Compositor, EguiFrame, ms_since};
 use crate::app::ui::{Action, UiState};
 use crate::app::worker::{Command, Worker, WorkerStart};
 use crate::render::offscreen::{Gpu, OffscreenTarget};
@@ -42,6 +43,10 @@ pub struct AppOptions {
     pub exit_after_frames: Option<u64>,
     /// Write the last composited frame here on exit.
     pub screenshot: Option<PathBuf>,
+    /// With `exit_after_frames`: report where the frame time went, part by part.
+    pub report_frame_times: bool,
+    /// The plots' span at start (`None`: the whole run).
+    pub plot_span_s: Option<f64>,
 }
 
 #[derive(Debug)]
@@ -71,8 +76,8 @@ struct App {
     last_frame: Option<Instant>,
     screenshot_requested: bool,
     error: Option<anyhow::Error>,
-    /// Every frame's wall time, ms, for the summary printed on exit.
-    frame_times_ms: Vec<f64>,
+    /// Every frame's interval and parts, for the summary printed on exit.
+    frame_times: frame_times::FrameTimes,
     /// The clip being recorded.
     recorder: Option<record::Recorder>,
 }
@@ -121,10 +126,11 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<AppEnd> {
         last_frame: None,
         screenshot_requested: false,
         error: None,
-        frame_times_ms: Vec::new(),
+        frame_times: frame_times::FrameTimes::default(),
         recorder: None,
     };
     app.ui.ui_scale = app.options.ui_scale;
+    app.ui.span_s = app.options.plot_span_s;
     event_loop
         .run_app(&mut app)
         .context("the window's event loop failed")?;
@@ -136,6 +142,9 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<AppEnd> {
     }
     if app.options.exit_after_frames.is_some() {
         report.push(app.summary());
+        if app.options.report_frame_times {
+            report.extend(app.frame_times.report());
+        }
     }
     Ok(AppEnd {
         report,
@@ -146,9 +155,7 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<AppEnd> {
 impl App {
     /// One line for scripted runs: frame times and what the simulation did meanwhile.
     fn summary(&self) -> String {
-        let mut ms = self.frame_times_ms.clone();
-        ms.sort_by(f64::total_cmp);
-        let median = ms.get(ms.len() / 2).copied().unwrap_or(0.0);
+        let median = self.frame_times.median_ms();
         let (w, h) = self
             .gfx
             .as_ref()
@@ -193,7 +200,8 @@ impl App {
         if size.width > 0 && size.height > 0 {
             surface.configure(&gpu.device, &config);
         }
-        let compositor = Compositor::new(&gpu.device, config.format, &self.robot);
+        let mut compositor = Compositor::new(&gpu.device, config.format, &self.robot);
+        compositor.sync_parts = self.options.report_frame_times;
         let egui_state = egui_winit::State::new(
             self.ctx.clone(),
             egui::ViewportId::ROOT,
@@ -254,7 +262,7 @@ impl App {
         let now = Instant::now();
         if let Some(last) = self.last_frame {
             let ms = now.duration_since(last).as_secs_f64() * 1e3;
-            self.frame_times_ms.push(ms);
+            self.frame_times.intervals_ms.push(ms);
             self.ui.frame_ms = if self.ui.frame_ms == 0.0 {
                 ms
             } else {
@@ -265,6 +273,7 @@ impl App {
         if let Some(t) = self.worker.as_ref().and_then(Worker::take) {
             self.ui.absorb(t);
         }
+        let handoff_ms = ms_since(now);
         let Some(gfx) = &mut self.gfx else { return };
         let size_px = (gfx.config.width, gfx.config.height);
         let raw = gfx.egui_state.take_egui_input(&gfx.window);
@@ -272,8 +281,12 @@ impl App {
             gfx.compositor
                 .prepare_frame(&gfx.gpu, &self.ctx, raw, &mut self.ui, size_px);
         gfx.egui_state.handle_platform_output(&gfx.window, platform);
-        self.present(&frame);
+        let present_ms = self.present(&frame);
+        let clock = Instant::now();
         self.record_frame(&frame);
+        let record_ms = ms_since(clock);
+        self.frame_times
+            .push_parts(handoff_ms, frame.times, present_ms, record_ms);
         for a in actions {
             self.apply(a);
         }
@@ -328,7 +341,7 @@ impl App {
                 .push(format!("the export will not record the robot: {e}"));
         }
         let params = r.params.unwrap_or(self.ui.params);
-        self.ui.params = params;
+        self.ui.set_params_applied(params);
         self.ui.notices.push(if r.warm_start_s > 0.0 {
             format!(
                 "robot {}, simulating {:.0} s first…",
@@ -359,32 +372,44 @@ impl App {
     }
 
     /// Paints the frame to the window's surface, recovering from a lost or outdated surface and
-    /// skipping a minimised (0×0) window.
-    fn present(&mut self, frame: &EguiFrame) {
-        let Some(gfx) = &mut self.gfx else { return };
+    /// skipping a minimised (0×0) window. Returns the milliseconds spent acquiring the surface,
+    /// painting egui into it and presenting it.
+    fn present(&mut self, frame: &EguiFrame) -> [f64; 3] {
+        let mut ms = [0.0; 3];
+        let Some(gfx) = &mut self.gfx else { return ms };
         if gfx.config.width == 0 || gfx.config.height == 0 {
-            return;
+            return ms;
         }
+        let clock = Instant::now();
         let texture = match gfx.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
             | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 gfx.surface.configure(&gfx.gpu.device, &gfx.config);
                 gfx.window.request_redraw();
-                return;
+                return ms;
             }
             _ => {
                 gfx.window.request_redraw();
-                return;
+                return ms;
             }
         };
+        ms[0] = ms_since(clock);
+        let clock = Instant::now();
         let view = texture
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
         gfx.compositor
             .paint(&gfx.gpu.device, &gfx.gpu.queue, &view, frame);
+        if gfx.compositor.sync_parts {
+            let _ = gfx.gpu.device.poll(wgpu::PollType::wait_indefinitely());
+        }
+        ms[1] = ms_since(clock);
+        let clock = Instant::now();
         gfx.window.pre_present_notify();
         gfx.gpu.queue.present(texture);
+        ms[2] = ms_since(clock);
+        ms
     }
 
     /// Paints the same frame into an offscreen twin of the surface (same format, same egui
@@ -465,19 +490,34 @@ impl ApplicationHandler<UserEvent> for App {
     }
 }
 
-/// The window surface's configuration at `size`: an sRGB format, so egui's and the scene's
-/// colours come out as on the offscreen path, and the present mode [`present_mode`] picks.
+/// The window surface's configuration at `size`: an 8-bit format (egui's colours and the scene's
+/// come out as on the offscreen path's sRGB target), and the present mode [`present_mode`] picks.
 fn surface_config(
     surface: &wgpu::Surface<'_>,
     gpu: &Gpu,
     size: winit::dpi::PhysicalSize<u32>,
 ) -> Result<wgpu::SurfaceConfiguration> {
     let caps = surface.get_capabilities(&gpu.adapter);
+    // egui blends in gamma space either way; into a non-sRGB target its shader skips a
+    // gamma-to-linear `pow` per pixel that the sRGB target's encode then undoes, the same bytes
+    // for a third of the fill cost on a software rasteriser.
+    let eight_bit = |f: &wgpu::TextureFormat| {
+        matches!(
+            f,
+            wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm
+        )
+    };
     let format = caps
         .formats
         .iter()
         .copied()
-        .find(wgpu::TextureFormat::is_srgb)
+        .find(eight_bit)
+        .or_else(|| {
+            caps.formats
+                .iter()
+                .copied()
+                .find(wgpu::TextureFormat::is_srgb)
+        })
         .or(caps.formats.first().copied())
         .context("the surface supports no format")?;
     Ok(wgpu::SurfaceConfiguration {

@@ -63,26 +63,38 @@ pub const FULL_LOAD_N: f64 = 4.9;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 const MAX_PARTS: usize = 64;
 
-/// Colour of a part in linear RGB: the body orange, left legs blue, right legs green, sensors
-/// yellow; each toe from pale blue (in the air) to red (carrying [`FULL_LOAD_N`]), so stance and
-/// swing read at a glance.
+/// Colour of a part in linear RGB. Each leg is drawn in its own colour, the one the plots, the
+/// footfall diagram and the charts give it ([`quadgait_run::style::LEG_RGB`]: LF red, LH green,
+/// RF blue, RH amber), the thigh darker than the shank; each toe in its leg's colour from dark (in
+/// the air) to full (carrying [`FULL_LOAD_N`]), so stance and swing read at a glance without a
+/// second colour scheme. The body is teal and the weight purple, colours no leg or gait uses.
 pub fn part_colour(kind: PartKind, leg: Option<Leg>, normal_force_n: f64) -> [f32; 3] {
-    let left = leg.is_some_and(Leg::is_left);
+    let leg_rgb = leg_linear_rgb(leg.unwrap_or(Leg::LF));
+    let shade = |k: f32| leg_rgb.map(|c| c * k);
     match kind {
-        PartKind::Body => [0.90, 0.42, 0.08],
+        PartKind::Body => [0.02, 0.36, 0.40],
         PartKind::Weight => [0.45, 0.18, 0.65],
-        PartKind::Thigh if left => [0.10, 0.28, 0.85],
-        PartKind::Thigh => [0.05, 0.50, 0.25],
-        PartKind::Shank if left => [0.22, 0.42, 0.95],
-        PartKind::Shank => [0.12, 0.65, 0.35],
-        PartKind::Sensor => [0.85, 0.70, 0.05],
+        PartKind::Thigh => shade(0.55),
+        PartKind::Shank => shade(1.0),
+        PartKind::Sensor => shade(0.75),
         PartKind::Toe => {
             let load = (normal_force_n / FULL_LOAD_N).clamp(0.0, 1.0) as f32;
-            let swing = [0.35, 0.65, 0.95];
-            let stance = [0.90, 0.08, 0.05];
-            std::array::from_fn(|i| swing[i] + (stance[i] - swing[i]) * load)
+            shade(0.25 + 0.75 * load)
         }
     }
+}
+
+/// A leg's plot colour in linear RGB (the scene shades in linear light; the plots are sRGB).
+pub fn leg_linear_rgb(leg: Leg) -> [f32; 3] {
+    let i = Leg::ALL.iter().position(|&l| l == leg).unwrap_or(0);
+    quadgait_run::style::LEG_RGB[i].map(|c| {
+        let c = f32::from(c) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    })
 }
 
 /// A flat-shaded vertex: position and face normal. Keep in sync with the vertex inputs of
@@ -609,12 +621,22 @@ mod tests {
     }
 
     #[test]
-    fn toe_colour_goes_from_swing_to_stance_with_load() {
-        let air = part_colour(PartKind::Toe, Some(Leg::LF), 0.0);
-        let loaded = part_colour(PartKind::Toe, Some(Leg::LF), 10.0);
-        assert!(air[2] > air[0], "a toe in the air is blue: {air:?}");
-        assert!(loaded[0] > loaded[2], "a loaded toe is red: {loaded:?}");
-        let half = part_colour(PartKind::Toe, Some(Leg::LF), FULL_LOAD_N / 2.0);
-        assert!(half[0] > air[0] && half[0] < loaded[0]);
+    fn toe_colour_goes_from_swing_to_stance_with_load_in_its_legs_colour() {
+        for leg in Leg::ALL {
+            let air = part_colour(PartKind::Toe, Some(leg), 0.0);
+            let loaded = part_colour(PartKind::Toe, Some(leg), 10.0);
+            let half = part_colour(PartKind::Toe, Some(leg), FULL_LOAD_N / 2.0);
+            let sum = |c: [f32; 3]| c.iter().sum::<f32>();
+            assert!(sum(air) < sum(half) && sum(half) < sum(loaded), "{leg:?}");
+            let hue = |c: [f32; 3]| c.iter().map(|v| v / sum(c)).collect::<Vec<f32>>();
+            for (a, b) in hue(air).iter().zip(hue(loaded)) {
+                assert!((a - b).abs() < 1e-5, "{leg:?}: the toe keeps its leg's hue");
+            }
+            assert_eq!(
+                part_colour(PartKind::Shank, Some(leg), 0.0),
+                leg_linear_rgb(leg)
+            );
+        }
+        assert_ne!(leg_linear_rgb(Leg::LF), leg_linear_rgb(Leg::RF));
     }
 }

@@ -17,10 +17,28 @@ pub struct Compositor {
     pub scene: Renderer,
     scene_target: Option<OffscreenTarget>,
     scene_texture: Option<egui::TextureId>,
+    /// Wait for the GPU after each part of a frame, so [`BuildTimes`] count the rasterising of
+    /// each part where it happens (a frame-time report); off, the parts overlap as they may.
+    pub sync_parts: bool,
+}
+
+/// Where the time of building a frame went, milliseconds of wall time on this thread.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BuildTimes {
+    /// egui's pass over the panels and plots (layout, widgets, the plots' shapes).
+    pub ui_ms: f64,
+    /// Turning egui's shapes into triangles.
+    pub tessellate_ms: f64,
+    /// Rendering the 3D scene into its texture.
+    pub scene_ms: f64,
+    /// Uploading egui's texture changes.
+    pub upload_ms: f64,
 }
 
 /// One frame of egui, ready to paint.
 pub struct EguiFrame {
+    /// Where the time of building it went.
+    pub times: BuildTimes,
     /// Triangles.
     pub primitives: Vec<egui::ClippedPrimitive>,
     /// Texture changes.
@@ -41,13 +59,17 @@ impl Compositor {
                 egui_wgpu::RendererOptions {
                     msaa_samples: 1,
                     depth_stencil_format: None,
-                    dithering: true,
+                    // Dithering hides banding in gradients the panels do not have; kept where
+                    // the offscreen capture (sRGB) has always used it, so its PNGs stay as they
+                    // were, and left out of the window's per-pixel cost.
+                    dithering: output_format.is_srgb(),
                     predictable_texture_filtering: false,
                 },
             ),
             scene: Renderer::new(device, OFFSCREEN_FORMAT, robot),
             scene_target: None,
             scene_texture: None,
+            sync_parts: false,
         }
     }
 
@@ -105,15 +127,22 @@ impl Compositor {
         state: &mut UiState,
         size_px: (u32, u32),
     ) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
-        let (frame, actions, platform) = run_ui(ctx, raw, state, self.scene_texture(), size_px);
+        let (mut frame, actions, platform) = run_ui(ctx, raw, state, self.scene_texture(), size_px);
+        let clock = std::time::Instant::now();
         if let Some(snapshot) = state.snapshot.clone() {
             let scene = Frame {
                 snapshot: &snapshot,
                 camera: state.camera,
             };
             self.render_scene(&gpu.device, &gpu.queue, state.view_px, &scene);
+            if self.sync_parts {
+                let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+            }
         }
+        frame.times.scene_ms = ms_since(clock);
+        let clock = std::time::Instant::now();
         self.upload_textures(&gpu.device, &gpu.queue, &frame);
+        frame.times.upload_ms = ms_since(clock);
         (frame, actions, platform)
     }
 
@@ -211,11 +240,20 @@ pub fn run_ui(
     size_px: (u32, u32),
 ) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
     let mut actions = Vec::new();
+    let clock = std::time::Instant::now();
     let output = ctx.run_ui(raw, |ui| actions = state.show(ui, scene));
+    let ui_ms = ms_since(clock);
     let ppp = output.pixels_per_point;
+    let clock = std::time::Instant::now();
     let primitives = ctx.tessellate(output.shapes, ppp);
+    let tessellate_ms = ms_since(clock);
     (
         EguiFrame {
+            times: BuildTimes {
+                ui_ms,
+                tessellate_ms,
+                ..BuildTimes::default()
+            },
             primitives,
             textures: output.textures_delta,
             size_px,
@@ -224,6 +262,11 @@ pub fn run_ui(
         actions,
         output.platform_output,
     )
+}
+
+/// Milliseconds since `clock`.
+pub fn ms_since(clock: std::time::Instant) -> f64 {
+    clock.elapsed().as_secs_f64() * 1e3
 }
 
 /// A headless raw input for a screen of `size_px` at 1 pixel per point.

@@ -5,14 +5,16 @@
 //! the app renders the scene into.
 
 pub mod compose;
+pub mod envelope;
 mod perturb;
 mod plots;
 mod premise;
 mod rule;
+mod status;
 
 pub use perturb::{ARROW_M_PER_N, PUSH_IMPULSE_RANGE_NS};
 
-pub use plots::{History, LEG_COLOURS, MAX_HISTORY, MAX_PLOT_POINTS, SPANS_S};
+pub use plots::{History, LEG_COLOURS, MAX_HISTORY, SPANS_S, half_pi_label, label_slots};
 
 use egui::{Color32, RichText};
 
@@ -21,7 +23,6 @@ use crate::render::{Camera, CameraPreset};
 use quadgait_core::analysis::CurrentGait;
 use quadgait_core::analysis::Cycle;
 use quadgait_core::analysis::premise::PremiseStats;
-use quadgait_core::analysis::{MAINTAINED_MIN_CYCLES, gait_name};
 use quadgait_core::controller::GaitParams;
 use quadgait_core::sim::Snapshot;
 use quadgait_run::run::script::RunEvent;
@@ -76,11 +77,16 @@ pub struct UiState {
     pub rule: quadgait_core::model::config::ControllerKind,
     /// The Tegotae sliders' values (sent to the worker when they change).
     pub tegotae: quadgait_core::controller::tegotae::TegotaeParams,
+    /// The Tegotae values last sent to the worker.
+    tegotae_sent: quadgait_core::controller::tegotae::TegotaeParams,
     /// Shown on top of the panel when the robot's gaits are not converged
     /// ([`quadgait_core::model::RobotConfig::numerics_caveat`]).
     pub numerics_caveat: Option<String>,
     /// The sliders' values (sent to the worker when they change).
     pub params: GaitParams,
+    /// The values last sent to the worker: a change is sent when the sliders differ from them
+    /// and none is being dragged.
+    params_sent: GaitParams,
     /// Paused (as the worker last said, or as just asked).
     pub paused: bool,
     /// Speed asked for.
@@ -130,13 +136,21 @@ pub struct UiState {
     /// Whether the swings of this run have been in the air (the rule's premise), from every
     /// sample the panel was given.
     premise: PremiseStats,
+    /// When the body lay tipped over, `(from, to)` s; the last is open while it still lies so.
+    falls: status::Falls,
 }
 
 impl UiState {
     /// Sliders preset to `params`.
     pub fn new(params: GaitParams, contact_threshold_n: f64) -> Self {
+        let tegotae = quadgait_core::controller::tegotae::TegotaeParams::of(
+            &quadgait_core::model::config::TegotaeConfig::DEFAULT,
+        );
         UiState {
             params,
+            params_sent: params,
+            tegotae,
+            tegotae_sent: tegotae,
             paused: false,
             speed: Speed::RealTime(1.0),
             camera: Camera::preset(CameraPreset::ThreeQuarter, glam::Vec3::ZERO),
@@ -165,17 +179,23 @@ impl UiState {
             contact_threshold_n,
             premise: PremiseStats::new(contact_threshold_n),
             numerics_caveat: None,
+            falls: status::Falls::default(),
             rule: quadgait_core::model::config::ControllerKind::Paper,
-            tegotae: quadgait_core::controller::tegotae::TegotaeParams::of(
-                &quadgait_core::model::config::TegotaeConfig::DEFAULT,
-            ),
         }
+    }
+
+    /// The parameters the simulation now runs (a restart, a capture's schedule): the sliders
+    /// show them and nothing is sent for them.
+    pub fn set_params_applied(&mut self, params: GaitParams) {
+        self.params = params;
+        self.params_sent = params;
     }
 
     /// Takes the rule, its parameters and the caveat of the robot the simulation runs.
     pub fn set_robot(&mut self, config: &quadgait_core::model::RobotConfig) {
         self.rule = config.controller.kind;
         self.tegotae = quadgait_core::controller::tegotae::TegotaeParams::of(&config.tegotae);
+        self.tegotae_sent = self.tegotae;
         self.numerics_caveat = config.numerics_caveat();
     }
 
@@ -186,6 +206,7 @@ impl UiState {
             self.premise = PremiseStats::new(self.contact_threshold_n);
             self.cycles.clear();
             self.events.clear();
+            self.falls = status::Falls::default();
             self.run_id = t.run_id;
         }
         self.cycles.extend(t.cycles);
@@ -193,6 +214,7 @@ impl UiState {
         self.fast_forward = t.fast_forward;
         self.history.extend(&t.samples, self.contact_threshold_n);
         t.samples.iter().for_each(|s| self.premise.push(s));
+        self.falls.extend(&t.samples);
         self.camera.track(t.snapshot.body_position_m);
         self.snapshot = Some(t.snapshot);
         self.paused = matches!(t.status, Status::Paused);
@@ -265,37 +287,6 @@ impl UiState {
         }
     }
 
-    fn status_bar(&self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
-            let t = self.snapshot.as_ref().map_or(0.0, |s| s.t_s);
-            ui.label(RichText::new(format!("t = {t:8.2} s")).monospace());
-            ui.separator();
-            if self.offscreen {
-                ui.label("offscreen capture (quadgait capture)");
-                return;
-            }
-            ui.label(format!("{:.2}× real time", self.real_time_factor));
-            ui.separator();
-            ui.label(format!("{:.0} steps/s", self.steps_per_s));
-            ui.separator();
-            ui.label(format!("frame {:.1} ms", self.frame_ms));
-            ui.separator();
-            match &self.status {
-                Status::Running => {
-                    ui.label(RichText::new("running").color(Color32::from_rgb(40, 150, 60)))
-                }
-                Status::Paused => {
-                    ui.label(RichText::new("paused").color(Color32::from_rgb(200, 140, 20)))
-                }
-                Status::Faulted(why) => ui.label(
-                    RichText::new(format!("simulation failed: {why} — Backspace resets"))
-                        .color(Color32::from_rgb(220, 50, 40))
-                        .strong(),
-                ),
-            };
-        });
-    }
-
     fn controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         if let Some(caveat) = &self.numerics_caveat {
             let [r, g, b] = quadgait_run::style::CAUTION_RGB;
@@ -320,27 +311,6 @@ impl UiState {
                 .small()
                 .weak(),
         );
-    }
-
-    /// The gait now, its cycles, and whether it is maintained.
-    fn gait_heading(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Gait");
-        let gait = gait_name(self.gait.gait);
-        ui.horizontal(|ui| {
-            ui.label(RichText::new(gait).size(22.0).strong());
-            if self.gait.gait.is_some() {
-                ui.label(format!("{} cycles", self.gait.cycles));
-                if self.gait.cycles >= MAINTAINED_MIN_CYCLES {
-                    egui::Frame::new()
-                        .fill(Color32::from_rgb(40, 150, 60))
-                        .corner_radius(4.0)
-                        .inner_margin(egui::Margin::symmetric(6, 2))
-                        .show(ui, |ui| {
-                            ui.label(RichText::new("maintained").color(Color32::WHITE).strong())
-                        });
-                }
-            }
-        });
     }
 
     /// Pause, step, reset, fast-forward and the speed.

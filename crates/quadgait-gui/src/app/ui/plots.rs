@@ -5,22 +5,22 @@
 use std::f64::consts::TAU;
 
 use egui::{Color32, RichText};
-use egui_plot::{Legend, Line, Plot, PlotPoint, PlotPoints, PlotUi, Points, Text, VLine};
+use egui_plot::{Legend, Line, Plot, PlotPoint, PlotPoints, PlotUi, Text, VLine};
 
 use super::UiState;
-use quadgait_core::analysis::{Cycle, footfalls, phase_differences, stance_intervals};
+use super::envelope::{
+    self, Columns, PHASE_MARGIN_RAD, Rects, envelope, envelope_line, phase_envelope, phase_rects,
+};
+use quadgait_core::analysis::{Cycle, Gait, footfalls, phase_differences, stance_intervals};
 use quadgait_core::model::Leg;
 use quadgait_core::sim::StepSample;
 use quadgait_run::run::script::RunEvent;
-use quadgait_run::style::{CHANGE_MARK_RGB, FORCE_RGB, LEG_RGB, gait_band, gait_label};
+use quadgait_run::style::{
+    CHANGE_MARK_RGB, FELL_RGB, FORCE_RGB, LEG_RGB, gait_band, gait_label, gait_rgb,
+};
 
 /// Plot time spans on offer, seconds; `None` is the whole run.
 pub const SPANS_S: [Option<f64>; 5] = [Some(5.0), Some(20.0), Some(60.0), Some(300.0), None];
-
-/// Most points drawn per plotted series (the history is decimated to this). Every marker is a
-/// handful of small triangles, which a software rasteriser pays for one by one: 4000 per
-/// series cost 40 ms a frame on lavapipe.
-pub const MAX_PLOT_POINTS: usize = 1500;
 
 /// Most samples the plots keep (≈ 60 MB); see [`History::extend`].
 pub const MAX_HISTORY: usize = 1_000_000;
@@ -99,16 +99,14 @@ impl History {
         }
     }
 
-    /// Index range of samples within the last `span_s` (all for `None`), and a stride that keeps
-    /// it under [`MAX_PLOT_POINTS`].
-    pub(super) fn window(&self, span_s: Option<f64>) -> (usize, usize, usize) {
+    /// Index range of samples within the last `span_s` (all for `None`).
+    pub(super) fn window(&self, span_s: Option<f64>) -> (usize, usize) {
         let end = self.t_s.len();
         let start = match (span_s, self.t_s.last()) {
             (Some(span), Some(&last)) => self.t_s.partition_point(|&t| t < last - span),
             _ => 0,
         };
-        let stride = (end - start).div_ceil(MAX_PLOT_POINTS).max(1);
-        (start, end, stride)
+        (start, end)
     }
 
     /// Number of samples.
@@ -122,23 +120,57 @@ impl History {
     }
 }
 
-/// The samples a frame draws: indices `start..end` of the history, every `stride`-th, over the
-/// time axis `x0_s..=x1_s`.
+/// The samples a frame draws: indices `start..end` of the history, over the time axis split
+/// into pixel columns.
 struct Window<'a> {
     h: &'a History,
     start: usize,
     end: usize,
-    stride: usize,
-    x0_s: f64,
-    x1_s: f64,
+    cols: Columns,
 }
 
 impl Window<'_> {
-    fn series(&self, v: &[f64]) -> PlotPoints<'static> {
-        (self.start..self.end)
-            .step_by(self.stride)
-            .map(|i| [self.h.t_s[i], v[i]])
+    fn x0_s(&self) -> f64 {
+        self.cols.x0_s
+    }
+
+    fn x1_s(&self) -> f64 {
+        self.cols.x1_s
+    }
+
+    fn t_s(&self) -> &[f64] {
+        &self.h.t_s[self.start..self.end]
+    }
+
+    /// A phase difference as one rectangle per column (and its copies a turn up and down).
+    fn phase_rects(&self, v: &[f64]) -> Vec<[f64; 4]> {
+        let env = phase_envelope(self.t_s(), &v[self.start..self.end], self.cols);
+        env.iter()
+            .enumerate()
+            .filter_map(|(k, e)| e.map(|r| (k, r)))
+            .flat_map(|(k, r)| phase_rects(self.cols.span_s(k), r))
             .collect()
+    }
+
+    /// A series as a line through each column's min and max.
+    fn line(&self, v: &[f64]) -> PlotPoints<'static> {
+        let env = envelope(self.t_s(), &v[self.start..self.end], self.cols);
+        envelope_line(self.cols, &env).into()
+    }
+
+    /// The intervals where `flags` hold, with gaps shorter than a column closed: a row of the
+    /// footfall diagram at the plot's resolution.
+    fn bars(&self, flags: &[bool], row: f64, half_height: f64) -> Vec<[f64; 4]> {
+        let t_s = self.t_s();
+        let gap_s = (self.cols.x1_s - self.cols.x0_s) / self.cols.count as f64;
+        let mut bars: Vec<[f64; 4]> = Vec::new();
+        for (a, b) in stance_intervals(t_s, flags[self.start..self.end].iter().copied(), 0.0) {
+            match bars.last_mut() {
+                Some(last) if a - last[1] < gap_s => last[1] = b,
+                _ => bars.push([a, b, row - half_height, row + half_height]),
+            }
+        }
+        bars
     }
 }
 
@@ -155,10 +187,12 @@ impl UiState {
             }
             ui.label(RichText::new(format!("{} samples", self.history.len())).weak());
         });
-        let w = self.plot_window();
+        let columns = (ui.available_width() * ui.ctx().pixels_per_point()) as usize;
+        let w = self.plot_window(columns.clamp(64, 4096));
         let avail = ui.available_height();
         dphi_plot(ui, &w, avail * 0.5 - BAND_HEIGHT, &self.events);
-        gait_band_plot(ui, &w, &self.cycles, &self.events);
+        gait_band_plot(ui, &w, &self.cycles, &self.events, self.fall_spans_s());
+        gait_legend(ui);
         let avail = ui.available_height();
         ui.columns(2, |cols| {
             forces_plot(&mut cols[0], &w, avail);
@@ -166,24 +200,26 @@ impl UiState {
         });
     }
 
-    fn plot_window(&self) -> Window<'_> {
+    fn plot_window(&self, columns: usize) -> Window<'_> {
         let h = &self.history;
-        let (start, end, stride) = h.window(self.span_s);
+        let (start, end) = h.window(self.span_s);
         let (x0, x1) = match (h.t_s.get(start), h.t_s.last()) {
             (Some(&a), Some(&b)) => (a, b.max(a + 1.0)),
             _ => (0.0, 1.0),
         };
         let x0 = match self.span_s {
-            Some(span) => x0.min(x1 - span).max(0.0).min(x1 - span),
+            Some(span) => (x1 - span).max(0.0),
             None => x0,
         };
         Window {
             h,
             start,
             end,
-            stride,
-            x0_s: x0,
-            x1_s: x1,
+            cols: Columns {
+                x0_s: x0,
+                x1_s: x1,
+                count: columns,
+            },
         }
     }
 }
@@ -192,14 +228,14 @@ impl UiState {
 fn fixed_plot(id: &str, w: &Window, height: f32) -> Plot<'static> {
     Plot::new(id)
         .height(height)
-        .default_x_bounds(w.x0_s, w.x1_s)
+        .default_x_bounds(w.x0_s(), w.x1_s())
         .allow_drag(false)
         .allow_zoom(false)
         .allow_scroll(false)
 }
 
 fn set_bounds(p: &mut PlotUi, w: &Window, y: std::ops::RangeInclusive<f64>) {
-    p.set_plot_bounds_x(w.x0_s..=w.x1_s);
+    p.set_plot_bounds_x(w.x0_s()..=w.x1_s());
     p.set_plot_bounds_y(y);
 }
 
@@ -211,18 +247,19 @@ fn rgb(c: [u8; 3]) -> Color32 {
 }
 
 /// A vertical line at each event in view: grey for a slider move, the force colour for a push.
+/// The legend names the two kinds, not each event.
 fn event_marks(p: &mut PlotUi, w: &Window, events: &[RunEvent]) {
     for (k, e) in events.iter().enumerate() {
         let t = e.at_s();
-        if t < w.x0_s || t > w.x1_s {
+        if t < w.x0_s() || t > w.x1_s() {
             continue;
         }
-        let colour = match e {
-            RunEvent::Change(_) => rgb(CHANGE_MARK_RGB),
-            RunEvent::Push(_) => rgb(FORCE_RGB),
+        let (name, colour) = match e {
+            RunEvent::Change(_) => ("change", rgb(CHANGE_MARK_RGB)),
+            RunEvent::Push(_) => ("push", rgb(FORCE_RGB)),
         };
         p.vline(
-            VLine::new(e.label(), t)
+            VLine::new(name, t)
                 .id(("event", k))
                 .color(colour)
                 .width(1.5),
@@ -230,10 +267,37 @@ fn event_marks(p: &mut PlotUi, w: &Window, events: &[RunEvent]) {
     }
 }
 
-/// One coloured segment per LF cycle, in the charts' gait colours, with the events' marks and
-/// their labels: which gait each cycle was, and what was done when.
-fn gait_band_plot(ui: &mut egui::Ui, w: &Window, cycles: &[Cycle], events: &[RunEvent]) {
-    let first = cycles.partition_point(|c| c.end_s < w.x0_s);
+/// Average width of a label character in the band, points (for laying labels out apart).
+const LABEL_CHAR_W: f32 = 6.5;
+
+/// The events' labels, left to right, each only where it clears the one before it: a slider
+/// dragged through many values, or pushes in quick succession, never print over each other.
+pub fn label_slots(xs_px: &[f32], widths_px: &[f32], gap_px: f32) -> Vec<bool> {
+    let mut next_free = f32::MIN;
+    xs_px
+        .iter()
+        .zip(widths_px)
+        .map(|(&x, &w)| {
+            let fits = x >= next_free;
+            if fits {
+                next_free = x + w + gap_px;
+            }
+            fits
+        })
+        .collect()
+}
+
+/// One coloured segment per LF cycle, in the charts' gait colours, the fall in red from the
+/// moment the body tipped over, and the events' marks with the labels that fit: which gait each
+/// cycle was, and what was done when.
+fn gait_band_plot(
+    ui: &mut egui::Ui,
+    w: &Window,
+    cycles: &[Cycle],
+    events: &[RunEvent],
+    falls_s: &[(f64, f64)],
+) {
+    let first = cycles.partition_point(|c| c.end_s < w.x0_s());
     fixed_plot("gait band", w, BAND_HEIGHT)
         .show_axes([false, false])
         .show_grid([false, false])
@@ -241,20 +305,43 @@ fn gait_band_plot(ui: &mut egui::Ui, w: &Window, cycles: &[Cycle], events: &[Run
         .show_y(false)
         .show(ui, |p| {
             set_bounds(p, w, -1.0..=1.0);
-            for (k, seg) in gait_band(&cycles[first..]).into_iter().enumerate() {
-                let name = seg.gait.map_or("no gait".into(), gait_label);
-                p.line(
-                    Line::new(name, vec![[seg.start_s.max(w.x0_s), 0.0], [seg.end_s, 0.0]])
-                        .id(("band", k))
-                        .width(BAND_HEIGHT * 0.45)
-                        .color(rgb(seg.rgb())),
-                );
+            let mut by_colour: Vec<(Option<Gait>, Vec<[f64; 4]>)> = Vec::new();
+            for seg in gait_band(&cycles[first..]) {
+                let rect = [seg.start_s.max(w.x0_s()), seg.end_s, -0.45, 0.45];
+                match by_colour.iter_mut().find(|(g, _)| *g == seg.gait) {
+                    Some((_, rects)) => rects.push(rect),
+                    None => by_colour.push((seg.gait, vec![rect])),
+                }
+            }
+            for (gait, rects) in by_colour {
+                let name = gait.map_or("no gait".into(), gait_label);
+                p.add(Rects::new(name, rects, rgb(gait_rgb(gait))));
+            }
+            let falls: Vec<[f64; 4]> = falls_s
+                .iter()
+                .filter(|(a, b)| *b >= w.x0_s() && *a <= w.x1_s())
+                .map(|&(a, b)| [a.max(w.x0_s()), b, -0.45, 0.45])
+                .collect();
+            if !falls.is_empty() {
+                p.add(Rects::new("fell", falls, rgb(FELL_RGB)));
             }
             event_marks(p, w, events);
-            for (k, e) in events.iter().enumerate() {
-                if (w.x0_s..=w.x1_s).contains(&e.at_s()) {
+            let shown: Vec<&RunEvent> = events
+                .iter()
+                .filter(|e| (w.x0_s()..=w.x1_s()).contains(&e.at_s()))
+                .collect();
+            let xs: Vec<f32> = shown
+                .iter()
+                .map(|e| envelope::px(p.transform(), e.at_s(), 0.0).x)
+                .collect();
+            let widths: Vec<f32> = shown
+                .iter()
+                .map(|e| e.label().chars().count() as f32 * LABEL_CHAR_W)
+                .collect();
+            for (k, (e, fits)) in shown.iter().zip(label_slots(&xs, &widths, 4.0)).enumerate() {
+                if fits {
                     p.text(
-                        Text::new(e.label(), PlotPoint::new(e.at_s(), 0.0), e.label())
+                        Text::new("event label", PlotPoint::new(e.at_s(), 0.0), e.label())
                             .id(("event label", k))
                             .anchor(egui::Align2::LEFT_CENTER)
                             .color(Color32::BLACK),
@@ -264,21 +351,69 @@ fn gait_band_plot(ui: &mut egui::Ui, w: &Window, cycles: &[Cycle], events: &[Run
         });
 }
 
+/// Every colour the gait band can show, named: each gait the classifier emits, no gait, fell.
+fn gait_legend(ui: &mut egui::Ui) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 4.0;
+        let swatch = |ui: &mut egui::Ui, colour: [u8; 3], name: &str| {
+            ui.label(RichText::new("■").color(rgb(colour)));
+            ui.label(RichText::new(name).small());
+            ui.add_space(6.0);
+        };
+        for g in Gait::ALL {
+            swatch(ui, gait_rgb(Some(g)), &gait_label(g));
+        }
+        swatch(ui, gait_rgb(None), "no gait");
+        swatch(ui, FELL_RGB, "fell");
+    });
+}
+
+/// π/2 steps on the Δφ axis, labelled 0, π/2, π, 3π/2, 2π.
+fn half_pi_marks(input: egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
+    let (lo, hi) = input.bounds;
+    let step = std::f64::consts::FRAC_PI_2;
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last)
+        .map(|k| egui_plot::GridMark {
+            value: k as f64 * step,
+            step_size: if k % 2 == 0 { 2.0 * step } else { step },
+        })
+        .collect()
+}
+
+/// The label of a multiple of π/2.
+pub fn half_pi_label(value_rad: f64) -> String {
+    let k = (value_rad / std::f64::consts::FRAC_PI_2).round() as i64;
+    match k {
+        0 => "0".into(),
+        1 => "π/2".into(),
+        2 => "π".into(),
+        4 => "2π".into(),
+        k if k % 2 == 0 => format!("{}π", k / 2),
+        k => format!("{k}π/2"),
+    }
+}
+
 fn dphi_plot(ui: &mut egui::Ui, w: &Window, height: f32, events: &[RunEvent]) {
+    let (lo, hi) = (-PHASE_MARGIN_RAD, TAU + PHASE_MARGIN_RAD);
     fixed_plot("dphi", w, height)
         .legend(Legend::default())
-        .include_y(0.0)
-        .include_y(TAU)
-        .default_y_bounds(0.0, TAU)
-        .y_axis_label("Δφ vs LF (rad)")
+        .default_y_bounds(lo, hi)
+        .y_grid_spacer(half_pi_marks)
+        .y_axis_formatter(|m, _| half_pi_label(m.value))
+        .y_axis_label("Δφ behind LF")
         .show(ui, |p| {
-            set_bounds(p, w, 0.0..=TAU);
+            set_bounds(p, w, lo..=hi);
             event_marks(p, w, events);
             for (k, dphi) in w.h.dphi.iter().enumerate() {
-                p.points(
-                    Points::new(Leg::ALL[k + 1].label(), w.series(dphi))
-                        .color(LEG_COLOURS[k + 1])
-                        .radius(1.5),
+                p.add(
+                    Rects::new(
+                        Leg::ALL[k + 1].label(),
+                        w.phase_rects(dphi),
+                        LEG_COLOURS[k + 1],
+                    )
+                    .min_px(2.0),
                 );
             }
         });
@@ -291,13 +426,13 @@ fn forces_plot(ui: &mut egui::Ui, w: &Window, height: f32) {
         .show(ui, |p| {
             set_bounds(p, w, -0.5..=10.0);
             for (i, forces) in w.h.forces_n.iter().enumerate() {
-                p.line(Line::new(Leg::ALL[i].label(), w.series(forces)).color(LEG_COLOURS[i]));
+                p.line(Line::new(Leg::ALL[i].label(), w.line(forces)).color(LEG_COLOURS[i]));
             }
         });
 }
 
-/// One thick bar per stance interval, a row per leg (LF on top), at full resolution (a few
-/// dozen shapes).
+/// One bar per stance interval, a row per leg (LF on top), and inside it a white core where a
+/// swing touches the floor; intervals closer than a pixel column merge.
 fn footfall_plot(ui: &mut egui::Ui, w: &Window, height: f32) {
     fixed_plot("footfalls", w, height)
         .y_axis_label("stance")
@@ -312,30 +447,17 @@ fn footfall_plot(ui: &mut egui::Ui, w: &Window, height: f32) {
         })
         .show(ui, |p| {
             set_bounds(p, w, -0.6..=3.6);
+            let mut touching = Vec::new();
             for (i, stance) in w.h.stance.iter().enumerate() {
                 let row = (3 - i) as f64;
-                let t_s = &w.h.t_s[w.start..w.end];
-                let intervals = stance_intervals(t_s, stance[w.start..w.end].iter().copied(), 0.0);
-                for (k, (a, b)) in intervals.into_iter().enumerate() {
-                    p.line(
-                        Line::new(Leg::ALL[i].label(), vec![[a, row], [b, row]])
-                            .id(("stance", i, k))
-                            .width(7.0)
-                            .color(LEG_COLOURS[i]),
-                    );
-                }
-                // A swing that touches: a white core inside the bar, so a dragging foot shows
-                // as a striped bar instead of passing for a stance.
-                let touches = w.h.swing_touch[i][w.start..w.end].iter().copied();
-                for (k, (a, b)) in stance_intervals(t_s, touches, 0.0).into_iter().enumerate() {
-                    p.line(
-                        Line::new("swing touching", vec![[a, row], [b, row]])
-                            .id(("swing touching", i, k))
-                            .width(3.0)
-                            .color(SWING_TOUCH_COLOUR),
-                    );
-                }
+                p.add(Rects::new(
+                    Leg::ALL[i].label(),
+                    w.bars(stance, row, 0.25),
+                    LEG_COLOURS[i],
+                ));
+                touching.extend(w.bars(&w.h.swing_touch[i], row, 0.08));
             }
+            p.add(Rects::new("swing touching", touching, SWING_TOUCH_COLOUR));
         });
 }
 

@@ -19,8 +19,7 @@ impl UiState {
     }
 
     fn paper_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let before = self.params;
-        rule_sliders(ui, &mut self.params);
+        let dragging = rule_sliders(ui, &mut self.params);
         ui.label(format!(
             "unloaded ω0 = θ′/T1 = {:.1} deg/s",
             self.params.omega0_deg_s()
@@ -49,20 +48,23 @@ impl UiState {
             }
         });
         let restarting = actions.iter().any(|a| matches!(a, Action::Restart(_)));
-        if self.params != before && self.params.validate().is_ok() && !restarting {
+        if restarting {
+            self.params_sent = self.params;
+        } else if self.params != self.params_sent && !dragging && self.params.validate().is_ok() {
             actions.push(Action::Sim(SimCommand::SetParams(self.params)));
+            self.params_sent = self.params;
         }
     }
 
     fn tegotae_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let before = self.tegotae;
-        rule_sliders(ui, &mut self.tegotae);
+        let dragging = rule_sliders(ui, &mut self.tegotae);
         ui.label(format!(
             "unloaded: one cycle in {:.2} s (Owaki & Ishiguro's Tegotae rule)",
             std::f64::consts::TAU / self.tegotae.omega_rad_s
         ));
-        if self.tegotae != before && self.tegotae.validate().is_ok() {
+        if self.tegotae != self.tegotae_sent && !dragging && self.tegotae.validate().is_ok() {
             actions.push(Action::Sim(SimCommand::SetTegotae(self.tegotae)));
+            self.tegotae_sent = self.tegotae;
         }
     }
 }
@@ -99,10 +101,13 @@ const DEMOS: [Demo; 2] = [
 ];
 
 /// Restart on the default robot or on the one-iteration variant.
-/// The rule's heading and one slider per parameter of its description, in its units.
-fn rule_sliders(ui: &mut egui::Ui, values: &mut impl RuleValues) {
+/// The rule's heading and one slider per parameter of its description, in its units. Returns
+/// whether a slider is being dragged: the change is sent once, when it is let go, so a drag is
+/// one change in the run's record and one mark on the plots, not one per frame.
+fn rule_sliders(ui: &mut egui::Ui, values: &mut impl RuleValues) -> bool {
     let rule = values.description();
     ui.heading(format!("Rule {}", rule.equation));
+    let mut dragging = false;
     for p in rule.params {
         let Some(v) = values.value_mut(p.key) else {
             continue;
@@ -113,8 +118,9 @@ fn rule_sliders(ui: &mut egui::Ui, values: &mut impl RuleValues) {
         if let Some(decimals) = p.slider_decimals {
             slider = slider.fixed_decimals(decimals);
         }
-        ui.add(slider);
+        dragging |= ui.add(slider).dragged();
     }
+    dragging
 }
 
 fn robot_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>) {

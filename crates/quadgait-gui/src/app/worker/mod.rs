@@ -186,8 +186,15 @@ impl WorkerState {
         }
     }
 
-    /// Steps through the start's warm start (no publishing, no waiting).
+    /// Steps through the start's warm start (no publishing, no waiting), then starts the
+    /// wall-clock schedule from its end: the schedule counts from when the worker was made, so
+    /// without the restart a warm start of T s left the robot frozen for T / speed of wall time.
     fn warm_start(&mut self) {
+        self.warm_start_steps();
+        self.restart_schedule();
+    }
+
+    fn warm_start_steps(&mut self) {
         if self.fault.is_some() {
             return;
         }
@@ -315,7 +322,6 @@ impl WorkerState {
         self.cycles_published = 0;
         self.grab_depth_m = None;
         self.warm_start();
-        self.restart_schedule();
     }
 
     fn handle(&mut self, c: Command) {
