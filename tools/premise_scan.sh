@@ -1,5 +1,5 @@
 #!/bin/bash
-# The premise scan of docs/reproduction.md ("The rule's premise"): 32 bodies (servo class x
+# The premise scan of docs/reproduction.md ("What was tried"): 32 bodies (servo class x
 # stance height x sag x stance length x Cartesian swing arc), 100 s at theta' 0.6/1.0/1.4 deg,
 # one line per run with the maintained gaits and the premise diagnostics of `quadgait run`.
 # Usage: tools/premise_scan.sh [QUADGAIT_BINARY] > scan.txt

@@ -45,7 +45,7 @@ REFINEMENTS = {
 
 
 def suggest(trial, swing_shapes=("joint_space", "cartesian")):
-    """The paper's free choices as --set values (docs/reproduction.md, "The rule's premise")."""
+    """The paper's free choices as --set values (docs/reproduction.md, "The model and its sources")."""
     sets = {
         "trajectory.stance_height_mm": trial.suggest_float("stance_height_mm", 95.0, 125.0),
         "trajectory.stance_sag_mm": trial.suggest_float("stance_sag_mm", 0.0, 15.0),
