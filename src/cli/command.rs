@@ -9,7 +9,8 @@ use super::args::{
     SweepArgs,
 };
 
-/// quadgait: gaits that emerge from T' = T1 + N·σ' (Takei et al.), simulated and analysed.
+/// quadgait: Takei et al.'s rule T' = T1 + N·σ', simulated and analysed; at converged numerics it
+/// trots and does not walk (docs/reproduction.md).
 /// With no subcommand, opens the interactive app.
 #[derive(Debug, Parser)]
 #[command(name = "quadgait", version, about, long_about = None, args_conflicts_with_subcommands = true)]
