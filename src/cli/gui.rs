@@ -15,14 +15,16 @@ const MAX_CAPTURE_FRAMES: usize = 36_000;
 /// The app, opening at the condition `run` and `capture` use (the paper's walk condition 0.99°,
 /// where the default robot forms a trot, docs/reproduction.md), after the warm start.
 pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
-    let robot = args.params.load_robot()?;
+    // Read once: the app's robot and its provenance are this one reading.
+    let resolved = args.params.load_resolved_robot()?;
+    let robot = resolved.robot.clone();
     let params = args.params.params();
     params.validate()?;
     if let Some(why) = args.script.problem(&robot, params, f64::INFINITY) {
         return usage_error(&why);
     }
     let mut provenance = Provenance::new("app run");
-    provenance.set_robot(&args.params.robot_path(), &args.params.config_overrides())?;
+    provenance.set_resolved_robot(&resolved);
     let end = quadgait_gui::app::run(
         robot,
         quadgait_gui::app::AppOptions {
@@ -40,6 +42,11 @@ pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
             screenshot: args.screenshot,
             report_frame_times: args.report_frame_times,
             plot_span_s: (args.plot_span_s > 0.0).then_some(args.plot_span_s),
+            overlays: quadgait_gui::app::ui::inspect::Overlays {
+                contacts: args.show.contains(&super::gui_args::Overlay::Contacts),
+                centre_of_mass: args.show.contains(&super::gui_args::Overlay::Com),
+                joints: args.show.contains(&super::gui_args::Overlay::Joints),
+            },
         },
     )?;
     for line in &end.report {

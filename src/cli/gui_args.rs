@@ -47,6 +47,22 @@ pub struct AppArgs {
     /// The plots' span at start, seconds (0: the whole run), as the span buttons set it.
     #[arg(long, default_value_t = 20.0, value_parser = parse_plot_span_s)]
     pub plot_span_s: f64,
+    /// Overlays and panels switched on at start, comma-separated: `contacts` (toe contact
+    /// points and force arrows), `com` (centre of mass and support polygon), `joints` (the joint
+    /// table).
+    #[arg(long, value_delimiter = ',', value_name = "contacts,com,joints")]
+    pub show: Vec<Overlay>,
+}
+
+/// What `--show` switches on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Overlay {
+    /// Toe contact points and normal-force arrows.
+    Contacts,
+    /// The centre of mass, its floor projection and the support polygon.
+    Com,
+    /// The joint table.
+    Joints,
 }
 
 fn parse_ui_scale(s: &str) -> Result<f32, Malformed> {

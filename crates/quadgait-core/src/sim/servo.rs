@@ -161,6 +161,18 @@ impl Simulation {
         power_w
     }
 
+    /// Each joint's torque now (hip, knee of LF, LH, RF, RH), N·m, by the servo law at the state
+    /// after the last step.
+    pub fn joint_torques_nm(&self) -> [[f64; 2]; 4] {
+        let states = self.joint_states();
+        std::array::from_fn(|leg| {
+            std::array::from_fn(|j| {
+                let (q, qdot) = states[leg][j];
+                f64::from(self.servos.torque_nm(self.servos.commands[leg][j], q, qdot))
+            })
+        })
+    }
+
     /// Angle and speed (hip, knee) of every leg's joints, from the multibody's coordinates.
     pub(super) fn joint_states(&self) -> [[(f32, f32); 2]; 4] {
         Leg::ALL.map(|leg| {

@@ -4,7 +4,7 @@
 
 use glam::{Affine3A, Vec3};
 
-use crate::controller::{JointAngles, Phase};
+use crate::controller::{GaitRule, JointAngles, Phase};
 use crate::model::{Leg, PartKind};
 
 use super::Simulation;
@@ -39,6 +39,14 @@ pub struct Snapshot {
     pub body_position_m: Vec3,
     /// The outside forces acting now (a push, the drag spring), to draw as arrows.
     pub applied_forces: Vec<super::AppliedForce>,
+    /// Each leg's joint targets from the rule (what the servos are told), LF, LH, RF, RH.
+    pub joint_targets: [JointAngles; 4],
+    /// Each joint's servo torque, N·m, `[hip, knee]` per leg.
+    pub joint_torques_nm: [[f64; 2]; 4],
+    /// The whole robot's centre of mass, world metres.
+    pub centre_of_mass_m: Vec3,
+    /// Each toe's lowest point, world metres: where it touches the floor in stance.
+    pub toe_bottoms_m: [Vec3; 4],
 }
 
 impl Snapshot {
@@ -52,6 +60,35 @@ impl Snapshot {
 }
 
 impl Simulation {
+    /// The mass-weighted mean of every rigid body's centre of mass (the floor is a collider on
+    /// no body), world metres.
+    pub fn centre_of_mass_m(&self) -> Vec3 {
+        let (mut weighted, mut total) = (Vec3::ZERO, 0.0f32);
+        for (_, rb) in self.world().bodies.iter() {
+            let m = rb.mass();
+            weighted += Vec3::from(rb.center_of_mass()) * m;
+            total += m;
+        }
+        if total > 0.0 {
+            weighted / total
+        } else {
+            Vec3::ZERO
+        }
+    }
+
+    /// Each toe's lowest point: below its collider's centre, at the bottom of its bounding box.
+    pub fn toe_bottoms_m(&self) -> [Vec3; 4] {
+        Leg::ALL.map(|leg| {
+            self.world()
+                .colliders
+                .get(self.handles().toes[leg.index()])
+                .map_or(Vec3::ZERO, |c| {
+                    let centre = Vec3::from(c.position().translation);
+                    Vec3::new(centre.x, centre.y, c.compute_aabb().mins.z)
+                })
+        })
+    }
+
     /// Copies out the current state for drawing.
     pub fn snapshot(&self) -> Snapshot {
         let world = self.world();
@@ -78,6 +115,10 @@ impl Simulation {
             phases: sample.phases,
             body_position_m: sample.body_position_m.as_vec3(),
             applied_forces: self.applied_forces(),
+            joint_targets: self.controller().joint_targets(),
+            joint_torques_nm: self.joint_torques_nm(),
+            centre_of_mass_m: self.centre_of_mass_m(),
+            toe_bottoms_m: self.toe_bottoms_m(),
         }
     }
 }

@@ -47,6 +47,8 @@ pub struct AppOptions {
     pub report_frame_times: bool,
     /// The plots' span at start (`None`: the whole run).
     pub plot_span_s: Option<f64>,
+    /// The overlays switched on at start.
+    pub overlays: crate::app::ui::inspect::Overlays,
 }
 
 #[derive(Debug)]
@@ -131,6 +133,7 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<AppEnd> {
     };
     app.ui.ui_scale = app.options.ui_scale;
     app.ui.span_s = app.options.plot_span_s;
+    app.ui.overlays = app.options.overlays;
     event_loop
         .run_app(&mut app)
         .context("the window's event loop failed")?;

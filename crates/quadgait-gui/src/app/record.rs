@@ -11,7 +11,9 @@ use super::App;
 use super::ui::compose::EguiFrame;
 use quadgait_run::output::clip::{ClipError, ClipWriter};
 
-/// Frames per second the app records at: smooth enough for a gait, light enough for a laptop.
+/// Frames per second the app records at, at most: smooth enough for a gait, light enough for a
+/// laptop. A window that draws slower gives fewer frames, each shown for as long as it was on
+/// screen, so the clip plays at the speed it was watched.
 pub const RECORD_FPS: f64 = 15.0;
 
 /// Frames waiting for the encoder before the window drops frames rather than grow memory.
@@ -21,10 +23,16 @@ const QUEUE_FRAMES: usize = 8;
 pub struct Recorder {
     path: PathBuf,
     size: (u32, u32),
-    frames: Option<SyncSender<Vec<u8>>>,
+    frames: Option<SyncSender<(Vec<u8>, f64)>>,
     encoder: Option<JoinHandle<Result<u64, ClipError>>>,
     next_frame: Instant,
     dropped: u64,
+    /// The last frame read back and when: written when the next arrives, with the wall time
+    /// between them as its duration.
+    held: Option<(Vec<u8>, Instant)>,
+    started: Instant,
+    /// The simulation's speed while recording (a real-time factor), for the clip's notice.
+    pub sim_speed: f64,
 }
 
 impl Recorder {
@@ -46,6 +54,9 @@ impl Recorder {
             encoder: Some(encoder),
             next_frame: Instant::now(),
             dropped: 0,
+            held: None,
+            started: Instant::now(),
+            sim_speed: 1.0,
         })
     }
 
@@ -59,30 +70,46 @@ impl Recorder {
         self.size
     }
 
-    /// Hands a frame to the encoder (dropped if it is behind).
+    /// Takes a frame read back now; the one before it goes to the encoder with the wall time it
+    /// was on screen (dropped if the encoder is behind).
     pub fn push(&mut self, rgba: Vec<u8>) {
+        let now = Instant::now();
         self.next_frame += Duration::from_secs_f64(1.0 / RECORD_FPS);
-        if self.next_frame < Instant::now() {
-            self.next_frame = Instant::now();
+        if self.next_frame < now {
+            self.next_frame = now;
         }
+        if let Some((prev, at)) = self.held.replace((rgba, now)) {
+            self.send(prev, now.duration_since(at).as_secs_f64());
+        }
+    }
+
+    fn send(&mut self, rgba: Vec<u8>, duration_s: f64) {
         if let Some(tx) = &self.frames
-            && tx.try_send(rgba).is_err()
+            && tx.try_send((rgba, duration_s)).is_err()
         {
             self.dropped += 1;
         }
     }
 
-    /// Stops, waits for the encoder and says what was written.
+    /// Stops, waits for the encoder and says what was written, and at what speed it plays.
     pub fn finish(mut self) -> String {
+        if let Some((last, at)) = self.held.take() {
+            let shown_s = at.elapsed().as_secs_f64().max(1.0 / RECORD_FPS);
+            self.send(last, shown_s);
+        }
         drop(self.frames.take());
+        let wall_s = self.started.elapsed().as_secs_f64();
         let result = match self.encoder.take().map(JoinHandle::join) {
             Some(Ok(r)) => r.map_err(|e| e.to_string()),
             _ => Err("the encoder stopped".into()),
         };
         match result {
             Ok(frames) => format!(
-                "wrote {} ({frames} frames at {RECORD_FPS} fps{})",
+                "wrote {} ({frames} frames over {wall_s:.1} s, {:.1} frames/s; plays in wall-clock \
+                 time: the simulation at {:.2}× real time{})",
                 self.path.display(),
+                frames as f64 / wall_s.max(1e-9),
+                self.sim_speed,
                 if self.dropped > 0 {
                     format!(", {} dropped", self.dropped)
                 } else {
@@ -94,9 +121,9 @@ impl Recorder {
     }
 }
 
-fn encode(mut writer: ClipWriter, frames: Receiver<Vec<u8>>) -> Result<u64, ClipError> {
-    for frame in frames {
-        writer.write_frame(&frame)?;
+fn encode(mut writer: ClipWriter, frames: Receiver<(Vec<u8>, f64)>) -> Result<u64, ClipError> {
+    for (frame, duration_s) in frames {
+        writer.write_frame_for(&frame, duration_s)?;
     }
     writer.finish()
 }
@@ -137,9 +164,11 @@ impl App {
             self.ui.recording = false;
             return;
         }
+        let speed = self.ui.real_time_factor;
         match self.read_frame(frame) {
             Ok(image) => {
                 if let Some(r) = &mut self.recorder {
+                    r.sim_speed = speed;
                     r.push(image.rgba);
                 }
             }

@@ -108,6 +108,14 @@ impl ClipWriter {
 
     /// Appends one frame: `width × height × 4` RGBA bytes of the clip's size.
     pub fn write_frame(&mut self, rgba: &[u8]) -> Result<(), ClipError> {
+        self.write_frame_for(rgba, 1.0 / self.fps)
+    }
+
+    /// Appends one frame shown for `duration_s`: a GIF frame's own delay (in its 10 ms units),
+    /// an MP4's frame repeated to fill that time at the clip's rate. The app's recorder gives
+    /// each frame the wall time until the next, so its clip plays at the speed it was watched
+    /// however fast the window drew.
+    pub fn write_frame_for(&mut self, rgba: &[u8], duration_s: f64) -> Result<(), ClipError> {
         let (w, h) = self.size;
         if rgba.len() != (w * h * 4) as usize {
             return Err(self.fail(format!(
@@ -127,12 +135,17 @@ impl ClipWriter {
                 }
                 // Speed 10 of 1..30: NeuQuant's palette at a fraction of its slowest cost.
                 let mut frame = gif::Frame::from_rgba_speed(w as u16, h as u16, &mut pixels, 10);
-                frame.delay = (100.0 / self.fps).round().max(1.0) as u16;
+                frame.delay = (100.0 * duration_s).round().clamp(1.0, 65535.0) as u16;
                 frame.dispose = gif::DisposalMethod::Keep;
                 self.previous = Some(rgba.to_vec());
                 enc.write_frame(&frame).map_err(|e| e.to_string())
             }
-            Some(Sink::Ffmpeg(_, stdin)) => stdin.write_all(rgba).map_err(|e| e.to_string()),
+            Some(Sink::Ffmpeg(_, stdin)) => {
+                let repeats = (duration_s * self.fps).round().max(1.0) as usize;
+                (0..repeats)
+                    .try_for_each(|_| stdin.write_all(rgba))
+                    .map_err(|e| e.to_string())
+            }
         };
         written.map_err(|why| self.fail(why))?;
         self.frames += 1;

@@ -6,9 +6,11 @@
 
 pub mod compose;
 pub mod envelope;
+pub mod inspect;
 mod perturb;
 mod plots;
 mod premise;
+pub mod presets;
 mod rule;
 mod status;
 
@@ -42,6 +44,13 @@ pub fn install_fonts(ctx: &egui::Context) {
             .collect(),
     });
 }
+
+/// The height kept for the numerics caveat at the top of the controls, points: two lines of
+/// small text.
+pub const CAVEAT_BANNER_HEIGHT: f32 = 30.0;
+
+/// How long a notice (a file written, a robot loaded) stays on screen, seconds.
+pub const NOTICE_S: f64 = 8.0;
 
 /// What the user asked for in one frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -109,8 +118,10 @@ pub struct UiState {
     pub steps_per_s: f64,
     /// The app's frame time, ms (shown in the status line).
     pub frame_ms: f64,
-    /// The last messages (exports, screenshots).
+    /// The last messages (exports, screenshots), each shown for [`NOTICE_S`].
     pub notices: Vec<String>,
+    /// When each notice was first shown (egui's clock).
+    notice_times: Vec<f64>,
     /// Drawn by `quadgait capture`, not a live window: the status bar says so instead of showing
     /// rates that do not exist there.
     pub offscreen: bool,
@@ -136,6 +147,10 @@ pub struct UiState {
     /// Whether the swings of this run have been in the air (the rule's premise), from every
     /// sample the panel was given.
     premise: PremiseStats,
+    /// The 3D view's overlays and the joint table, as switched on.
+    pub overlays: inspect::Overlays,
+    /// The robot file typed into the picker's path field.
+    pub robot_path: String,
     /// When the body lay tipped over, `(from, to)` s; the last is open while it still lies so.
     falls: status::Falls,
 }
@@ -166,6 +181,7 @@ impl UiState {
             steps_per_s: 0.0,
             frame_ms: 0.0,
             notices: Vec::new(),
+            notice_times: Vec::new(),
             offscreen: false,
             view_px: (640, 480),
             cycles: Vec::new(),
@@ -180,6 +196,8 @@ impl UiState {
             premise: PremiseStats::new(contact_threshold_n),
             numerics_caveat: None,
             falls: status::Falls::default(),
+            overlays: inspect::Overlays::default(),
+            robot_path: String::new(),
             rule: quadgait_core::model::config::ControllerKind::Paper,
         }
     }
@@ -234,7 +252,14 @@ impl UiState {
             ui.ctx().set_zoom_factor(self.ui_scale);
         }
         self.shortcuts(ui.ctx(), &mut actions);
-        egui::Panel::top("status").show(ui, |ui| self.status_bar(ui));
+        egui::Panel::top("status").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                self.status_bar(ui);
+                ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                    self.file_controls(ui, &mut actions)
+                });
+            });
+        });
         egui::Panel::right("controls")
             .resizable(false)
             .exact_size(300.0)
@@ -288,11 +313,7 @@ impl UiState {
     }
 
     fn controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        if let Some(caveat) = &self.numerics_caveat {
-            let [r, g, b] = quadgait_run::style::CAUTION_RGB;
-            ui.label(RichText::new(caveat).color(Color32::from_rgb(r, g, b)));
-            ui.separator();
-        }
+        self.caveat_banner(ui);
         self.gait_heading(ui);
         self.premise_line(ui);
         ui.separator();
@@ -303,14 +324,24 @@ impl UiState {
         self.push_controls(ui, actions);
         ui.separator();
         self.view_controls(ui, actions);
-        ui.separator();
-        self.file_controls(ui, actions);
-        ui.separator();
-        ui.label(
-            RichText::new("Space pause/resume · → step · Backspace reset · F11 fullscreen")
-                .small()
-                .weak(),
-        );
+    }
+
+    /// The robot's numerics caveat, in a space of its own that is kept when there is none, so
+    /// loading another robot moves no button.
+    fn caveat_banner(&self, ui: &mut egui::Ui) {
+        let size = egui::vec2(ui.available_width(), CAVEAT_BANNER_HEIGHT);
+        ui.allocate_ui_with_layout(size, egui::Layout::top_down(egui::Align::Min), |ui| {
+            ui.set_min_size(size);
+            ui.set_max_size(size);
+            if let Some(caveat) = &self.numerics_caveat {
+                let [r, g, b] = quadgait_run::style::CAUTION_RGB;
+                ui.label(
+                    RichText::new(caveat)
+                        .small()
+                        .color(Color32::from_rgb(r, g, b)),
+                );
+            }
+        });
     }
 
     /// Pause, step, reset, fast-forward and the speed.
@@ -358,8 +389,12 @@ impl UiState {
 
     /// The camera, the UI scale and fullscreen.
     fn view_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        ui.heading("View");
+        ui.heading("View").on_hover_text(
+            "drag: orbit · scroll: zoom · Ctrl+drag: pull\n\
+             Space pause/resume · → step · Backspace reset · F11 fullscreen",
+        );
         ui.checkbox(&mut self.camera.follow, "camera follows the robot");
+        self.overlay_controls(ui);
         ui.horizontal_wrapped(|ui| {
             for (name, p) in [
                 ("side", CameraPreset::Side),
@@ -374,7 +409,7 @@ impl UiState {
                 }
             }
         });
-        ui.label(RichText::new("drag: orbit · scroll: zoom").weak());
+
         ui.horizontal(|ui| {
             ui.add(egui::Slider::new(&mut self.ui_scale, 0.75..=2.0).text("UI scale"));
             if ui
@@ -387,30 +422,55 @@ impl UiState {
         });
     }
 
-    /// Screenshot, CSV export, recording, and the latest notices.
+    /// Screenshot, CSV export and recording, right to left at the end of the status bar.
     fn file_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        ui.horizontal(|ui| {
-            if ui.button("screenshot").clicked() {
-                actions.push(Action::Screenshot);
-            }
-            if ui.button("export CSV").clicked() {
-                actions.push(Action::ExportCsv);
-            }
-            let record = if self.recording {
-                "■ stop recording"
-            } else {
-                "● record"
-            };
-            if ui
-                .button(record)
-                .on_hover_text("write the window as an animated GIF")
-                .clicked()
-            {
-                actions.push(Action::ToggleRecord);
-            }
-        });
-        for n in self.notices.iter().rev().take(3) {
-            ui.label(RichText::new(n).small());
+        let record = if self.recording {
+            "■ stop recording"
+        } else {
+            "● record"
+        };
+        if ui
+            .button(record)
+            .on_hover_text("write the window as an animated GIF (it plays at the speed watched)")
+            .clicked()
+        {
+            actions.push(Action::ToggleRecord);
+        }
+        if ui.button("export CSV").clicked() {
+            actions.push(Action::ExportCsv);
+        }
+        if ui.button("screenshot").clicked() {
+            actions.push(Action::Screenshot);
+        }
+    }
+
+    /// The latest notices (a file written, a robot loaded), each for [`NOTICE_S`], over the
+    /// bottom of the 3D view so they move nothing.
+    fn draw_notices(&mut self, ui: &egui::Ui, rect: egui::Rect) {
+        let now = ui.input(|i| i.time);
+        self.notice_times.resize(self.notices.len(), now);
+        let recent: Vec<&String> = self
+            .notices
+            .iter()
+            .zip(&self.notice_times)
+            .rev()
+            .filter(|(_, t)| now - **t < NOTICE_S)
+            .map(|(n, _)| n)
+            .take(3)
+            .collect();
+        for (k, n) in recent.iter().enumerate() {
+            let at = rect.left_bottom() + egui::vec2(8.0, -8.0 - 16.0 * k as f32);
+            ui.painter().text(
+                at,
+                egui::Align2::LEFT_BOTTOM,
+                n.as_str(),
+                egui::FontId::proportional(13.0),
+                Color32::from_rgb(20, 20, 20),
+            );
+        }
+        if !recent.is_empty() {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_secs(1));
         }
     }
 
@@ -439,6 +499,8 @@ impl UiState {
             let view_proj = self.camera.view_proj(rect.aspect_ratio());
             perturb::draw_force_arrows(ui.painter(), rect, view_proj, snapshot);
         }
+        self.draw_overlays(ui.painter(), rect);
+        self.draw_notices(ui, rect);
         if self.pull(ui, &response, rect, actions) {
             return;
         }

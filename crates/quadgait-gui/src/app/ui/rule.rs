@@ -15,7 +15,7 @@ impl UiState {
             ControllerKind::Paper => self.paper_controls(ui, actions),
             ControllerKind::Tegotae => self.tegotae_controls(ui, actions),
         }
-        robot_buttons(ui, actions);
+        robot_buttons(ui, actions, &mut self.robot_path);
     }
 
     fn paper_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
@@ -25,16 +25,30 @@ impl UiState {
             self.params.omega0_deg_s()
         ));
         ui.horizontal(|ui| {
-            if ui.button("paper: walk 0.99°").clicked() {
-                self.params = GaitParams::PAPER_WALK;
+            let walk = GaitParams::PAPER_WALK;
+            let trot = GaitParams::PAPER_TROT;
+            let hint = |what: &str, p: GaitParams| super::presets::tooltip(what, p.theta_deg);
+            let paper_walk = "the paper's walk condition (Fig. 12: θ′ = 0.99°); on this body:";
+            if ui
+                .button("paper: walk 0.99°")
+                .on_hover_text(hint(paper_walk, walk))
+                .clicked()
+            {
+                self.params = walk;
             }
-            if ui.button("trot 1.09°").clicked() {
-                self.params = GaitParams::PAPER_TROT;
+            let paper_trot = "the paper's trot condition (Fig. 12: θ′ = 1.09°); on this body:";
+            if ui
+                .button("trot 1.09°")
+                .on_hover_text(hint(paper_trot, trot))
+                .clicked()
+            {
+                self.params = trot;
             }
         });
         ui.horizontal_wrapped(|ui| {
             for demo in DEMOS {
-                if ui.button(demo.label).on_hover_text(demo.hint).clicked() {
+                let hint = super::presets::tooltip(demo.hint, demo.theta_deg);
+                if ui.button(demo.label).on_hover_text(hint).clicked() {
                     self.params = GaitParams {
                         theta_deg: demo.theta_deg,
                         ..GaitParams::PAPER_WALK
@@ -84,16 +98,15 @@ struct Demo {
 const DEMOS: [Demo; 2] = [
     Demo {
         label: "walk, held (1-it. robot 0.38°)",
-        hint: "restart on assets/robot-one-iteration.toml at 0.38°, 120 s simulated first: its \
-               walk (from ≈ 66 s) exists only at rapier's one-iteration solve",
+        hint: "restart on assets/robot-one-iteration.toml at 0.38°, 120 s simulated first (its \
+               walk exists only at rapier's one-iteration solve):",
         robot: RobotConfig::one_iteration_path,
         theta_deg: GaitParams::LOW_BAND_THETA_DEG,
         warm_start_s: 120.0,
     },
     Demo {
         label: "trot, held (1.40°)",
-        hint: "restart on the default robot at 1.40°, 60 s simulated first: its converged trot \
-               forms within ≈ 7 s",
+        hint: "restart on the default robot at 1.40°, 60 s simulated first (its converged trot):",
         robot: RobotConfig::default_path,
         theta_deg: GaitParams::HIGH_BAND_THETA_DEG,
         warm_start_s: 60.0,
@@ -123,18 +136,31 @@ fn rule_sliders(ui: &mut egui::Ui, values: &mut impl RuleValues) -> bool {
     dragging
 }
 
-fn robot_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+/// The shipped robots by name (`assets/robot*.toml`, compiled into the binary).
+pub fn shipped_robots() -> Vec<&'static str> {
+    quadgait_core::model::assets::SHIPPED
+        .iter()
+        .map(|(name, _)| *name)
+        .filter(|n| n.starts_with("robot") && n.ends_with(".toml"))
+        .collect()
+}
+
+/// Restart on a shipped robot picked by name, or on a TOML file given by its path.
+fn robot_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>, robot_path: &mut String) {
+    let restart = |robot: std::path::PathBuf| {
+        Action::Restart(Restart {
+            robot,
+            params: None,
+            warm_start_s: 0.0,
+        })
+    };
     ui.horizontal(|ui| {
         if ui
             .button("default robot")
             .on_hover_text("assets/robot.toml: 4 solver iterations; trots, never walks")
             .clicked()
         {
-            actions.push(Action::Restart(Restart {
-                robot: RobotConfig::default_path(),
-                params: None,
-                warm_start_s: 0.0,
-            }));
+            actions.push(restart(RobotConfig::default_path()));
         }
         if ui
             .button("1-iteration robot")
@@ -144,11 +170,31 @@ fn robot_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
             )
             .clicked()
         {
-            actions.push(Action::Restart(Restart {
-                robot: RobotConfig::one_iteration_path(),
-                params: None,
-                warm_start_s: 0.0,
-            }));
+            actions.push(restart(RobotConfig::one_iteration_path()));
+        }
+    });
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_id_salt("robot picker")
+            .selected_text("shipped robot…")
+            .show_ui(ui, |ui| {
+                for name in shipped_robots() {
+                    if ui.selectable_label(false, name).clicked() {
+                        let dir = quadgait_core::model::assets::shipped_dir();
+                        actions.push(restart(dir.join(name)));
+                    }
+                }
+            })
+            .response
+            .on_hover_text("restart on one of the robots shipped in assets/ (docs/cli.md lists what each shows)");
+    });
+    ui.horizontal(|ui| {
+        let field = egui::TextEdit::singleline(robot_path)
+            .hint_text("or a robot TOML path")
+            .desired_width(200.0);
+        let edited = ui.add(field);
+        let enter = edited.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if (ui.button("open").clicked() || enter) && !robot_path.trim().is_empty() {
+            actions.push(restart(std::path::PathBuf::from(robot_path.trim())));
         }
     });
 }
