@@ -149,10 +149,56 @@ impl ParamArgs {
         all
     }
 
-    /// Loads the robot named by `--robot` (or the default), with every config change applied.
+    /// Loads the robot named by `--robot` (or the default), with every config change applied;
+    /// a flag of a rule the robot does not run is refused ([`ParamArgs::foreign_rule_param`]).
     pub fn load_robot(&self) -> Result<Robot> {
         let path = self.robot.clone().unwrap_or_else(RobotConfig::default_path);
-        Ok(Robot::load_with(&path, &self.config_overrides())?)
+        let robot = Robot::load_with(&path, &self.config_overrides())?;
+        if let Some(why) = self.foreign_rule_param(&[], robot.config.controller.kind) {
+            return Err(super::exit::Usage::from_msg(why));
+        }
+        Ok(robot)
+    }
+
+    /// A flag (`--omega-rad-s`, `--sigma-tegotae`) or swept key (`--param omega_rad_s=…`) of a
+    /// rule other than `kind`, the one that runs: it would be ignored, and rows labelled with a
+    /// value that changed nothing. Names it and the rule that runs.
+    pub fn foreign_rule_param(
+        &self,
+        axes: &[quadgait_run::run::sweep::SweepAxis],
+        kind: quadgait_core::model::config::ControllerKind,
+    ) -> Option<String> {
+        let flags = [
+            ("--omega-rad-s", "omega_rad_s", self.omega_rad_s.is_some()),
+            (
+                "--sigma-tegotae",
+                "sigma_tegotae",
+                self.sigma_tegotae.is_some(),
+            ),
+        ];
+        let given = flags
+            .iter()
+            .filter(|f| f.2)
+            .map(|f| (f.0.to_owned(), f.1.to_owned()))
+            .chain(
+                axes.iter()
+                    .map(|a| (format!("--param {}", a.key), a.key.clone())),
+            );
+        for (flag, key) in given {
+            let owner = quadgait_core::controller::rule::RULES
+                .iter()
+                .find(|r| r.param(&key).is_some());
+            if let Some(rule) = owner.filter(|r| r.kind != kind) {
+                return Some(format!(
+                    "{flag} is a parameter of the {} rule, and this robot runs the {} rule, which \
+                     would ignore it; add --controller {} or leave it out",
+                    rule.kind.name(),
+                    kind.name(),
+                    rule.kind.name()
+                ));
+            }
+        }
+        None
     }
 }
 
@@ -378,7 +424,10 @@ pub(super) fn parse_checked(s: &str, valid: fn(f64) -> bool, why: &str) -> Resul
     if valid(v) {
         Ok(v)
     } else {
-        Err(Malformed(format!("{why}, got {v}")))
+        Err(Malformed(format!(
+            "{why}, got {}",
+            quadgait_core::model::input::show_number(v)
+        )))
     }
 }
 
@@ -395,11 +444,14 @@ fn parse_sigma(s: &str) -> Result<f64, Malformed> {
 }
 
 fn parse_controller(s: &str) -> Result<ControllerKind, Malformed> {
-    ControllerKind::from_name(s).ok_or_else(|| {
-        Malformed(format!(
-            "controller must be 'paper' or 'tegotae', got '{s}'"
-        ))
-    })
+    // Exactly a rule's name: 'tegotae ' is a typo to point out, not a rule.
+    ControllerKind::from_name(s)
+        .filter(|k| k.name() == s)
+        .ok_or_else(|| {
+            Malformed(format!(
+                "controller must be 'paper' or 'tegotae', got '{s}'"
+            ))
+        })
 }
 
 fn parse_omega_rad_s(s: &str) -> Result<f64, Malformed> {
@@ -410,11 +462,15 @@ fn parse_sigma_tegotae(s: &str) -> Result<f64, Malformed> {
     parse_rule_param(s, "sigma_tegotae")
 }
 
+/// The shortest duration a run, sweep or bench may ask for: one 10 ms control step, the least
+/// that yields a row (1e-300 s ran no step and wrote a CSV every reader refuses).
+pub(super) const MIN_DURATION_S: f64 = 0.01;
+
 pub(super) fn parse_duration_s(s: &str) -> Result<f64, Malformed> {
     parse_checked(
         s,
-        |v| v > 0.0 && v <= 1.0e7,
-        "duration must be in (0, 1e7] seconds",
+        |v| (MIN_DURATION_S..=1.0e7).contains(&v),
+        "duration must be in [0.01, 1e7] seconds (at least one 10 ms control step)",
     )
 }
 

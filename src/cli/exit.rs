@@ -12,7 +12,7 @@
 use std::process::ExitCode;
 
 use quadgait_core::controller::rule::OutOfRange;
-use quadgait_core::model::input::Malformed;
+use quadgait_core::model::input::{Malformed, cut_for_error};
 use quadgait_core::model::{ConfigError, MeshError, RobotError};
 use quadgait_run::charts::ChartError;
 use quadgait_run::output::OutputError;
@@ -56,11 +56,14 @@ fn is_input(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         || cause.is::<RobotError>()
         || cause.is::<MeshError>()
         || cause.is::<SweepFileError>()
-        || cause.is::<Refused>()
         || cause.is::<Malformed>()
         || cause.is::<OutOfRange>()
     {
         return Some(true);
+    }
+    if let Some(e) = cause.downcast_ref::<Refused>() {
+        // A file of a sweep being written is refused as its held lock is: the run's failure.
+        return Some(!e.busy);
     }
     if let Some(e) = cause.downcast_ref::<OutputError>() {
         return Some(matches!(e, OutputError::Read { .. }));
@@ -84,4 +87,41 @@ fn is_input(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         return Some(e.is_input());
     }
     None
+}
+
+/// Longest text one error line quotes of a cause (a value echoed back is cut around the middle).
+const MAX_ERROR_CHARS: usize = 400;
+
+/// The error and its causes on one line: newlines folded, each cause cut to a readable length.
+pub fn one_line(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for cause in e.chain() {
+        let text = cut_for_error(
+            &cause.to_string().replace(['\n', '\r'], " "),
+            MAX_ERROR_CHARS,
+        );
+        if !parts.iter().any(|p| p.contains(&text)) {
+            parts.push(text);
+        }
+    }
+    parts.join(": ")
+}
+
+/// clap's own failure: help and version printed as clap prints them; a usage error as clap
+/// words it (exit 2), each line cut to a readable length.
+pub fn clap_failure(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        e.exit();
+    }
+    let text = e.render().to_string();
+    for line in text.lines() {
+        eprintln!("{}", cut_for_error(line, MAX_ERROR_CHARS));
+    }
+    ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2))
 }

@@ -109,18 +109,11 @@ pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
     let dir = config_path.parent().unwrap_or(std::path::Path::new("."));
     let mut inputs = vec![config_path.clone()];
     inputs.extend(quadgait_core::model::PartKind::ALL.map(|k| dir.join(robot.config.mesh_path(k))));
-    let policy = super::robot_inputs(&config_path, &robot.config);
-    for out in args.mjcf.iter().chain(&args.urdf) {
-        policy.check(out)?;
-    }
-    if let (Some(mjcf), Some(urdf)) = (&args.mjcf, &args.urdf)
-        && (mjcf == urdf || quadgait_run::output::same_file(mjcf, urdf))
-    {
-        return usage_error(&format!(
-            "--mjcf and --urdf name one file ({}): give each its own",
-            mjcf.display()
-        ));
-    }
+    claim_export_outputs(
+        super::robot_inputs(&config_path, &robot.config),
+        args.mjcf.as_deref(),
+        args.urdf.as_deref(),
+    )?;
     if let Some(urdf) = &args.urdf {
         let meshes = quadgait_run::output::urdf::write_urdf(&robot, params, urdf, &inputs)?;
         sayln!("wrote {} and {} hull meshes", urdf.display(), meshes.len());
@@ -151,6 +144,39 @@ pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
         dt_s * 1e3 / 5.0
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// Every file an export writes through the output policy, each claimed once: the MJCF, the URDF
+/// and each one's hull meshes (`STEM_meshes/PART.stl`), so neither model lands in the other's
+/// mesh folder nor on the other. An MJCF and a URDF of one stem share their meshes.
+fn claim_export_outputs(
+    mut outputs: quadgait_run::output::policy::Inputs,
+    mjcf: Option<&std::path::Path>,
+    urdf: Option<&std::path::Path>,
+) -> Result<()> {
+    use quadgait_run::output::mjcf::mesh_dir_of;
+    let meshes = |model: &std::path::Path| {
+        quadgait_core::model::PartKind::ALL
+            .map(|k| mesh_dir_of(model).join(format!("{}.stl", k.name())))
+    };
+    for model in mjcf.iter().chain(&urdf) {
+        outputs.claim(model)?;
+    }
+    let mut mesh_dirs: Vec<std::path::PathBuf> = Vec::new();
+    for model in mjcf.iter().chain(&urdf) {
+        let dir = mesh_dir_of(model);
+        if mesh_dirs
+            .iter()
+            .any(|d| quadgait_run::output::same_file(d, &dir))
+        {
+            continue;
+        }
+        for mesh in meshes(model) {
+            outputs.claim(&mesh)?;
+        }
+        mesh_dirs.push(dir);
+    }
+    Ok(())
 }
 
 /// Each run CSV through the analysis `quadgait run` and `sweep` use, as a sweep row.

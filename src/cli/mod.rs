@@ -134,26 +134,17 @@ pub fn main() -> ExitCode {
         );
         return ExitCode::FAILURE;
     }
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return exit::clap_failure(e),
+    };
     match dispatch(cli) {
         Ok(code) => with_stdout_checked(code),
         Err(e) => {
-            eprintln!("error: {}", one_line(&e));
+            eprintln!("error: {}", exit::one_line(&e));
             exit::exit_code(&e)
         }
     }
-}
-
-/// The error and its causes on one line.
-fn one_line(e: &anyhow::Error) -> String {
-    let mut parts: Vec<String> = Vec::new();
-    for cause in e.chain() {
-        let text = cause.to_string();
-        if !parts.iter().any(|p| p.contains(&text)) {
-            parts.push(text);
-        }
-    }
-    parts.join(": ")
 }
 
 fn dispatch(cli: Cli) -> Result<ExitCode> {
@@ -322,8 +313,11 @@ fn run(args: RunArgs) -> Result<ExitCode> {
         }
     })
     .context("cannot build the robot")?;
-    if let Some(w) = &mut writer {
-        w.flush()?;
+    if let Some(w) = &mut writer
+        && let Err(e) = w.flush()
+    {
+        drop_orphan_sidecar(args.out.as_deref());
+        return Err(e.into());
     }
     let wall_s = wall.elapsed().as_secs_f64();
     say(&run_summary(&result, &robot.config, wall_s));
@@ -342,15 +336,19 @@ fn run(args: RunArgs) -> Result<ExitCode> {
             ExitCode::FAILURE
         }
         Ending::SinkFailed(e) => {
-            // A CSV the full disk left without a whole row is gone: so is its sidecar.
-            if let Some(path) = args.out.as_ref().filter(|p| !p.exists()) {
-                let sidecar = quadgait_run::run::provenance::Provenance::sidecar_of(path);
-                let _ = std::fs::remove_file(sidecar);
-            }
-            eprintln!("error: {e}");
+            drop_orphan_sidecar(args.out.as_deref());
+            eprintln!("error: {}", exit::one_line(&anyhow::Error::from(e)));
             ExitCode::FAILURE
         }
     })
+}
+
+/// A run CSV the full disk left without a whole row is gone: so is its sidecar, so that the
+/// pair is whole or absent.
+fn drop_orphan_sidecar(out: Option<&std::path::Path>) {
+    if let Some(path) = out.filter(|p| !p.exists()) {
+        let _ = std::fs::remove_file(quadgait_run::run::provenance::Provenance::sidecar_of(path));
+    }
 }
 
 fn bench(args: BenchArgs) -> Result<ExitCode> {

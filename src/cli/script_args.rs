@@ -56,6 +56,21 @@ impl ScriptArgs {
                 "--change sets the paper rule's theta', T1, sigma'; this robot runs tegotae".into(),
             );
         }
+        if let Some(early) = self.pushes.iter().find(|p| p.at_s < self.warm_start_s) {
+            return Some(format!(
+                "--push at {} s is inside the warm start (0 to {} s), which is not recorded; \
+                 push at or after {} s",
+                early.at_s, self.warm_start_s, self.warm_start_s
+            ));
+        }
+        let dt_s = robot.config.physics.dt_ms * 1e-3;
+        if let Some((a, b)) = self.script().overlapping_pushes(dt_s) {
+            return Some(format!(
+                "--push at {} s starts before the push at {} s ends ({} s later): the later \
+                 would cut it short; give pushes that do not overlap",
+                b.at_s, a.at_s, a.duration_s
+            ));
+        }
         if let Some(late) = self.pushes.iter().find(|p| p.at_s >= end_s) {
             return Some(format!(
                 "--push at {} s is not before the end of the run ({end_s} s)",

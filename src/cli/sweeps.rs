@@ -8,6 +8,12 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
     use quadgait_run::run::sweep_run::{append_log, run_sweep};
     let plan = sweep_plan(&args)?;
     refuse_sweep_outputs_over_inputs(&plan)?;
+    let kind = RobotConfig::load_with(&plan.robot_path, &plan.overrides)?
+        .controller
+        .kind;
+    if let Some(why) = args.params.foreign_rule_param(&args.axes, kind) {
+        return Err(Usage::from_msg(why));
+    }
     let stop = stop_flag();
     let bar = progress_bar(args.quiet);
     let wall = Instant::now();
@@ -146,14 +152,28 @@ fn finish_sweep(
 /// device or one of the robot's inputs (a mesh that happens to be named `fig12.png` there).
 fn refuse_sweep_outputs_over_inputs(plan: &quadgait_run::run::sweep_run::SweepPlan) -> Result<()> {
     let config = RobotConfig::load_with(&plan.robot_path, &plan.overrides)?;
+    // The folder itself: something there that is no folder (a file, a FIFO, a link to a
+    // file) is refused as an output is, not failed on when the folder cannot be made.
+    if std::fs::symlink_metadata(&plan.out_dir).is_ok()
+        && !std::fs::metadata(&plan.out_dir).is_ok_and(|m| m.is_dir())
+    {
+        return Err(quadgait_run::output::policy::Refused {
+            path: plan.out_dir.clone(),
+            why: "exists and is not a folder; a sweep writes a folder of files".into(),
+            busy: false,
+        }
+        .into());
+    }
     let inputs = super::robot_inputs(&plan.robot_path, &config);
     let table = plan.out_dir.join(plan.shard.file_name());
     inputs.check_with_sidecar(&table)?;
     let mut lock = table.file_name().unwrap_or_default().to_os_string();
     lock.push(".lock");
-    for name in ["sweep.log", "fig12.png", "heatmap.png", "ensemble.csv"] {
+    for name in ["fig12.png", "heatmap.png", "ensemble.csv"] {
         inputs.check_with_sidecar(&plan.out_dir.join(name))?;
     }
+    // Shards of one sweep share its log: a live shard does not refuse it to another.
+    inputs.check_shared_log(&plan.out_dir.join("sweep.log"))?;
     inputs.check(&table.with_file_name(lock))?;
     Ok(())
 }
@@ -265,9 +285,15 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
         .unwrap_or_else(RobotConfig::default_path);
     let user_overrides = args.params.config_overrides();
     let config = RobotConfig::load_with(&robot_path, &user_overrides)?;
+    if let Some(why) = args.params.foreign_rule_param(&[], config.controller.kind) {
+        return Err(Usage::from_msg(why));
+    }
     let settings = refinements(&config);
-    let stop = stop_flag();
-    let mut tables = Vec::new();
+    let report = args.out.join("convergence.txt");
+    // Every setting's config and every file of every sub-sweep, and the report, are checked
+    // before the first condition runs: a setting out of range or an output the policy refuses
+    // fails at once, not hours later at the third setting.
+    let mut plans = Vec::new();
     for r in &settings {
         let overrides = [user_overrides.clone(), r.overrides.clone()].concat();
         let (axes, overrides) = ensemble_plan(args.ensemble, Vec::new(), overrides)?;
@@ -283,7 +309,14 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
             shard: Shard::ALL,
             out_dir: quadgait_run::run::convergence::sweep_dir(&args.out, r),
         };
-        match refined_sweep(&plan, r, &stop)? {
+        refuse_sweep_outputs_over_inputs(&plan).with_context(|| format!("setting {}", r.name))?;
+        plans.push(plan);
+    }
+    super::robot_inputs(&robot_path, &config).check(&report)?;
+    let stop = stop_flag();
+    let mut tables = Vec::new();
+    for (plan, r) in plans.iter().zip(&settings) {
+        match refined_sweep(plan, r, &stop)? {
             Some(rows) => tables.push(rows),
             None => {
                 eprintln!("interrupted: rerun the same command to resume");
@@ -305,7 +338,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
         args.duration_s,
         lines.join("\n")
     );
-    quadgait_run::output::write_text_atomic(&args.out.join("convergence.txt"), &text)?;
+    quadgait_run::output::write_text_atomic(&report, &text)?;
     say(&text);
     Ok(ExitCode::SUCCESS)
 }
@@ -376,10 +409,11 @@ fn draw_sweep_charts(
 }
 
 pub(super) fn merge(args: MergeArgs) -> Result<ExitCode> {
-    let inputs = quadgait_run::output::policy::Inputs::new(args.inputs.clone());
-    inputs.check_with_sidecar(&args.out)?;
+    let mut outputs = quadgait_run::output::policy::Inputs::new(args.inputs.clone());
+    outputs.claim_with_sidecar(&args.out)?;
     if let Some(chart) = &args.chart {
-        inputs.check(chart)?;
+        // A chart named as the table (or its sidecar) would replace it.
+        outputs.claim(chart)?;
         // Refused before the merge, not after its table is written.
         if !chart
             .extension()

@@ -113,3 +113,62 @@ pub fn one_condition_sweep(out: &std::path::Path) {
     let out = out.to_str().expect("utf-8 path");
     succeeds(&[&ONE_CONDITION_SWEEP[..], &["--out", out]].concat());
 }
+
+/// Every path under `dir`, folders included.
+pub fn entries(dir: &std::path::Path) -> std::collections::BTreeSet<std::path::PathBuf> {
+    let mut all = std::collections::BTreeSet::new();
+    let mut todo = vec![dir.to_owned()];
+    while let Some(d) = todo.pop() {
+        let Ok(list) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in list.flatten() {
+            let p = e.path();
+            if e.file_type().is_ok_and(|t| t.is_dir()) {
+                todo.push(p.clone());
+            }
+            all.insert(p);
+        }
+    }
+    all
+}
+
+/// Runs `quadgait` with `args`, killed after `limit` (a hang fails the test, naming the
+/// command, instead of blocking the test run); standard input is closed.
+pub fn quadgait_bounded(args: &[&str], limit: std::time::Duration) -> Output {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the quadgait binary runs");
+    // The pipes are drained on threads, so a chatty command cannot block on a full pipe.
+    let drain = |mut r: Box<dyn std::io::Read + Send>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            let _ = r.read_to_end(&mut bytes);
+            bytes
+        })
+    };
+    let out = drain(Box::new(child.stdout.take().expect("stdout")));
+    let err = drain(Box::new(child.stderr.take().expect("stderr")));
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{args:?} did not finish in {limit:?}: a hang");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    Output {
+        status,
+        stdout: out.join().unwrap_or_default(),
+        stderr: err.join().unwrap_or_default(),
+    }
+}

@@ -7,12 +7,11 @@
 //! The full filesystem is a 512 KiB tmpfs mounted for the test (Linux, as root: CI runs so).
 //! Where it cannot be mounted the test fails, saying why, unless `QUADGAIT_NO_MOUNT` is set.
 
-use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 
-use crate::common::{ONE_CONDITION_SWEEP, one_condition_sweep, quadgait, succeeds};
+use crate::common::{ONE_CONDITION_SWEEP, entries, one_condition_sweep, quadgait, succeeds};
 
 /// A small tmpfs, unmounted on drop.
 struct SmallFs {
@@ -65,25 +64,6 @@ impl Drop for SmallFs {
             .arg(self.dir.path())
             .status();
     }
-}
-
-/// Every path under `dir`.
-fn entries(dir: &Path) -> BTreeSet<PathBuf> {
-    let mut all = BTreeSet::new();
-    let mut todo = vec![dir.to_owned()];
-    while let Some(d) = todo.pop() {
-        let Ok(list) = std::fs::read_dir(&d) else {
-            continue;
-        };
-        for e in list.flatten() {
-            let p = e.path();
-            if e.file_type().is_ok_and(|t| t.is_dir()) {
-                todo.push(p.clone());
-            }
-            all.insert(p);
-        }
-    }
-    all
 }
 
 /// The inputs every command reads, made once: a robot written out, a run CSV, a sweep table.
@@ -227,6 +207,14 @@ fn assert_nothing_partial(fs: &Path, command: usize, args: &[String]) {
             "{args:?} left {}",
             p.display()
         );
+        // Whole pairs or nothing: a sidecar left is the sidecar of a table left.
+        if let Some(table) = name.strip_suffix(".meta.toml") {
+            assert!(
+                p.with_file_name(table).exists(),
+                "{args:?} left {} without its table",
+                p.display()
+            );
+        }
         if name.ends_with(".csv") {
             let text = std::fs::read_to_string(&p).expect("utf-8");
             assert!(

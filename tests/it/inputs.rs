@@ -131,7 +131,8 @@ fn a_capture_of_absurdly_many_frames_is_a_usage_error() {
         "--out",
         "x.png",
     ]);
-    assert_clean_failure(&o, 2, "frames");
+    // Refused by --every-s's floor (one control step) or by the frame count.
+    assert_clean_failure(&o, 2, "every-s");
 }
 
 #[test]
@@ -280,7 +281,8 @@ fn config_errors_name_the_key_the_type_and_the_line() {
     let bad = dir.path().join("bad.toml");
     std::fs::write(&bad, "# a robot\n[body]\nmass_kg = = 1\n").expect("write");
     let o = quadgait(&["run", "--robot", bad.to_str().expect("utf-8")]);
-    assert_clean_failure(&o, 2, "line 3 (in [body])");
+    assert_clean_failure(&o, 2, "line 3, column");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("(in [body])"));
 }
 
 #[test]
@@ -465,7 +467,7 @@ fn export_refuses_one_file_for_both_formats_and_a_vanishing_time_step_is_out_of_
     let x = dir.path().join("x.xml");
     let x = x.to_str().expect("utf-8");
     let o = quadgait(&["export", "--mjcf", x, "--urdf", x]);
-    assert_clean_failure(&o, 2, "name one file");
+    assert_clean_failure(&o, 2, "another output of this command");
     assert!(!Path::new(x).exists(), "nothing written");
     let o = quadgait(&["run", "--set", "physics.dt_ms=1e-300", "--duration-s", "1"]);
     assert_clean_failure(&o, 2, "physics.dt_ms");

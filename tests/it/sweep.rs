@@ -115,7 +115,9 @@ fn shards_merge_to_the_unsharded_table() {
         assert_eq!(out.rows.len(), 3);
         inputs.push(out.table);
     }
-    let (h, rows) = merge_tables(&inputs).expect("merge");
+    let keys = plan(dir.path(), Shard::ALL).param_keys();
+    let rows = merge_tables(&inputs, &keys).expect("merge");
+    let h = header(&keys);
     assert_eq!(rows, all.rows);
     let merged = dir.path().join("merged.csv");
     write_table(&merged, &h, &rows).expect("write");

@@ -62,25 +62,30 @@ pub fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
     format!(
         "{}{}",
         where_in(text, e.span()),
-        e.message().replace('\n', " ")
+        cut_for_error(&e.message().replace('\n', " "), 300)
     )
 }
 
-/// "line 12 (in [servo]): " for a byte range of `text`, or nothing where there is none.
+/// "line 12, column 5 (in [servo]): " for a byte range of `text`, or nothing where there is
+/// none.
 fn where_in(text: &str, span: Option<std::ops::Range<usize>>) -> String {
     let Some(span) = span else {
         return String::new();
     };
     let before = text.get(..span.start).unwrap_or(text);
     let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
     let section = before
         .lines()
         .rev()
         .map(str::trim)
         .find(|l| l.starts_with('[') && l.ends_with(']'));
     match section {
-        Some(s) => format!("line {line} (in {s}): "),
-        None => format!("line {line}: "),
+        Some(s) => format!(
+            "line {line}, column {column} (in {}): ",
+            cut_for_error(s, 60)
+        ),
+        None => format!("line {line}, column {column}: "),
     }
 }
 
@@ -124,4 +129,67 @@ pub fn show_number(v: f64) -> String {
     } else {
         format!("{v}")
     }
+}
+
+/// Longest line a table or run CSV may have (a sweep row is about 1 KB): a file that is one
+/// endless line (a device's zeros, NUL bytes) is refused at this length instead of being held
+/// whole in memory as one field.
+pub const MAX_LINE_BYTES: usize = 1 << 16;
+
+/// A reader that fails once a line grows past `max_bytes` without a newline, naming the line:
+/// what bounds a CSV reader's memory by the line, not by the file.
+#[derive(Debug)]
+pub struct LineBounded<R> {
+    inner: R,
+    max_bytes: usize,
+    line: usize,
+    line_bytes: usize,
+}
+
+impl<R: Read> LineBounded<R> {
+    /// `inner`, its lines bounded to `max_bytes`.
+    pub fn new(inner: R, max_bytes: usize) -> Self {
+        LineBounded {
+            inner,
+            max_bytes,
+            line: 1,
+            line_bytes: 0,
+        }
+    }
+}
+
+impl<R: Read> Read for LineBounded<R> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in &buf[..n] {
+            if b == b'\n' {
+                self.line += 1;
+                self.line_bytes = 0;
+            } else {
+                self.line_bytes += 1;
+                if self.line_bytes > self.max_bytes {
+                    return Err(refused(format!(
+                        "line {} is longer than {} KB: not a CSV file quadgait reads",
+                        self.line,
+                        self.max_bytes >> 10
+                    )));
+                }
+            }
+        }
+        Ok(n)
+    }
+}
+
+/// `text` cut to a readable length for an error line: its start and end around the count of
+/// bytes left out (an error echoing a 900 KB value says so in one line).
+pub fn cut_for_error(text: &str, max_chars: usize) -> String {
+    let chars = text.chars().count();
+    if chars <= max_chars {
+        return text.to_owned();
+    }
+    let half = max_chars / 2;
+    let head: String = text.chars().take(half).collect();
+    let tail: String = text.chars().skip(chars - half).collect();
+    let left_out = text.len() - head.len() - tail.len();
+    format!("{head}…[{left_out} bytes left out]…{tail}")
 }

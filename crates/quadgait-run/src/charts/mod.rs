@@ -308,13 +308,30 @@ where
     if let Err(e) = drawn {
         return Err(ChartError::Draw {
             path: path.to_owned(),
-            why: e.to_string(),
+            why: backend_why(&e),
         });
     }
-    root.present().map_err(|e| write_err(e.to_string()))?;
+    root.present().map_err(|e| write_err(backend_why(&e)))?;
     drop(root);
     tmp.commit().map_err(|e| write_err(e.to_string()))?;
     Ok(())
+}
+
+/// The bitmap backend's error type (plotters names it only through the backend).
+type BitmapError = <BitMapBackend<'static> as DrawingBackend>::ErrorType;
+
+/// A drawing failure in words: the I/O or encoder error itself ("No space left on device"),
+/// not the backend's Debug text (`ImageError(IoError(Custom {…}))`) its Display prints.
+fn backend_why(e: &DrawingAreaErrorKind<BitmapError>) -> String {
+    use plotters::drawing::DrawingAreaErrorKind as Area;
+    use plotters_backend::DrawingErrorKind as Backend;
+    match e {
+        Area::BackendError(Backend::DrawingError(BitmapError::IOError(io))) => io.to_string(),
+        Area::BackendError(Backend::DrawingError(BitmapError::ImageError(img))) => img.to_string(),
+        Area::BackendError(Backend::FontError(f)) => format!("font: {f}"),
+        Area::LayoutError => "the chart's layout does not fit".into(),
+        _ => "the bitmap backend failed".into(),
+    }
 }
 
 /// `[lo, hi]` widened by `pad` of its span on each side (at least `min_pad`).

@@ -60,10 +60,30 @@ pub fn write_text_pending(path: &Path, text: &str) -> Result<TempFile, OutputErr
         source,
     };
     let tmp = TempFile::beside(path, "").map_err(io)?;
-    std::fs::File::create(tmp.path())
+    tmp.create()
         .and_then(|mut f| f.write_all(text.as_bytes()).and_then(|()| f.sync_all()))
         .map_err(io)?;
     Ok(tmp)
+}
+
+/// Opens `path` for writing as a new file or a regular file truncated, never through a link
+/// (`O_NOFOLLOW`) and never waiting on a FIFO (`O_NONBLOCK`: no reader is an error): what closes
+/// the window between the output policy's check and the write for a file written in place.
+pub fn create_no_follow(path: &Path) -> std::io::Result<std::fs::File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.write(true).create(true).truncate(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_NOCTTY);
+    }
+    let file = options.open(path)?;
+    if !file.metadata()?.is_file() {
+        return Err(std::io::Error::other(
+            "is not a regular file; not writing into it",
+        ));
+    }
+    Ok(file)
 }
 
 /// A file being written beside its destination under a hidden temp name, renamed over the
@@ -92,6 +112,28 @@ impl TempFile {
     /// Where to write.
     pub fn path(&self) -> &Path {
         &self.tmp
+    }
+
+    /// Creates the temp file, which must not exist yet (`O_EXCL`, so nothing planted under its
+    /// name is written through).
+    pub fn create(&self) -> std::io::Result<std::fs::File> {
+        let open = || {
+            std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&self.tmp)
+        };
+        match open() {
+            // A regular file left by a killed process of the same pid is stale: replaced.
+            Err(e)
+                if e.kind() == std::io::ErrorKind::AlreadyExists
+                    && std::fs::symlink_metadata(&self.tmp).is_ok_and(|m| m.is_file()) =>
+            {
+                std::fs::remove_file(&self.tmp)?;
+                open()
+            }
+            other => other,
+        }
     }
 
     /// Where it goes once committed.

@@ -60,6 +60,8 @@ pub struct RunCsvWriter {
     flushed_bytes: u64,
     /// Bytes of whole rows written since.
     pending_bytes: u64,
+    /// Rows known to be in the file.
+    flushed_rows: u64,
     /// Why the first failed write failed, repeated by every later call.
     first_failure: Option<String>,
     rows: u64,
@@ -77,12 +79,14 @@ impl RunCsvWriter {
         // Never through a link, into a device, a FIFO or a folder (the app's export names its
         // file itself, so this is its output policy too).
         super::ensure_replaceable(path).map_err(io)?;
-        let file = File::create(path).map_err(io)?;
+        // And not through a link or into a FIFO planted since that check.
+        let file = super::create_no_follow(path).map_err(io)?;
         let mut w = RunCsvWriter {
             path: path.to_owned(),
             out: Some(BufWriter::new(file)),
             flushed_bytes: 0,
             pending_bytes: 0,
+            flushed_rows: 0,
             first_failure: None,
             rows: 0,
             tolerance_rad,
@@ -134,6 +138,7 @@ impl RunCsvWriter {
         match flushed {
             Ok(()) => {
                 self.flushed_bytes += std::mem::take(&mut self.pending_bytes);
+                self.flushed_rows = self.rows;
                 Ok(())
             }
             Err(e) => Err(self.failed(e)),
@@ -150,17 +155,38 @@ impl RunCsvWriter {
             .first_failure
             .as_deref()
             .unwrap_or("an earlier write failed");
-        std::io::Error::other(format!("{why}; the file keeps the rows written before"))
+        std::io::Error::other(why.to_owned())
+    }
+
+    /// What a failed writer left, in words for its error: the whole rows it kept, or nothing.
+    fn kept(&self) -> String {
+        if self.flushed_rows == 0 {
+            "the file was removed: it held no whole row".into()
+        } else {
+            format!("the file keeps its first {} whole rows", self.flushed_rows)
+        }
+    }
+
+    /// Whether the file was removed after a failed write (no whole row to keep).
+    pub fn removed(&self) -> bool {
+        self.first_failure.is_some() && self.flushed_rows == 0
     }
 
     /// After a failed write (a full disk): drops the buffer unwritten and cuts the file back to
     /// the rows known whole, so no row is left half written; a file without even its header
     /// whole is removed (nothing was computed that it could keep).
     fn failed(&mut self, source: std::io::Error) -> OutputError {
-        self.first_failure.get_or_insert_with(|| source.to_string());
+        if self.first_failure.is_none() {
+            self.first_failure = Some(format!("{source}; {}", self.kept()));
+        }
+        let source = std::io::Error::new(
+            source.kind(),
+            self.first_failure.clone().unwrap_or_default(),
+        );
         if let Some(out) = self.out.take() {
             let (file, _unwritten) = out.into_parts();
-            if self.flushed_bytes == 0 {
+            // A header without rows is a CSV every reader refuses: nothing to keep.
+            if self.flushed_rows == 0 {
                 drop(file);
                 let _ = std::fs::remove_file(&self.path);
             } else {
@@ -317,6 +343,10 @@ pub fn for_each_run_sample(
     let input =
         quadgait_core::model::input::open_input(path, quadgait_core::model::input::MAX_TABLE_BYTES)
             .map_err(|e| err(e.to_string()))?;
+    let input = quadgait_core::model::input::LineBounded::new(
+        input,
+        quadgait_core::model::input::MAX_LINE_BYTES,
+    );
     let mut rdr = csv::ReaderBuilder::new().flexible(true).from_reader(input);
     let header = rdr.headers().map_err(|e| err(e.to_string()))?;
     let Some(columns) = RunCsvColumns::of(header) else {

@@ -7,8 +7,11 @@ use std::path::{Path, PathBuf};
 use crate::output::OutputError;
 use crate::run::provenance::{Provenance, ProvenanceError, SettingsDiff};
 use crate::run::sweep::{
-    SweepAxis, SweepFileError, SweepRow, conditions, read_table, sort_rows, write_table_recorded,
+    SweepAxis, SweepFileError, SweepRow, condition_count, conditions, header, sort_rows,
+    write_table_recorded,
 };
+use crate::run::table_read::{CutLastLine, read_table_file};
+use quadgait_core::model::input::Malformed;
 
 /// What a merge wrote.
 #[derive(Debug)]
@@ -74,6 +77,24 @@ pub enum MergeError {
     /// The sidecars' plan cannot be read.
     #[error("the sidecar's plan (theta_deg, axes) is unreadable")]
     PlanUnreadable,
+    /// The sidecars' plan has more conditions than any sweep may plan.
+    #[error("the sidecar's plan: {0}")]
+    PlanTooLarge(Malformed),
+    /// A table's swept-key columns are not the axes its sidecar records.
+    #[error(
+        "{}: its columns sweep {} but its sidecar records the axes {}",
+        .input.display(),
+        keys(.columns),
+        keys(.axes)
+    )]
+    OtherAxes {
+        /// The table.
+        input: PathBuf,
+        /// The swept keys its columns name.
+        columns: Vec<String>,
+        /// The axes the sidecar records.
+        axes: Vec<String>,
+    },
     /// No input was given.
     #[error("no input tables")]
     NoInputs,
@@ -107,19 +128,33 @@ pub fn merge_shards(inputs: &[PathBuf], out: &Path) -> Result<MergeOutcome, Merg
         return Err(MergeError::OutIsInput(out.to_owned()));
     }
     let (provenance, notes) = joint_provenance(inputs)?;
-    let (header, rows) = merge_tables(inputs)?;
+    let (theta, axes) = plan_of(&provenance)?;
+    let axis_keys: Vec<String> = axes.iter().map(|a| a.key.clone()).collect();
+    let rows = merge_tables(inputs, &axis_keys)?;
     let have: BTreeSet<String> = rows.iter().map(SweepRow::key).collect();
-    let planned = planned_keys(&provenance)?;
-    if let Some(stray) = have.iter().find(|k| !planned.contains(*k)) {
+    let planned: Vec<String> = conditions(&theta, &axes).iter().map(|c| c.key()).collect();
+    let in_plan: BTreeSet<&String> = planned.iter().collect();
+    if let Some(stray) = have.iter().find(|k| !in_plan.contains(k)) {
         return Err(MergeError::NotInPlan(stray.clone()));
     }
+    // In the plan's order, so the first missing one named is the plan's first.
     let missing = planned.into_iter().filter(|k| !have.contains(k)).collect();
-    write_table_recorded(out, &header, &rows, &provenance)?;
+    // The canonical column order, whatever order the inputs' columns were in.
+    write_table_recorded(out, &header(&axis_keys), &rows, &provenance)?;
     Ok(MergeOutcome {
         rows,
         missing,
         notes,
     })
+}
+
+/// Keys as a message lists them.
+fn keys(k: &[String]) -> String {
+    if k.is_empty() {
+        "none".into()
+    } else {
+        k.join(", ")
+    }
 }
 
 /// The sidecar every input shares (the first's, the others checked against it), with notes on
@@ -151,24 +186,28 @@ fn joint_provenance(inputs: &[PathBuf]) -> Result<(Provenance, Vec<String>), Mer
     Ok((first.ok_or(MergeError::NoInputs)?, notes))
 }
 
-/// Merges tables with the same header: union by condition, sorted. Conditions present in more
-/// than one input must agree (the runs are deterministic), else it is an error.
-pub fn merge_tables(inputs: &[PathBuf]) -> Result<(Vec<String>, Vec<SweepRow>), MergeError> {
-    let mut header: Option<Vec<String>> = None;
+/// Merges tables whose swept-key columns are `axis_keys` (columns found by name, in any order):
+/// union by condition, sorted. Conditions present in more than one input must agree (the runs
+/// are deterministic), else it is an error; a table with a cut last line is refused.
+pub fn merge_tables(inputs: &[PathBuf], axis_keys: &[String]) -> Result<Vec<SweepRow>, MergeError> {
     let mut by_key: BTreeMap<String, SweepRow> = BTreeMap::new();
+    let mut premise: Option<bool> = None;
     for path in inputs {
-        let (h, rows) = read_table(path)?;
-        match &header {
-            None => header = Some(h),
-            Some(h0) if *h0 != h => {
-                return Err(MergeError::OtherColumns {
-                    input: path.clone(),
-                    first: inputs[0].clone(),
-                });
-            }
-            Some(_) => {}
+        let table = read_table_file(path, CutLastLine::Refuse)?;
+        if table.param_keys != axis_keys {
+            return Err(MergeError::OtherAxes {
+                input: path.clone(),
+                columns: table.param_keys,
+                axes: axis_keys.to_vec(),
+            });
         }
-        for r in rows {
+        if *premise.get_or_insert(table.has_premise) != table.has_premise {
+            return Err(MergeError::OtherColumns {
+                input: path.clone(),
+                first: inputs[0].clone(),
+            });
+        }
+        for r in table.rows {
             let k = r.key();
             if let Some(prev) = by_key.get(&k) {
                 if *prev != r {
@@ -182,14 +221,17 @@ pub fn merge_tables(inputs: &[PathBuf]) -> Result<(Vec<String>, Vec<SweepRow>), 
             by_key.insert(k, r);
         }
     }
-    let header = header.ok_or(MergeError::NoInputs)?;
+    if inputs.is_empty() {
+        return Err(MergeError::NoInputs);
+    }
     let mut rows: Vec<SweepRow> = by_key.into_values().collect();
     sort_rows(&mut rows);
-    Ok((header, rows))
+    Ok(rows)
 }
 
-/// The condition keys of the plan a sidecar records (`theta_deg` and `axes`).
-fn planned_keys(p: &Provenance) -> Result<Vec<String>, MergeError> {
+/// The plan a sidecar records (`theta_deg` and `axes`), checked against the condition cap
+/// before anything is expanded.
+fn plan_of(p: &Provenance) -> Result<(SweepAxis, Vec<SweepAxis>), MergeError> {
     let bad = || MergeError::PlanUnreadable;
     let values = |v: &toml::Value| -> Option<Vec<f64>> {
         v.as_array()?
@@ -221,5 +263,6 @@ fn planned_keys(p: &Provenance) -> Result<Vec<String>, MergeError> {
             values: a.get("values").and_then(values).ok_or_else(bad)?,
         });
     }
-    Ok(conditions(&theta, &axes).iter().map(|c| c.key()).collect())
+    condition_count(&theta, &axes).map_err(MergeError::PlanTooLarge)?;
+    Ok((theta, axes))
 }

@@ -77,6 +77,23 @@ impl Condition {
     }
 }
 
+/// Most conditions one sweep may plan (a 5000 s Fig. 12 has 151).
+pub const MAX_CONDITIONS: usize = 1_000_000;
+
+/// How many conditions θ' × `axes` span, or why they are too many ([`MAX_CONDITIONS`]): what
+/// every plan, typed or read from a sidecar, is checked against before it is expanded.
+pub fn condition_count(theta: &SweepAxis, axes: &[SweepAxis]) -> Result<usize, Malformed> {
+    std::iter::once(theta)
+        .chain(axes)
+        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+        .filter(|&n| n <= MAX_CONDITIONS)
+        .ok_or_else(|| {
+            Malformed(format!(
+                "the sweep plans more than {MAX_CONDITIONS} conditions; narrow a range"
+            ))
+        })
+}
+
 /// Every condition of θ' values × each axis, θ' outermost (the order rows are sorted in).
 pub fn conditions(theta: &SweepAxis, axes: &[SweepAxis]) -> Vec<Condition> {
     let mut out: Vec<Condition> = theta

@@ -96,10 +96,29 @@ impl Script {
         let mut due: Vec<(u64, RunEvent)> = self
             .events
             .iter()
-            .map(|e| (((e.at_s() / dt_s) - 1e-9).ceil().max(0.0) as u64, *e))
+            .map(|e| (start_step(e.at_s(), dt_s), *e))
             .collect();
         due.sort_by_key(|(step, _)| *step);
         ScriptCursor { due, next: 0 }
+    }
+
+    /// The first two pushes that overlap on the step grid of `dt_s` (the later starts on or
+    /// before the earlier's last step), if any: the simulation holds one push at a time, so the
+    /// later would cut the earlier short and every report of the earlier would overstate it.
+    pub fn overlapping_pushes(&self, dt_s: f64) -> Option<(Push, Push)> {
+        let mut pushes: Vec<(u64, Push)> = self
+            .events
+            .iter()
+            .filter_map(|e| match e {
+                RunEvent::Push(p) => Some((start_step(p.at_s, dt_s), *p)),
+                RunEvent::Change(_) => None,
+            })
+            .collect();
+        pushes.sort_by_key(|(step, _)| *step);
+        pushes.windows(2).find_map(|w| {
+            let ((a_step, a), (b_step, b)) = (w[0], w[1]);
+            (b_step < a_step + a.steps(dt_s).max(1)).then_some((a, b))
+        })
     }
 
     /// The events as the sidecar records them: `change = [...]`, `push = [...]` in the flags'
@@ -133,6 +152,11 @@ impl Script {
         events.sort_by(|a, b| a.at_s().total_cmp(&b.at_s()));
         events
     }
+}
+
+/// The step before which an event at `at_s` applies: the first that starts at or after it.
+fn start_step(at_s: f64, dt_s: f64) -> u64 {
+    ((at_s / dt_s) - 1e-9).ceil().max(0.0) as u64
 }
 
 /// Walks a script's events as a simulation steps.

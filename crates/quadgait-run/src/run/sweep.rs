@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 
 use crate::output::OutputError;
 use crate::run::experiment::{ConditionResult, Ending};
-use crate::run::premise_columns::{premise_cells, premise_from_cells, premise_header};
+use crate::run::premise_columns::{premise_cells, premise_header};
 use quadgait_core::analysis::premise::Premise;
 use quadgait_core::analysis::{Cycle, Gait};
 use quadgait_core::model::input::Malformed;
 
-pub use super::plan::{Condition, Shard, SweepAxis, conditions};
+pub use super::plan::{Condition, MAX_CONDITIONS, Shard, SweepAxis, condition_count, conditions};
 use super::plan::{condition_key, num};
 
 /// The result of one condition, as a row of `sweep.csv`.
@@ -224,71 +224,10 @@ impl SweepRow {
         r
     }
 
-    /// Parses a row written by [`SweepRow::to_record`] under `header`.
+    /// Parses a row written by [`SweepRow::to_record`] under `header`, as the strict reader
+    /// does ([`crate::run::table_read`]).
     pub fn from_record(header: &[String], rec: &[String]) -> Result<Self, Malformed> {
-        let col = |name: &str| -> Result<&str, Malformed> {
-            header
-                .iter()
-                .position(|h| h == name)
-                .and_then(|i| rec.get(i))
-                .map(String::as_str)
-                .ok_or_else(|| Malformed(format!("missing column {name}")))
-        };
-        let f = |name: &str| -> Result<f64, Malformed> {
-            col(name)?
-                .parse::<f64>()
-                .map_err(|_| Malformed(format!("column {name} is not a number")))
-        };
-        let param_keys = param_keys_of(header);
-        let mut params = Vec::new();
-        for k in &param_keys {
-            params.push((k.clone(), f(k)?));
-        }
-        let mut episodes = BTreeMap::new();
-        for g in Gait::ALL {
-            let first = col(&format!("first_{}_s", g.name()))?;
-            if first.is_empty() {
-                continue;
-            }
-            let longest_s = f(&format!("longest_{}_s", g.name()))?;
-            let cycles = col(&format!("longest_{}_cycles", g.name()))?
-                .parse::<usize>()
-                .map_err(|_| Malformed(format!("bad cycle count for {}", g.name())))?;
-            let first_s = first
-                .parse::<f64>()
-                .map_err(|_| Malformed(format!("bad first_{}_s", g.name())))?;
-            episodes.insert(
-                g,
-                GaitStats {
-                    first_s,
-                    longest_s,
-                    longest_cycles: cycles,
-                },
-            );
-        }
-        let mut cycle_fraction = [0.0; 6];
-        for (slot, g) in cycle_fraction.iter_mut().zip(Gait::ALL) {
-            *slot = f(&format!("frac_{}", g.name()))?;
-        }
-        let premise = premise_from_cells(|name| col(name).ok().map(str::to_owned))?;
-        let body_measured = !(col("mean_speed_m_s")?.is_empty() && col("fell")?.is_empty());
-        Ok(SweepRow {
-            theta_deg: f("theta_deg")?,
-            params,
-            omega0_deg_s: f("omega0_deg_s")?,
-            gaits: episodes.keys().copied().collect(),
-            episodes,
-            mean_speed_m_s: if body_measured {
-                f("mean_speed_m_s")?
-            } else {
-                f64::NAN
-            },
-            fell: col("fell")? == "1",
-            body_measured,
-            lf_cycles: f("lf_cycles")? as usize,
-            cycle_fraction,
-            premise,
-        })
+        crate::run::table_read::row_from_cells(header, rec)
     }
 
     /// The identity of the condition: θ' and every swept value, as written.
@@ -306,10 +245,10 @@ pub fn param_keys_of(header: &[String]) -> Vec<String> {
         .unwrap_or_default()
 }
 
-/// Errors reading a sweep table.
+/// Errors reading a sweep table: the input's fault (exit 2), each naming the file.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepFileError {
-    /// I/O.
+    /// The file cannot be opened or read, or is no table at all.
     #[error("cannot read {path}: {why}")]
     Read {
         /// The file.
@@ -317,44 +256,26 @@ pub enum SweepFileError {
         /// Why.
         why: String,
     },
+    /// A header name or a cell is missing, extra, empty or outside its column's domain.
+    #[error("{path}, line {line}, column {column}: {why}")]
+    Cell {
+        /// The file.
+        path: PathBuf,
+        /// The line, from 1 (the header).
+        line: u64,
+        /// The column's name (`-` for the whole line).
+        column: String,
+        /// What is wrong.
+        why: String,
+    },
 }
 
-/// Reads a `sweep.csv`: its header and rows.
+/// Reads a `sweep.csv`: its header as in the file and its rows, by column name and strictly
+/// ([`crate::run::table_read`]); a last line cut off mid-write is dropped (a resume reruns it).
 pub fn read_table(path: &Path) -> Result<(Vec<String>, Vec<SweepRow>), SweepFileError> {
-    let err = |why: String| SweepFileError::Read {
-        path: path.to_owned(),
-        why,
-    };
-    let text = quadgait_core::model::input::read_input_text(
-        path,
-        quadgait_core::model::input::MAX_TABLE_BYTES,
-    )
-    .map_err(|e| err(e.to_string()))?;
-    // Rows reach the file whole, newline last: a last line without one was cut off mid-write
-    // (a killed run, a full disk) and is dropped even where it still parses (it reruns).
-    let whole = match text.rfind('\n') {
-        Some(i) => &text[..=i],
-        None => "",
-    };
-    let mut rdr = csv::ReaderBuilder::new()
-        .flexible(false)
-        .from_reader(whole.as_bytes());
-    let header: Vec<String> = rdr
-        .headers()
-        .map_err(|e| err(e.to_string()))?
-        .iter()
-        .map(str::to_owned)
-        .collect();
-    let mut rows = Vec::new();
-    for (i, rec) in rdr.records().enumerate() {
-        // A run killed mid-write leaves at most one partial last line; skip it (it reruns).
-        let Ok(rec) = rec else { continue };
-        let rec: Vec<String> = rec.iter().map(str::to_owned).collect();
-        let row =
-            SweepRow::from_record(&header, &rec).map_err(|e| err(format!("row {}: {e}", i + 2)))?;
-        rows.push(row);
-    }
-    Ok((header, rows))
+    use crate::run::table_read::{CutLastLine, read_table_file};
+    let t = read_table_file(path, CutLastLine::Drop)?;
+    Ok((t.header, t.rows))
 }
 
 /// Sort key of a row: θ' then each swept value (the generation order of [`conditions`]).

@@ -355,22 +355,12 @@ fn axis_record(a: &SweepAxis) -> toml::Value {
     toml::Value::Table(t)
 }
 
-/// Most conditions one sweep may plan (a 5000 s Fig. 12 has 151).
-pub const MAX_CONDITIONS: usize = 1_000_000;
+pub use super::plan::MAX_CONDITIONS;
 
 /// Refuses a plan that sweeps a key twice (the rows would be labelled with values the later
 /// axis overrides) or has more than [`MAX_CONDITIONS`] conditions (before allocating them).
 fn check_plan(plan: &SweepPlan) -> Result<(), Malformed> {
-    let total = std::iter::once(&plan.theta)
-        .chain(&plan.axes)
-        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
-        .filter(|&n| n <= MAX_CONDITIONS)
-        .ok_or_else(|| {
-            Malformed(format!(
-                "the sweep plans more than {MAX_CONDITIONS} conditions; narrow a range"
-            ))
-        })?;
-    debug_assert!(total <= MAX_CONDITIONS);
+    super::plan::condition_count(&plan.theta, &plan.axes)?;
     let mut seen = BTreeSet::new();
     for a in std::iter::once(&plan.theta).chain(&plan.axes) {
         let name = quadgait_core::controller::rule_param(&a.key).map_or(a.key.as_str(), |p| p.key);
@@ -436,12 +426,18 @@ fn existing_rows(
     Ok((rows, notes))
 }
 
-/// Flushes a line to a log file beside the table (best effort).
+/// Flushes a line to a log file beside the table (best effort). Never through a link planted
+/// there since the output policy's check, and never waiting on a FIFO: such a log is skipped.
 pub fn append_log(dir: &Path, line: &str) {
-    if let Ok(mut f) = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(dir.join("sweep.log"))
+    let mut options = std::fs::OpenOptions::new();
+    options.create(true).append(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_NOCTTY);
+    }
+    if let Ok(mut f) = options.open(dir.join("sweep.log"))
+        && f.metadata().is_ok_and(|m| m.is_file())
     {
         let _ = writeln!(f, "{line}");
     }

@@ -85,6 +85,35 @@ pub fn lock_if_a_sweep_writes(out: &Path) -> Result<Option<std::fs::File>, LockE
     Ok(Some(file))
 }
 
+/// The holder of lock file `lock` as the messages name it ("pid 123"), if another open file
+/// holds it now; `None` for a lock no one holds, or that is no regular file (the policy refuses
+/// that on its own). Probed with a shared lock, taken and dropped at once: it never blocks, and
+/// never truncates or follows a link. Within one process a lock held on another descriptor
+/// reads as held too, so writers probe before they lock.
+pub(crate) fn live_holder(lock: &Path) -> Option<String> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_NOCTTY);
+    }
+    let file = options.open(lock).ok()?;
+    if !file.metadata().ok()?.is_file() {
+        return None;
+    }
+    match file.try_lock_shared() {
+        Err(std::fs::TryLockError::WouldBlock) => Some(holder(
+            // A pid is a few bytes; a lock file holding more names no one.
+            &quadgait_core::model::input::read_input_text(lock, 64)
+                .ok()
+                .map(|text| text.trim().to_owned())
+                .filter(|pid| !pid.is_empty()),
+        )),
+        _ => None,
+    }
+}
+
 /// A lock file that is a FIFO, device or folder is no lock: refused (the input's fault).
 fn refuse_unless_regular(file: &std::fs::File, path: &Path) -> Result<(), LockError> {
     let meta = file.metadata().map_err(io("open", path))?;
