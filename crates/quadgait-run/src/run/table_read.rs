@@ -214,6 +214,12 @@ fn text_cells(rec: &csv::ByteRecord) -> Result<Vec<String>, String> {
         .collect()
 }
 
+/// A cell's problem: its column's name and what is wrong.
+type CellError = (String, String);
+
+/// How a row reads one optional cell (a column's name, its domain).
+type OptionalCell<'a> = dyn Fn(&str, Domain) -> Result<Option<f64>, CellError> + 'a;
+
 /// Where each column of a table is.
 struct Columns {
     index: HashMap<String, usize>,
@@ -349,8 +355,8 @@ impl Columns {
     /// Each gait's first and longest episode: its three cells all filled or all empty.
     fn episodes(
         &self,
-        optional: &dyn Fn(&str, Domain) -> Result<Option<f64>, (String, String)>,
-    ) -> Result<BTreeMap<Gait, GaitStats>, (String, String)> {
+        optional: &OptionalCell<'_>,
+    ) -> Result<BTreeMap<Gait, GaitStats>, CellError> {
         let mut episodes = BTreeMap::new();
         for g in Gait::ALL {
             let first = format!("first_{}_s", g.name());
