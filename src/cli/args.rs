@@ -366,6 +366,10 @@ pub struct BenchArgs {
     pub repeats: u32,
     /// Simulated seconds per repeat.
     #[arg(long, default_value_t = 30.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
+    /// List the shipped robots: what each shows, whether its gaits are converged, its measured
+    /// gaits and the command that measured them.
+    #[arg(long, conflicts_with_all = ["robot", "write"])]
+    pub list: bool,
     pub seconds: f64,
     /// Measure the offscreen renderer instead: draw and read back frames, print `ms_per_frame`.
     #[arg(long)]

@@ -199,3 +199,32 @@ fn premise_lines(p: &Premise) -> String {
         or_na(p.cost_of_transport, &|v| format!("{v:.1}")),
     )
 }
+
+/// `quadgait robot --list`: each shipped robot, what it shows, whether its gaits are converged
+/// (the claim, with the figure its file's header records), its measured gaits and their source.
+pub fn catalogue_list() -> String {
+    use quadgait_core::model::catalogue::CATALOGUE;
+    let mut out = String::new();
+    for e in &CATALOGUE {
+        let note = e
+            .recorded_convergence()
+            .map(|r| r.note().to_owned())
+            .unwrap_or_default();
+        out.push_str(&format!(
+            "assets/{} ({})\n  shows:     {}\n  converged: {}{}{note}\n  gaits:     {}\n  source:    {} ({})\n",
+            e.file_name,
+            e.name,
+            e.shows,
+            e.convergence_cell(),
+            if note.is_empty() { "" } else { ": " },
+            e.measured_gaits,
+            e.source_command,
+            e.figures_at,
+        ));
+    }
+    out.push_str(
+        "converged: the same maintained gaits in >= 13 of 16 conditions at twice the solver \
+         iterations and at half the physics step (`quadgait convergence`)\n",
+    );
+    out
+}

@@ -81,7 +81,7 @@ fn both_gaits_emerge_on_the_both_gaits_variant() {
 
 /// The paper's order with the paper's constants (T1 = 20 ms, σ' = 8.0) on the one-iteration
 /// variant: walk at low θ', trot at high θ', nothing falling — at rapier's one-iteration solve,
-/// which is what makes its walk (docs/reproduction.md, "Convergence").
+/// which is what makes its walk (docs/reproduction.md, "Results per robot").
 #[test]
 fn walk_at_low_and_trot_at_high_theta_on_the_one_iteration_variant() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robot-one-iteration.toml");

@@ -3,6 +3,7 @@
 
 #[cfg(feature = "gui")]
 mod app;
+mod catalogue;
 mod charts;
 mod classifier;
 mod cli;

@@ -392,7 +392,7 @@ pub struct RobotConfig {
 
 impl RobotConfig {
     /// A warning for robots whose gaits are a property of the solver rather than of the body:
-    /// one solver iteration is not converged (docs/reproduction.md, "Convergence").
+    /// one solver iteration is not converged (docs/reproduction.md, "Results per robot").
     pub fn numerics_caveat(&self) -> Option<String> {
         (self.physics.solver_iterations < 2).then(|| {
             format!(

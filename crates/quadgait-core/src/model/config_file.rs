@@ -231,7 +231,7 @@ impl RobotConfig {
     }
 
     /// The one-iteration variant, `assets/robot-one-iteration.toml`: the body whose walk exists
-    /// only at rapier's one-iteration solve (docs/reproduction.md, "Convergence").
+    /// only at rapier's one-iteration solve (docs/reproduction.md, "Results per robot").
     pub fn one_iteration_path() -> PathBuf {
         Self::default_path().with_file_name("robot-one-iteration.toml")
     }

@@ -5,6 +5,7 @@
 
 pub mod assets;
 pub mod build;
+pub mod catalogue;
 pub mod config;
 mod config_file;
 pub mod input;

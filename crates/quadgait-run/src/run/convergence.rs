@@ -1,6 +1,6 @@
 //! Is a result physics or a property of the solver? The same sweep at the shipped numerics, at
 //! twice the solver iterations and at half the physics step; a condition counts as converged
-//! when all three maintain the same gaits (the standard of docs/reproduction.md, "Convergence").
+//! when all three maintain the same gaits (the standard of docs/reproduction.md, "Convergence: the standard").
 
 use std::path::{Path, PathBuf};
 
