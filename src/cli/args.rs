@@ -116,6 +116,19 @@ impl ParamArgs {
             .unwrap_or_else(quadgait_core::model::RobotConfig::default_path)
     }
 
+    /// [`ParamArgs::load_robot`] as the value a command passes down: read once, with what its
+    /// sidecar records ([`quadgait_core::model::ResolvedRobot`]).
+    pub fn load_resolved_robot(&self) -> Result<quadgait_core::model::ResolvedRobot> {
+        let robot = quadgait_core::model::ResolvedRobot::load(
+            &self.robot_path(),
+            &self.config_overrides(),
+        )?;
+        if let Some(why) = self.foreign_rule_param(&[], robot.robot.config.controller.kind) {
+            return Err(super::exit::Usage::from_msg(why));
+        }
+        Ok(robot)
+    }
+
     /// As the rule's parameters; θ' is the paper's walk condition unless given.
     pub fn params(&self) -> GaitParams {
         self.params_or(GaitParams::PAPER_WALK.theta_deg)
@@ -353,6 +366,10 @@ pub struct RobotArgs {
     /// and pass back with `--robot DIR/robot.toml`. Files already in DIR are not replaced.
     #[arg(long, value_name = "DIR", conflicts_with = "robot")]
     pub write: Option<PathBuf>,
+    /// List the shipped robots: what each shows, whether its gaits are converged, its measured
+    /// gaits and the command that measured them.
+    #[arg(long, conflicts_with_all = ["robot", "write"])]
+    pub list: bool,
 }
 
 /// `quadgait bench`.
@@ -366,10 +383,6 @@ pub struct BenchArgs {
     pub repeats: u32,
     /// Simulated seconds per repeat.
     #[arg(long, default_value_t = 30.0, value_parser = parse_duration_s, allow_negative_numbers = true)]
-    /// List the shipped robots: what each shows, whether its gaits are converged, its measured
-    /// gaits and the command that measured them.
-    #[arg(long, conflicts_with_all = ["robot", "write"])]
-    pub list: bool,
     pub seconds: f64,
     /// Measure the offscreen renderer instead: draw and read back frames, print `ms_per_frame`.
     #[arg(long)]

@@ -265,16 +265,18 @@ fn stop_flag() -> Arc<AtomicBool> {
 }
 
 fn run(args: RunArgs) -> Result<ExitCode> {
-    let robot = args.params.load_robot()?;
+    // Read once: the policy, the run and the sidecar see this one reading.
+    let resolved = args.params.load_resolved_robot()?;
+    let robot = &resolved.robot;
     let params = args.params.params();
     let script = args.script.script();
     let end_s = script.warm_start_s + args.duration_s;
-    if let Some(why) = args.script.problem(&robot, params, end_s) {
+    if let Some(why) = args.script.problem(robot, params, end_s) {
         return usage_error(&why);
     }
     if let Some(path) = &args.out {
         // Before the lock below: the policy probes a live sweep's lock, this one's included.
-        refuse_overwriting_inputs(path, &args.params.robot_path(), &robot.config)?;
+        refuse_overwriting_inputs(path, &resolved.path, &robot.config)?;
     }
     // A sweep writing the same table holds its lock; this run holds it too while it writes.
     let _sweep_lock = match &args.out {
@@ -283,9 +285,8 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     };
     let mut writer = match &args.out {
         Some(path) => {
-            let robot_path = args.params.robot_path();
             let mut p = quadgait_run::run::provenance::Provenance::new("run");
-            p.set_robot(&robot_path, &args.params.config_overrides())?;
+            p.set_resolved_robot(&resolved);
             p.set("theta_deg", params.theta_deg);
             p.set("t1_ms", params.t1_ms);
             p.set("sigma_ms_per_n", params.sigma_ms_per_n);
@@ -306,7 +307,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     };
     let stop = stop_flag();
     let wall = Instant::now();
-    let result = run_condition_scheduled(&robot, params, &script, args.duration_s, &stop, |s| {
+    let result = run_condition_scheduled(robot, params, &script, args.duration_s, &stop, |s| {
         match &mut writer {
             Some(w) => w.write(s),
             None => Ok(()),

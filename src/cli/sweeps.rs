@@ -2,15 +2,16 @@
 //! (shards into one table), and the charts drawn from a finished table.
 
 use super::*;
-use quadgait_core::model::ConfigOverride;
+use quadgait_core::model::{ConfigOverride, ResolvedRobot};
 
 pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
-    use quadgait_run::run::sweep_run::{append_log, run_sweep};
+    use quadgait_run::run::sweep_run::{append_log, run_sweep_resolved};
     let plan = sweep_plan(&args)?;
-    refuse_sweep_outputs_over_inputs(&plan)?;
-    let kind = RobotConfig::load_with(&plan.robot_path, &plan.overrides)?
-        .controller
-        .kind;
+    // The robot is read once here; the policy, the plan's conditions, the resume and the
+    // sidecars all see this one reading.
+    let robot = ResolvedRobot::load(&plan.robot_path, &plan.overrides)?;
+    refuse_sweep_outputs_over_inputs(&plan, &robot.robot.config)?;
+    let kind = robot.robot.config.controller.kind;
     if let Some(why) = args.params.foreign_rule_param(&args.axes, kind) {
         return Err(Usage::from_msg(why));
     }
@@ -18,7 +19,7 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
     let bar = progress_bar(args.quiet);
     let wall = Instant::now();
     let dir = args.out.clone();
-    let outcome = run_sweep(&plan, &stop, &|done, total, row| {
+    let outcome = run_sweep_resolved(&plan, &robot, &stop, &|done, total, row| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
         let line = format!(
@@ -48,7 +49,7 @@ pub(super) fn sweep(args: SweepArgs) -> Result<ExitCode> {
     for line in quadgait_run::run::sweep::summary_lines(&outcome.rows) {
         sayln!("  {line}");
     }
-    finish_sweep(&args, &plan, &outcome.rows)?;
+    finish_sweep(&args, &plan, &robot, &outcome.rows)?;
     if outcome.interrupted {
         eprintln!("interrupted: rerun the same command to resume");
         return Ok(ExitCode::from(130));
@@ -132,6 +133,7 @@ fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
 fn finish_sweep(
     args: &SweepArgs,
     plan: &quadgait_run::run::sweep_run::SweepPlan,
+    robot: &ResolvedRobot,
     rows: &[quadgait_run::run::sweep::SweepRow],
 ) -> Result<()> {
     if plan.shard.count > 1 {
@@ -143,15 +145,17 @@ fn finish_sweep(
         return Ok(());
     }
     if args.ensemble.members.is_some() {
-        write_ensemble_table(plan, rows)?;
+        write_ensemble_table(plan, robot, rows)?;
     }
     draw_sweep_charts(&args.out, &plan.param_keys(), rows)
 }
 
 /// Every file a sweep writes into its folder, through the output policy: none may be a link, a
 /// device or one of the robot's inputs (a mesh that happens to be named `fig12.png` there).
-fn refuse_sweep_outputs_over_inputs(plan: &quadgait_run::run::sweep_run::SweepPlan) -> Result<()> {
-    let config = RobotConfig::load_with(&plan.robot_path, &plan.overrides)?;
+fn refuse_sweep_outputs_over_inputs(
+    plan: &quadgait_run::run::sweep_run::SweepPlan,
+    config: &RobotConfig,
+) -> Result<()> {
     // The folder itself: something there that is no folder (a file, a FIFO, a link to a
     // file) is refused as an output is, not failed on when the folder cannot be made.
     if std::fs::symlink_metadata(&plan.out_dir).is_ok()
@@ -164,7 +168,7 @@ fn refuse_sweep_outputs_over_inputs(plan: &quadgait_run::run::sweep_run::SweepPl
         }
         .into());
     }
-    let inputs = super::robot_inputs(&plan.robot_path, &config);
+    let inputs = super::robot_inputs(&plan.robot_path, config);
     let table = plan.out_dir.join(plan.shard.file_name());
     inputs.check_with_sidecar(&table)?;
     let mut lock = table.file_name().unwrap_or_default().to_os_string();
@@ -250,6 +254,7 @@ fn ensemble_plan(
 /// members, with the sweep's provenance (`table = "ensemble"`); its lines on stdout.
 fn write_ensemble_table(
     plan: &quadgait_run::run::sweep_run::SweepPlan,
+    robot: &ResolvedRobot,
     rows: &[quadgait_run::run::sweep::SweepRow],
 ) -> Result<()> {
     use quadgait_run::run::ensemble::{ensembles, header};
@@ -262,7 +267,7 @@ fn write_ensemble_table(
     for c in &conditions {
         text += &(c.to_record().join(",") + "\n");
     }
-    let mut provenance = plan.provenance()?;
+    let mut provenance = plan.provenance_of(robot);
     provenance.set("table", "ensemble");
     provenance.write_with(&path, &text)?;
     sayln!("wrote {}", path.display());
@@ -284,11 +289,13 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
         .clone()
         .unwrap_or_else(RobotConfig::default_path);
     let user_overrides = args.params.config_overrides();
-    let config = RobotConfig::load_with(&robot_path, &user_overrides)?;
+    // Read once; each refined setting resolves its changes from this reading.
+    let robot = ResolvedRobot::load(&robot_path, &user_overrides)?;
+    let config = &robot.robot.config;
     if let Some(why) = args.params.foreign_rule_param(&[], config.controller.kind) {
         return Err(Usage::from_msg(why));
     }
-    let settings = refinements(&config);
+    let settings = refinements(config);
     let report = args.out.join("convergence.txt");
     // Every setting's config and every file of every sub-sweep, and the report, are checked
     // before the first condition runs: a setting out of range or an output the policy refuses
@@ -297,6 +304,8 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
     for r in &settings {
         let overrides = [user_overrides.clone(), r.overrides.clone()].concat();
         let (axes, overrides) = ensemble_plan(args.ensemble, Vec::new(), overrides)?;
+        // ensemble_plan appends to the user's changes, so the setting's own follow them.
+        let setting_robot = robot.with_overrides(&overrides[user_overrides.len()..])?;
         let plan = quadgait_run::run::sweep_run::SweepPlan {
             theta: SweepAxis::range("theta_deg", args.from_deg, args.to_deg, args.step_deg)?,
             axes,
@@ -309,14 +318,15 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
             shard: Shard::ALL,
             out_dir: quadgait_run::run::convergence::sweep_dir(&args.out, r),
         };
-        refuse_sweep_outputs_over_inputs(&plan).with_context(|| format!("setting {}", r.name))?;
-        plans.push(plan);
+        refuse_sweep_outputs_over_inputs(&plan, &setting_robot.robot.config)
+            .with_context(|| format!("setting {}", r.name))?;
+        plans.push((plan, setting_robot));
     }
-    super::robot_inputs(&robot_path, &config).check(&report)?;
+    super::robot_inputs(&robot_path, config).check(&report)?;
     let stop = stop_flag();
     let mut tables = Vec::new();
-    for (plan, r) in plans.iter().zip(&settings) {
-        match refined_sweep(plan, r, &stop)? {
+    for ((plan, setting_robot), r) in plans.iter().zip(&settings) {
+        match refined_sweep(plan, setting_robot, r, &stop)? {
             Some(rows) => tables.push(rows),
             None => {
                 eprintln!("interrupted: rerun the same command to resume");
@@ -347,13 +357,14 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<ExitCode> {
 /// interrupted.
 fn refined_sweep(
     plan: &quadgait_run::run::sweep_run::SweepPlan,
+    robot: &ResolvedRobot,
     r: &quadgait_run::run::convergence::Refinement,
     stop: &std::sync::atomic::AtomicBool,
 ) -> Result<Option<Vec<quadgait_run::run::sweep::SweepRow>>> {
-    use quadgait_run::run::sweep_run::{append_log, run_sweep};
+    use quadgait_run::run::sweep_run::{append_log, run_sweep_resolved};
     let wall = Instant::now();
     let dir = plan.out_dir.clone();
-    let outcome = run_sweep(plan, stop, &|done, total, row| {
+    let outcome = run_sweep_resolved(plan, robot, stop, &|done, total, row| {
         append_log(
             &dir,
             &format!("{done}/{total} theta {:.2}: {:?}", row.theta_deg, row.gaits),

@@ -24,6 +24,7 @@ mod kinematics;
 mod mass;
 mod mujoco;
 mod multibody_mass;
+mod one_load;
 mod outputs;
 mod perturb;
 mod premise;

@@ -534,7 +534,8 @@ fn sweep_routes_omega_and_sigma_into_the_tegotae_config() {
         shard: quadgait::run::sweep::Shard::ALL,
         out_dir: PathBuf::from("unused"),
     };
-    let base = Robot::load_with(&plan.robot_path, &plan.overrides).expect("robot");
+    let base =
+        quadgait::model::ResolvedRobot::load(&plan.robot_path, &plan.overrides).expect("robot");
     let c = Condition {
         index: 0,
         theta_deg: 0.99,

@@ -313,13 +313,28 @@ impl RobotConfig {
         path: &Path,
         overrides: &[ConfigOverride],
     ) -> Result<toml::Table, ConfigError> {
-        let text = read_input_text(path, MAX_CONFIG_BYTES).map_err(|source| ConfigError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
-        let mut table = Self::resolve(&text, path, overrides)?;
+        Self::resolved_table_of(&Self::read_text(path)?, path, overrides)
+    }
+
+    /// [`RobotConfig::resolved_table`] of a config's text already read from `path`.
+    pub fn resolved_table_of(
+        text: &str,
+        path: &Path,
+        overrides: &[ConfigOverride],
+    ) -> Result<toml::Table, ConfigError> {
+        let mut table = Self::resolve(text, path, overrides)?;
         insert_optional_defaults(&mut table);
         Ok(table)
+    }
+
+    /// The text of the config file at `path`, through the input policy; every config read goes
+    /// through here, so [`config_reads_of`] counts them.
+    pub fn read_text(path: &Path) -> Result<String, ConfigError> {
+        count_read(path);
+        read_input_text(path, MAX_CONFIG_BYTES).map_err(|source| ConfigError::Read {
+            path: path.to_owned(),
+            source,
+        })
     }
 
     /// Reads and validates a file.
@@ -329,10 +344,24 @@ impl RobotConfig {
 
     /// Reads a file, applies `overrides`, validates.
     pub fn load_with(path: &Path, overrides: &[ConfigOverride]) -> Result<Self, ConfigError> {
-        let text = read_input_text(path, MAX_CONFIG_BYTES).map_err(|source| ConfigError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
-        Self::from_toml_with(&text, path, overrides)
+        Self::from_toml_with(&Self::read_text(path)?, path, overrides)
     }
+}
+
+/// Reads of each config file so far in this process, by the path it was read as.
+static CONFIG_READS: std::sync::Mutex<Vec<(PathBuf, usize)>> = std::sync::Mutex::new(Vec::new());
+
+fn count_read(path: &Path) {
+    let mut reads = CONFIG_READS.lock().unwrap_or_else(|e| e.into_inner());
+    match reads.iter_mut().find(|(p, _)| p == path) {
+        Some((_, n)) => *n += 1,
+        None => reads.push((path.to_owned(), 1)),
+    }
+}
+
+/// How many times this process has read the config file at `path` (as given): a command reads
+/// its robot once ([`super::ResolvedRobot`]), and the tests hold it to that.
+pub fn config_reads_of(path: &Path) -> usize {
+    let reads = CONFIG_READS.lock().unwrap_or_else(|e| e.into_inner());
+    reads.iter().find(|(p, _)| p == path).map_or(0, |(_, n)| *n)
 }

@@ -64,7 +64,7 @@ pub const MAX_STL_BYTES: u64 = 64 * 1024 * 1024;
 /// ([`super::input::open_input`]). A binary STL must hold the triangles its header declares
 /// (84 + 50·count bytes): a header claiming billions of triangles is refused here rather than
 /// trusted by the parser's allocation.
-fn read_stl_bytes(path: &Path) -> Result<Vec<u8>, MeshError> {
+pub(crate) fn read_stl_bytes(path: &Path) -> Result<Vec<u8>, MeshError> {
     use std::io::Read;
     let unusable = |why: String| MeshError::Degenerate {
         path: path.to_owned(),
@@ -97,7 +97,12 @@ fn read_stl_bytes(path: &Path) -> Result<Vec<u8>, MeshError> {
 impl TriMesh {
     /// Reads an STL (ASCII or binary) whose coordinates are in millimetres.
     pub fn load_stl_mm(path: &Path) -> Result<Self, MeshError> {
-        let bytes = read_stl_bytes(path)?;
+        Self::from_stl_bytes_mm(path, read_stl_bytes(path)?)
+    }
+
+    /// Parses the STL bytes read from `path` (named in errors), coordinates in millimetres: a
+    /// caller that also hashes the file reads it once.
+    pub fn from_stl_bytes_mm(path: &Path, bytes: Vec<u8>) -> Result<Self, MeshError> {
         let indexed = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).map_err(|source| {
             MeshError::Corrupt {
                 path: path.to_owned(),

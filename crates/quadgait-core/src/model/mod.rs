@@ -11,12 +11,14 @@ mod config_file;
 pub mod input;
 pub mod mesh;
 mod ranges;
+mod resolved;
 mod servo_config;
 
 use std::path::Path;
 
 pub use config::RobotConfig;
-pub use config_file::{ConfigError, ConfigOverride};
+pub use config_file::{ConfigError, ConfigOverride, config_reads_of};
+pub use resolved::ResolvedRobot;
 pub use mesh::{MeshError, TriMesh};
 
 /// A leg, in the order the paper's figures use everywhere: LF, LH, RF, RH.

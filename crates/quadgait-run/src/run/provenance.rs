@@ -11,11 +11,9 @@
 
 use std::path::{Path, PathBuf};
 
-use sha2::{Digest, Sha256};
-
 use quadgait_core::analysis::Gait;
 use quadgait_core::analysis::recovery::{Outcome, Recovery};
-use quadgait_core::model::{ConfigOverride, PartKind, RobotConfig};
+use quadgait_core::model::{ConfigOverride, PartKind, ResolvedRobot};
 use quadgait_core::sim::Push;
 
 /// The commit this binary was built from (`build.rs`; "unknown" outside a git checkout).
@@ -75,31 +73,29 @@ impl Provenance {
 
     /// Records the robot: the config at `path` resolved with `overrides` (every value the run
     /// reads, the shipped defaults included) as `[settings.robot]`, a SHA-256 of each mesh file
-    /// as `[settings.meshes]`, and the path it came from in `[origin]`.
+    /// as `[settings.meshes]`, and the path it came from in `[origin]`. A command that has its
+    /// robot already records it with [`Provenance::set_resolved_robot`] instead of reading again.
     pub fn set_robot(
         &mut self,
         path: &Path,
         overrides: &[ConfigOverride],
     ) -> Result<(), ProvenanceError> {
-        let robot = |e: String| ProvenanceError::Robot(e);
-        let table =
-            RobotConfig::resolved_table(path, overrides).map_err(|e| robot(e.to_string()))?;
-        let config = RobotConfig::load_with(path, overrides).map_err(|e| robot(e.to_string()))?;
-        let dir = path.parent().unwrap_or(Path::new("."));
+        let robot = ResolvedRobot::load(path, overrides)
+            .map_err(|e| ProvenanceError::Robot(e.to_string()))?;
+        self.set_resolved_robot(&robot);
+        Ok(())
+    }
+
+    /// Records the robot this command read ([`Provenance::set_robot`]'s record, from the value).
+    pub fn set_resolved_robot(&mut self, robot: &ResolvedRobot) {
         let mut meshes = toml::Table::new();
-        for kind in PartKind::ALL {
-            let file = dir.join(config.mesh_path(kind));
-            let bytes = std::fs::read(&file)
-                .map_err(|e| robot(format!("cannot read {}: {e}", file.display())))?;
-            let digest = Sha256::digest(&bytes);
-            let hex: String = digest.iter().map(|b| format!("{b:02x}")).collect();
-            meshes.insert(kind.name().into(), format!("sha256:{hex}").into());
+        for (kind, hash) in PartKind::ALL.iter().zip(&robot.mesh_sha256) {
+            meshes.insert(kind.name().into(), hash.clone().into());
         }
         self.origin
-            .insert("robot_path".into(), path.display().to_string().into());
-        self.set("robot", toml::Value::Table(table));
+            .insert("robot_path".into(), robot.path.display().to_string().into());
+        self.set("robot", toml::Value::Table(robot.table.clone()));
         self.set("meshes", toml::Value::Table(meshes));
-        Ok(())
     }
 
     /// The sidecar of `table`: `FILE.meta.toml` beside it.

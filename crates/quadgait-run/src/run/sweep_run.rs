@@ -21,7 +21,7 @@ use crate::run::table_lock::lock_table;
 use quadgait_core::controller::{GaitParams, RuleValues};
 use quadgait_core::model::config::ControllerKind;
 use quadgait_core::model::input::Malformed;
-use quadgait_core::model::{ConfigOverride, Robot, RobotConfig, RobotError};
+use quadgait_core::model::{ConfigOverride, ResolvedRobot, Robot, RobotError};
 
 /// Everything a sweep needs to know.
 #[derive(Clone, Debug)]
@@ -75,17 +75,18 @@ impl SweepPlan {
         self.axes.iter().map(|a| a.key.clone()).collect()
     }
 
-    /// The rule's parameters and the robot of one condition.
+    /// The rule's parameters and the robot of one condition: `base_robot` (this plan's robot,
+    /// read once) with the condition's config values, resolved without reading the file again.
     pub fn build(
         &self,
-        base_robot: &Robot,
+        base_robot: &ResolvedRobot,
         c: &Condition,
     ) -> Result<(GaitParams, Robot), RobotError> {
         let mut params = GaitParams {
             theta_deg: c.theta_deg,
             ..self.base
         };
-        let mut overrides = self.overrides.clone();
+        let mut overrides = Vec::new();
         for (key, v) in &c.params {
             // A rule parameter goes where its rule keeps it: the paper's in the flags' values,
             // Tegotae's in the robot config (`[tegotae]`); any other key is a config key.
@@ -103,25 +104,36 @@ impl SweepPlan {
             .validate()
             .map_err(|e| RobotError::Config(e.into()))?;
         let robot = if overrides.is_empty() {
-            base_robot.clone()
+            base_robot.robot.clone()
         } else {
-            let config = RobotConfig::load_with(&self.robot_path, &overrides)?;
             Robot {
-                config,
-                meshes: base_robot.meshes.clone(),
+                config: base_robot.config_with(&overrides)?,
+                meshes: base_robot.robot.meshes.clone(),
             }
         };
         Ok((params, robot))
     }
 }
 
-/// Runs the plan. `progress` is called after each finished condition with (done, total).
+/// Runs the plan, reading its robot (`plan.robot_path` with `plan.overrides`) once.
+/// `progress` is called after each finished condition with (done, total).
 pub fn run_sweep(
     plan: &SweepPlan,
     stop: &AtomicBool,
     progress: &(dyn Fn(usize, usize, &SweepRow) + Sync),
 ) -> Result<SweepOutcome, SweepError> {
-    let base_robot = Robot::load_with(&plan.robot_path, &plan.overrides)?;
+    let robot = ResolvedRobot::load(&plan.robot_path, &plan.overrides)?;
+    run_sweep_resolved(plan, &robot, stop, progress)
+}
+
+/// [`run_sweep`] on the robot the command already read (`plan.robot_path` with
+/// `plan.overrides`): its conditions, resume and sidecar all use this one value.
+pub fn run_sweep_resolved(
+    plan: &SweepPlan,
+    base_robot: &ResolvedRobot,
+    stop: &AtomicBool,
+    progress: &(dyn Fn(usize, usize, &SweepRow) + Sync),
+) -> Result<SweepOutcome, SweepError> {
     check_plan(plan)?;
     let made_dir = !plan.out_dir.exists();
     std::fs::create_dir_all(&plan.out_dir).map_err(|source| SweepError::CreateDir {
@@ -129,7 +141,7 @@ pub fn run_sweep(
         source,
     })?;
     let table = plan.out_dir.join(plan.shard.file_name());
-    let outcome = sweep_into(plan, &base_robot, &table, stop, progress);
+    let outcome = sweep_into(plan, base_robot, &table, stop, progress);
     if outcome.is_err() && made_dir && !table.exists() {
         // A folder this sweep made and could not put a table in (a full disk) is not left
         // behind with only the lock file in it.
@@ -144,7 +156,7 @@ pub fn run_sweep(
 /// sorted table.
 fn sweep_into(
     plan: &SweepPlan,
-    base_robot: &Robot,
+    base_robot: &ResolvedRobot,
     table: &Path,
     stop: &AtomicBool,
     progress: &(dyn Fn(usize, usize, &SweepRow) + Sync),
@@ -159,7 +171,7 @@ fn sweep_into(
         plan.build(base_robot, c).map_err(condition_error(c))?;
     }
     let _lock = lock_table(table)?;
-    let (rows, notes) = resume(plan, table, &head, &mine)?;
+    let (rows, notes) = resume(plan, base_robot, table, &head, &mine)?;
     let done: BTreeSet<String> = rows.iter().map(SweepRow::key).collect();
     let todo: Vec<&Condition> = mine.iter().filter(|c| !done.contains(&c.key())).collect();
     let skipped = mine.len() - todo.len();
@@ -205,11 +217,12 @@ fn condition_error(c: &Condition) -> impl FnOnce(RobotError) -> SweepError {
 /// matter (another build wrote it).
 fn resume(
     plan: &SweepPlan,
+    robot: &ResolvedRobot,
     table: &Path,
     head: &[String],
     mine: &[Condition],
 ) -> Result<(Vec<SweepRow>, Vec<String>), SweepError> {
-    let provenance = plan.provenance()?;
+    let provenance = plan.provenance_of(robot);
     let (rows, notes) = existing_rows(table, head, &provenance, mine)?;
     write_table_recorded(table, head, &rows, &provenance)?;
     Ok((rows, notes))
@@ -219,7 +232,7 @@ fn resume(
 /// rows so far, and the first failure, which stops every worker.
 struct Workers<'a> {
     plan: &'a SweepPlan,
-    base_robot: &'a Robot,
+    base_robot: &'a ResolvedRobot,
     todo: Vec<&'a Condition>,
     table: &'a Path,
     stop: &'a AtomicBool,
@@ -330,10 +343,19 @@ fn append_row(
 
 impl SweepPlan {
     /// What decides this plan's rows: the resolved robot and meshes, the rule's fixed values,
-    /// the duration, and every condition's values (θ' and each axis).
+    /// the duration, and every condition's values (θ' and each axis). Reads the robot; a
+    /// command that has it uses [`SweepPlan::provenance_of`].
     pub fn provenance(&self) -> Result<Provenance, ProvenanceError> {
+        let robot = ResolvedRobot::load(&self.robot_path, &self.overrides)
+            .map_err(|e| ProvenanceError::Robot(e.to_string()))?;
+        Ok(self.provenance_of(&robot))
+    }
+
+    /// [`SweepPlan::provenance`] of the robot this plan runs, already read
+    /// (`self.robot_path` with `self.overrides`).
+    pub fn provenance_of(&self, robot: &ResolvedRobot) -> Provenance {
         let mut p = Provenance::new("sweep");
-        p.set_robot(&self.robot_path, &self.overrides)?;
+        p.set_resolved_robot(robot);
         p.set("t1_ms", self.base.t1_ms);
         p.set("sigma_ms_per_n", self.base.sigma_ms_per_n);
         p.set("duration_s", self.duration_s);
@@ -343,7 +365,7 @@ impl SweepPlan {
         p.set("theta_deg", self.theta.values.clone());
         let axes: Vec<toml::Value> = self.axes.iter().map(axis_record).collect();
         p.set("axes", axes);
-        Ok(p)
+        p
     }
 }
 
