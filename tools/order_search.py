@@ -27,7 +27,9 @@ the pruner says: the next stage's worst case adds settings and members to the mi
 quadgait refuses as configured (a trajectory point out of reach) is pruned at stage 1 with the
 reason kept. The study is an Optuna storage URL: `sqlite:///FILE.db` on one machine (a bare
 path means that), a PostgreSQL URL for several machines; a killed search resumes, and several
-workers (processes or machines) share one study. `--enqueue-shipped` queues the bodies that
+workers (processes or machines) share one study; make the study once before starting several
+workers on a new storage (any call does, e.g. `--report`: two processes creating a storage's
+tables at the same moment race). `--enqueue-shipped` queues the bodies that
 carry gaits, once the first rung has its bootstrap of trials, (the shipped robots, the sag/lift points that walk, interpolations along the sag
 axis between a trotting and a walking body) before the sampler draws.
 

@@ -66,7 +66,7 @@ impl Simulation {
         let (mut weighted, mut total) = (Vec3::ZERO, 0.0f32);
         for (_, rb) in self.world().bodies.iter() {
             let m = rb.mass();
-            weighted += Vec3::from(rb.center_of_mass()) * m;
+            weighted += rb.center_of_mass() * m;
             total += m;
         }
         if total > 0.0 {
@@ -83,7 +83,7 @@ impl Simulation {
                 .colliders
                 .get(self.handles().toes[leg.index()])
                 .map_or(Vec3::ZERO, |c| {
-                    let centre = Vec3::from(c.position().translation);
+                    let centre = c.position().translation;
                     Vec3::new(centre.x, centre.y, c.compute_aabb().mins.z)
                 })
         })

@@ -102,8 +102,10 @@ mod tests {
 
     #[test]
     fn the_report_names_every_part() {
-        let mut t = FrameTimes::default();
-        t.intervals_ms = vec![10.0, 20.0];
+        let mut t = FrameTimes {
+            intervals_ms: vec![10.0, 20.0],
+            ..FrameTimes::default()
+        };
         t.push_parts(1.0, BuildTimes::default(), [2.0, 3.0, 4.0], 0.0);
         let r = t.report().join("\n");
         for p in PARTS {
