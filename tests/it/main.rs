@@ -3,6 +3,8 @@
 
 #[cfg(feature = "gui")]
 mod app;
+#[cfg(feature = "gui")]
+mod app_view;
 mod catalogue;
 mod charts;
 mod classifier;
@@ -33,6 +35,7 @@ mod provenance;
 mod render;
 mod schedule;
 mod search;
+mod search_order;
 mod standing;
 mod sweep;
 mod tegotae;
