@@ -18,8 +18,8 @@ use std::path::Path;
 
 pub use config::RobotConfig;
 pub use config_file::{ConfigError, ConfigOverride, config_reads_of};
-pub use resolved::ResolvedRobot;
 pub use mesh::{MeshError, TriMesh};
+pub use resolved::ResolvedRobot;
 
 /// A leg, in the order the paper's figures use everywhere: LF, LH, RF, RH.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
