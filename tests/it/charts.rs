@@ -372,16 +372,17 @@ fn unwritable_path_is_an_error_not_a_panic() {
     assert!(msg.contains("No such file"), "{msg}");
     let e = heatmap_chart(&path, &rows, "theta_deg", None, "x").expect_err("unwritable");
     assert!(matches!(e, ChartError::Write { .. }), "{e:?}");
-    // A directory where the file should be.
+    // A directory where the file should be: refused by its name (no .png), the input's fault.
     let e = fig12_chart(dir.path(), &rows, "x").expect_err("a directory");
-    assert!(matches!(e, ChartError::Write { .. }), "{e:?}");
+    assert!(matches!(e, ChartError::NotPng { .. }), "{e:?}");
     let png_dir = dir.path().join("d.png");
     std::fs::create_dir(&png_dir).expect("dir");
     let e = fig12_chart(&png_dir, &rows, "x").expect_err("a directory");
     assert!(matches!(e, ChartError::Write { .. }), "{e:?}");
     // Not a PNG name.
     let e = fig12_chart(&dir.path().join("x.jpg"), &rows, "x").expect_err("not .png");
-    assert!(e.to_string().contains(".png"), "{e}");
+    assert!(matches!(e, ChartError::NotPng { .. }), "{e:?}");
+    assert!(e.to_string().contains(".png") && e.is_input(), "{e}");
 }
 
 /// A run CSV of an ideal trot: 2 s cycles, LF with RH and RF with LH, 10 ms steps; stance (4 N)
