@@ -25,24 +25,18 @@ impl UiState {
             self.params.omega0_deg_s()
         ));
         ui.horizontal(|ui| {
-            let walk = GaitParams::PAPER_WALK;
-            let trot = GaitParams::PAPER_TROT;
-            let hint = |what: &str, p: GaitParams| super::presets::tooltip(what, p.theta_deg);
-            let paper_walk = "the paper's walk condition (Fig. 12: θ′ = 0.99°); on this body:";
-            if ui
-                .button("paper: walk 0.99°")
-                .on_hover_text(hint(paper_walk, walk))
-                .clicked()
-            {
-                self.params = walk;
-            }
-            let paper_trot = "the paper's trot condition (Fig. 12: θ′ = 1.09°); on this body:";
-            if ui
-                .button("trot 1.09°")
-                .on_hover_text(hint(paper_trot, trot))
-                .clicked()
-            {
-                self.params = trot;
+            for (label, condition, params) in [
+                ("paper: walk 0.99°", "walk", GaitParams::PAPER_WALK),
+                ("trot 1.09°", "trot", GaitParams::PAPER_TROT),
+            ] {
+                let what = format!(
+                    "the paper's {condition} condition (Fig. 12: θ′ = {:.2}°); on this body:",
+                    params.theta_deg
+                );
+                let hint = super::presets::tooltip(&what, params.theta_deg);
+                if ui.button(label).on_hover_text(hint).clicked() {
+                    self.params = params;
+                }
             }
         });
         ui.horizontal_wrapped(|ui| {
