@@ -490,6 +490,7 @@ fn a_failed_simulation_shows_in_the_status_bar() {
         cycles: Vec::new(),
         events: Vec::new(),
         fast_forward: false,
+        keyframes: Vec::new(),
     });
     h.run();
     h.get_by_label_contains("simulation failed");

@@ -34,6 +34,8 @@ mod provenance;
 #[cfg(feature = "gui")]
 mod render;
 mod schedule;
+#[cfg(feature = "gui")]
+mod scrub;
 mod search;
 mod search_order;
 mod standing;

@@ -282,6 +282,7 @@ impl Published {
             cycles,
             events,
             fast_forward: false,
+            keyframes: Vec::new(),
         }
     }
 }

@@ -8,6 +8,7 @@ pub mod compose;
 pub mod envelope;
 pub mod inspect;
 mod perturb;
+mod playback;
 mod plots;
 mod premise;
 pub mod presets;
@@ -20,7 +21,7 @@ pub use plots::{History, LEG_COLOURS, MAX_HISTORY, SPANS_S, half_pi_label, label
 
 use egui::{Color32, RichText};
 
-use crate::app::worker::{SPEEDS, SimCommand, Speed, Status, Telemetry};
+use crate::app::worker::{SimCommand, Speed, Status, Telemetry};
 use crate::render::{Camera, CameraPreset};
 use quadgait_core::analysis::CurrentGait;
 use quadgait_core::analysis::Cycle;
@@ -153,6 +154,8 @@ pub struct UiState {
     pub robot_path: String,
     /// When the body lay tipped over, `(from, to)` s; the last is open while it still lies so.
     falls: status::Falls,
+    /// The kept render snapshots and where the user scrubbed to.
+    pub timeline: playback::Timeline,
 }
 
 impl UiState {
@@ -196,6 +199,7 @@ impl UiState {
             premise: PremiseStats::new(contact_threshold_n),
             numerics_caveat: None,
             falls: status::Falls::default(),
+            timeline: playback::Timeline::default(),
             overlays: inspect::Overlays::default(),
             robot_path: String::new(),
             rule: quadgait_core::model::config::ControllerKind::Paper,
@@ -225,6 +229,7 @@ impl UiState {
             self.cycles.clear();
             self.events.clear();
             self.falls = status::Falls::default();
+            self.timeline = playback::Timeline::default();
             self.run_id = t.run_id;
         }
         self.cycles.extend(t.cycles);
@@ -233,8 +238,13 @@ impl UiState {
         self.history.extend(&t.samples, self.contact_threshold_n);
         t.samples.iter().for_each(|s| self.premise.push(s));
         self.falls.extend(&t.samples);
-        self.camera.track(t.snapshot.body_position_m);
-        self.snapshot = Some(t.snapshot);
+        self.timeline.extend(t.keyframes);
+        if self.timeline.scrubbing() {
+            self.timeline.latest = Some(t.snapshot);
+        } else {
+            self.camera.track(t.snapshot.body_position_m);
+            self.snapshot = Some(t.snapshot);
+        }
         self.paused = matches!(t.status, Status::Paused);
         self.status = t.status;
         self.speed = t.speed;
@@ -277,41 +287,6 @@ impl UiState {
         actions
     }
 
-    fn shortcuts(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
-        if ctx.egui_wants_keyboard_input() {
-            return;
-        }
-        let (space, right, back, f11) = ctx.input(|i| {
-            (
-                i.key_pressed(egui::Key::Space),
-                i.key_pressed(egui::Key::ArrowRight),
-                i.key_pressed(egui::Key::Backspace),
-                i.key_pressed(egui::Key::F11),
-            )
-        });
-        if f11 {
-            actions.push(Action::ToggleFullscreen);
-        }
-        if space {
-            actions.push(self.toggle_pause());
-        }
-        if right && self.paused {
-            actions.push(Action::Sim(SimCommand::Step));
-        }
-        if back {
-            actions.push(Action::Sim(SimCommand::Reset));
-        }
-    }
-
-    fn toggle_pause(&mut self) -> Action {
-        self.paused = !self.paused;
-        if self.paused {
-            Action::Sim(SimCommand::Pause)
-        } else {
-            Action::Sim(SimCommand::Resume)
-        }
-    }
-
     fn controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         self.caveat_banner(ui);
         self.gait_heading(ui);
@@ -342,49 +317,6 @@ impl UiState {
                 );
             }
         });
-    }
-
-    /// Pause, step, reset, fast-forward and the speed.
-    fn simulation_controls(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        ui.heading("Simulation");
-        ui.horizontal(|ui| {
-            let label = if self.paused { "resume" } else { "pause" };
-            if ui.button(label).on_hover_text("Space").clicked() {
-                actions.push(self.toggle_pause());
-            }
-            if ui
-                .add_enabled(self.paused, egui::Button::new("step"))
-                .on_hover_text("→")
-                .clicked()
-            {
-                actions.push(Action::Sim(SimCommand::Step));
-            }
-            if ui.button("reset").on_hover_text("Backspace").clicked() {
-                actions.push(Action::Sim(SimCommand::Reset));
-            }
-        });
-        let ff = if self.fast_forward {
-            "fast-forwarding…"
-        } else {
-            "▶▶ to a maintained gait"
-        };
-        if ui
-            .add_enabled(!self.fast_forward, egui::Button::new(ff))
-            .on_hover_text("run at max speed until the gait label says maintained, then return")
-            .clicked()
-        {
-            actions.push(Action::Sim(SimCommand::FastForward));
-        }
-        egui::ComboBox::from_label("speed")
-            .selected_text(self.speed.label())
-            .show_ui(ui, |ui| {
-                for s in SPEEDS {
-                    if ui.selectable_label(self.speed == s, s.label()).clicked() {
-                        self.speed = s;
-                        actions.push(Action::Sim(SimCommand::SetSpeed(s)));
-                    }
-                }
-            });
     }
 
     /// The camera, the UI scale and fullscreen.

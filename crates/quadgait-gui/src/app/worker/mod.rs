@@ -11,11 +11,14 @@
 mod export;
 mod interact;
 mod protocol;
+mod publish;
+mod rewind;
 
 pub use protocol::{
     Command, HISTORY_CAP, MAX_PENDING_SAMPLES, Probe, Ray, SPEEDS, SimCommand, Speed, Status,
     Telemetry, WorkerStart,
 };
+pub use rewind::{KEYFRAME_CAP, KEYFRAME_STEPS, nearest_keyframe};
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, TryRecvError};
@@ -28,7 +31,7 @@ use quadgait_core::controller::Controller;
 use quadgait_core::controller::GaitParams;
 use quadgait_core::controller::tegotae::TegotaeParams;
 use quadgait_core::model::Robot;
-use quadgait_core::sim::{Simulation, StepSample};
+use quadgait_core::sim::{Simulation, Snapshot, StepSample};
 use quadgait_run::run::provenance::Provenance;
 use quadgait_run::run::script::RunEvent;
 use quadgait_run::run::session::Session;
@@ -64,6 +67,7 @@ impl Worker {
         state.speed = start.speed;
         state.provenance = start.provenance;
         state.start_params = params;
+        state.start_log();
         let alive_t = alive.clone();
         let thread = std::thread::Builder::new()
             .name("quadgait-sim".into())
@@ -146,6 +150,10 @@ struct WorkerState {
     provenance: Provenance,
     /// The parameters the run started with (a reset starts again from the current ones).
     start_params: GaitParams,
+    /// Every input of this run, for resuming from a past step.
+    log: rewind::InputLog,
+    /// Render snapshots since the UI last took them (the scrub's keyframes).
+    pending_keyframes: Vec<Snapshot>,
 }
 
 /// How long the worker steps flat out before it looks at its channel and publishes.
@@ -183,6 +191,8 @@ impl WorkerState {
             grab_depth_m: None,
             provenance: Provenance::new("app run"),
             start_params: GaitParams::PAPER_WALK,
+            log: rewind::InputLog::default(),
+            pending_keyframes: Vec::new(),
         }
     }
 
@@ -191,6 +201,7 @@ impl WorkerState {
     /// without the restart a warm start of T s left the robot frozen for T / speed of wall time.
     fn warm_start(&mut self) {
         self.warm_start_steps();
+        self.keep_keyframe();
         self.restart_schedule();
     }
 
@@ -280,6 +291,9 @@ impl WorkerState {
     fn step_once(&mut self) {
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.session.step()));
         let kept = result.map(|r| r.map(|s| keep(&mut self.history, &mut self.pending, s)));
+        if matches!(kept, Ok(Ok(()))) {
+            self.keep_keyframe();
+        }
         self.note_fault(kept);
     }
 
@@ -321,25 +335,34 @@ impl WorkerState {
         self.events_published = 0;
         self.cycles_published = 0;
         self.grab_depth_m = None;
+        self.pending_keyframes.clear();
+        self.log.unreplayable = false;
+        self.start_log();
         self.warm_start();
+    }
+
+    /// New θ', T1, σ' for the running simulation, logged as a change at its time.
+    fn set_params(&mut self, p: GaitParams) {
+        let sim = self.session.sim_mut();
+        let change = export::change_between(sim.time_s(), sim.params(), p);
+        sim.set_params(p);
+        if let Some(c) = change {
+            self.session.add_event(RunEvent::Change(c));
+        }
     }
 
     fn handle(&mut self, c: Command) {
         match c {
             Command::Sim(SimCommand::SetParams(p)) => {
                 if p.validate().is_ok() {
-                    let sim = self.session.sim_mut();
-                    let change = export::change_between(sim.time_s(), sim.params(), p);
-                    sim.set_params(p);
-                    if let Some(c) = change {
-                        self.session.add_event(RunEvent::Change(c));
-                    }
+                    self.apply_input(rewind::Input::Params(p));
                 }
             }
-            Command::Sim(SimCommand::Push(p)) => self.push(p),
-            Command::Sim(SimCommand::Grab(ray)) => self.grab(ray),
-            Command::Sim(SimCommand::DragTo(ray)) => self.drag_to(ray),
-            Command::Sim(SimCommand::Release) => self.release(),
+            Command::Sim(SimCommand::Push(p)) => self.apply_input(rewind::Input::Push(p)),
+            Command::Sim(SimCommand::Grab(ray)) => self.apply_input(rewind::Input::Grab(ray)),
+            Command::Sim(SimCommand::DragTo(ray)) => self.apply_input(rewind::Input::DragTo(ray)),
+            Command::Sim(SimCommand::Release) => self.apply_input(rewind::Input::Release),
+            Command::Sim(SimCommand::ResumeFrom(step)) => self.resume_from(step),
             Command::Sim(SimCommand::FastForward) => self.fast_forward(),
             Command::Sim(SimCommand::Pause) => self.paused = true,
             Command::Sim(SimCommand::Resume) => {
@@ -369,8 +392,7 @@ impl WorkerState {
             }
             Command::Sim(SimCommand::SetTegotae(p)) => {
                 if p.validate().is_ok() {
-                    self.tegotae = Some(p);
-                    self.apply_tegotae();
+                    self.apply_input(rewind::Input::Tegotae(p));
                 }
             }
             Command::Sim(SimCommand::SetSpeed(s)) => {
@@ -391,6 +413,7 @@ impl WorkerState {
                 self.notices.push(msg);
             }
             Command::Probe(f) => {
+                self.log.unreplayable = true;
                 let sim = self.session.sim_mut();
                 let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(sim)));
                 if let Err(p) = r {
@@ -404,69 +427,6 @@ impl WorkerState {
 
     fn current_gait(&self) -> CurrentGait {
         CurrentGait::of(self.session.analyzer())
-    }
-
-    fn publish(&mut self) {
-        let now = Instant::now();
-        let window = now.duration_since(self.rate_window.0).as_secs_f64();
-        if window >= 0.5 {
-            let steps = self.session.sim().step_index() - self.rate_window.1;
-            let sps = steps as f64 / window;
-            self.rates = (sps * self.session.sim().dt_s(), sps);
-            self.rate_window = (now, self.session.sim().step_index());
-        }
-        let status = match (&self.fault, self.paused) {
-            (Some(f), _) => Status::Faulted(f.clone()),
-            (None, true) => Status::Paused,
-            (None, false) => Status::Running,
-        };
-        self.check_fast_forward();
-        let Ok(mut slot) = self.slot.lock() else {
-            return;
-        };
-        let mut samples = std::mem::take(&mut self.pending);
-        let mut notices = std::mem::take(&mut self.notices);
-        let mut events = self.session.events()[self.events_published..].to_vec();
-        self.events_published = self.session.events().len();
-        let analyzer = self.session.analyzer();
-        let mut cycles = analyzer.cycles()[self.cycles_published..].to_vec();
-        self.cycles_published = analyzer.cycles().len();
-        if let Some(old) = slot.take()
-            && old.run_id == self.run_id
-        {
-            // The UI has not looked since: keep what it has not seen.
-            let mut kept = old.samples;
-            kept.append(&mut samples);
-            let excess = kept.len().saturating_sub(MAX_PENDING_SAMPLES);
-            kept.drain(..excess);
-            samples = kept;
-            let mut n = old.notices;
-            n.append(&mut notices);
-            notices = n;
-            let mut e = old.events;
-            e.append(&mut events);
-            events = e;
-            let mut c = old.cycles;
-            c.append(&mut cycles);
-            cycles = c;
-        }
-        *slot = Some(Telemetry {
-            run_id: self.run_id,
-            snapshot: self.session.sim().snapshot(),
-            samples,
-            params: self.session.sim().params(),
-            status,
-            speed: self.speed,
-            real_time_factor: if self.running() { self.rates.0 } else { 0.0 },
-            steps_per_s: if self.running() { self.rates.1 } else { 0.0 },
-            gait: self.current_gait(),
-            notices,
-            cycles,
-            events,
-            fast_forward: self.fast_forward_from.is_some(),
-        });
-        drop(slot);
-        (self.wake)();
     }
 }
 

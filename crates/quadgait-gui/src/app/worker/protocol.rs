@@ -96,6 +96,9 @@ pub enum SimCommand {
     Release,
     /// Run at `Speed::Max` until the gait is maintained, then return to the speed asked for.
     FastForward,
+    /// Go back to this step of the run (a kept keyframe's `step_index`): re-simulate from the
+    /// start with the run's inputs before it, pause there, and go on from there on resume.
+    ResumeFrom(u64),
 }
 
 /// A ray in the world: a camera's line of sight through a pixel.
@@ -180,4 +183,7 @@ pub struct Telemetry {
     pub events: Vec<RunEvent>,
     /// Running at `Speed::Max` until the gait is maintained.
     pub fast_forward: bool,
+    /// Render snapshots every [`super::KEYFRAME_STEPS`] steps since the UI last took them: what
+    /// the scrub shows.
+    pub keyframes: Vec<Snapshot>,
 }
