@@ -66,6 +66,7 @@ STAGES = {
             warm_up_s=500.0, ensemble=5),
 }
 SEED_KEY = "controller.start_seed"
+LEGS = ("lf", "lh", "rf", "rh")
 
 
 # ---- the score ------------------------------------------------------------------------------
@@ -89,7 +90,17 @@ def shares(rows, low, high):
                                ("trot_low", low, "trot"), ("walk_high", high, "walk")]:
         out[name] = min(band(m, thetas, gait) for m in members.values())
     out["fell"] = int(any(r.get("fell") == "1" for r in rows))
+    out["swing_n_max"] = worst_leg(rows, "swing_n")
+    out["swing_touch_max"] = worst_leg(rows, "swing_touch")
     return out
+
+
+def worst_leg(rows, column):
+    """The swing load reported beside the shares (issue 28: a reported figure, not a gate): the
+    largest `COLUMN_<leg>` over legs and rows; None where the table has no such cells."""
+    cells = [float(r[k]) for r in rows for k in r
+             if k.startswith(column + "_") and k[len(column) + 1:] in LEGS and r[k] != ""]
+    return max(cells) if cells else None
 
 
 def near(theta, thetas):
