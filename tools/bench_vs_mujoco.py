@@ -14,7 +14,7 @@ medians and ratios; the last line is `ratio_vs_mujoco_10ms: <quadgait / MuJoCo l
 
 `--baseline` adds a second quadgait binary (e.g. one built against the published rapier3d) to
 the same interleaved rounds and prints its median and the ratio of the two. The binary is
-`--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build (tools/qg.py).
+`--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build, else quadgait on PATH (tools/qg.py).
 
 Needs `pip install mujoco`. Errors are one `error:` line: exit 2 for the input (no binary, a
 flag quadgait refuses), 1 where a benchmark failed.

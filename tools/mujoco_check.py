@@ -24,7 +24,7 @@ body-pose columns), which an export without them is refused for, in one line.
       --duration-s 300 --substeps 5 --out-dir runs/ [--quadgait BIN]
       one run CSV per theta' in `quadgait run`'s schema plus the body pose columns, then the
       gaits through `quadgait summarize` (the classifier exists once, in Rust); the binary is
-      `--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build (tools/qg.py).
+      `--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build, else quadgait on PATH (tools/qg.py).
 
 Control every dt (10 ms); physics timestep dt/K with --substeps K; integrator implicitfast. The
 toe force of a control step is the mean over its K substeps of the normal contact forces of
@@ -158,6 +158,10 @@ class Check:
         has_loop = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_NUMERIC, "qg_servo_loop") >= 0
         self.loop_rate_per_s, self.loop_max_speed = num("servo_loop") if has_loop else (0.0, 0.0)
         self.rapier_mass_kg = num("total_mass_kg")[0]
+        # rapier's toe forces standing by the selftest's protocol (exports before it had none)
+        has_standing = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_NUMERIC,
+                                         "qg_rapier_standing_toe_force_n") >= 0
+        self.rapier_standing_n = num("rapier_standing_toe_force_n") if has_standing else None
         self.stepping = text("joint_stepping")
         self.timing = text("timing")
         has_sensed = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_TEXT, "qg_sensed_force") >= 0
@@ -412,6 +416,14 @@ class Check:
         print(f"start_toe_error_mm={toe_err_m * 1e3:.6f}")
         print("toe_force_n=" + ",".join(f"{f:.5f}" for f in mean))
         print(f"toe_force_sum_n={sum(mean):.5f}")
+        rapier = self.rapier_standing_n
+        if rapier is None:
+            print("rapier_toe_force_n=n/a (an export older than this check: export it again)")
+        else:
+            print("rapier_toe_force_n=" + ",".join(f"{f:.5f}" for f in rapier))
+            print(f"rapier_toe_force_sum_n={sum(rapier):.5f}")
+            print("toe_force_vs_rapier_pct=" + ",".join(
+                f"{100 * (m / r - 1):+.2f}" for m, r in zip(mean, rapier)))
         print(f"weight_n={weight_n:.5f}")
         print(f"body_z_m={self.pose()[2]:.6f}")
 
@@ -433,7 +445,8 @@ def main():
     p.add_argument("--duration-s", type=float, default=300.0)
     p.add_argument("--out-dir", default="mujoco_runs")
     p.add_argument("--quadgait", metavar="BIN", help="the quadgait binary for `summarize` "
-                   "(default: $QUADGAIT_BIN, else this checkout's release build)")
+                   "(default: $QUADGAIT_BIN, else this checkout's release build, else "
+                   "quadgait on PATH)")
     a = p.parse_args()
     if a.substeps < 1:
         qg.fail("--substeps must be >= 1", 2)

@@ -3,7 +3,7 @@
 
 The scripts beside this one import it (`import qg`). The binary is, the first one given:
 `--quadgait BIN`, the environment variable QUADGAIT_BIN, this checkout's release build
-(`cargo build --release`); where it does not exist the script stops with one `error:` line,
+(`cargo build --release`), `quadgait` on PATH, this checkout's debug build; where none exists the script stops with one `error:` line,
 exit 2. Run alone, this prints that binary, for shell scripts:
 
     python3 tools/qg.py [--quadgait BIN]
@@ -32,7 +32,8 @@ import tomllib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 ENV_BINARY = "QUADGAIT_BIN"
-BINARY_HELP = f"the quadgait binary (default: ${ENV_BINARY}, else this checkout's release build)"
+BINARY_HELP = (f"the quadgait binary (default: ${ENV_BINARY}, else this checkout's release build, "
+               "else quadgait on PATH, else the debug build)")
 
 
 class InputError(Exception):
@@ -69,8 +70,15 @@ def last_error_line(text):
 
 
 def default_binary():
-    """The release binary of this checkout."""
-    return os.path.join(ROOT, "target", "release", "quadgait")
+    """Where quadgait is when none is named: this checkout's release build, else `quadgait` on
+    PATH (an installed one, `cargo install --path .`), else this checkout's debug build; the
+    release build's path (for the error) when none exists."""
+    release = os.path.join(ROOT, "target", "release", "quadgait")
+    for candidate in (release, shutil.which("quadgait"),
+                      os.path.join(ROOT, "target", "debug", "quadgait")):
+        if candidate and os.path.isfile(candidate) and os.access(candidate, os.X_OK):
+            return candidate
+    return release
 
 
 def add_binary_arg(ap):
@@ -88,7 +96,8 @@ def binary(given=None):
         path = shutil.which(path) or path
     if not (os.path.isfile(path) and os.access(path, os.X_OK)):
         named = f" (from {source})" if source else ""
-        fail(f"no quadgait binary at {path}{named}: build it with `cargo build --release`, "
+        tried = "" if source else " (nor quadgait on PATH, nor a debug build)"
+        fail(f"no quadgait binary at {path}{named}{tried}: build it with `cargo build --release`, "
              f"or name one with --quadgait BIN or {ENV_BINARY}=BIN", 2)
     return path
 

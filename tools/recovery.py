@@ -15,7 +15,7 @@ condition, impulse and direction, the verdicts of the three push times.
 `--only` keeps the conditions whose name contains TEXT; `--set` passes config changes to every
 run (e.g. `--set physics.solver_iterations=8`, the convergence check); `--warm-start-s` replaces
 each condition's warm start (refined numerics form the gait later). The binary is `--quadgait
-BIN`, else $QUADGAIT_BIN, else this checkout's release build (tools/qg.py); the robots are
+BIN`, else $QUADGAIT_BIN, else this checkout's release build, else quadgait on PATH (tools/qg.py); the robots are
 this checkout's assets. Errors are one `error:` line: exit 2 for the input (a flag, no binary,
 a `--set` quadgait refuses), 1 where runs failed.
 

@@ -14,7 +14,7 @@ robust when it holds in >= 16 of 20.
 
 Each perturbation's sweep lives in OUT_DIR/pNN/ (resumable: rerun the same command); the draws are
 written to OUT_DIR/perturbations.csv first, and a rerun with other draws is refused. The binary
-is `--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build (tools/qg.py).
+is `--quadgait BIN`, else $QUADGAIT_BIN, else this checkout's release build, else quadgait on PATH (tools/qg.py).
 Errors are one `error:` line: exit 2 for the input (a flag, other draws in OUT_DIR, a robot
 quadgait refuses), 1 where a sweep failed.
 """

@@ -63,8 +63,9 @@ pub struct SummarizeArgs {
     /// Run CSVs in `quadgait run`'s schema (optionally with the pose columns).
     #[arg(required = true)]
     pub runs: Vec<PathBuf>,
-    /// θ' of each run, in the same order (comma-separated), degrees.
-    #[arg(long, value_delimiter = ',', required = true, value_parser = parse_theta_deg)]
+    /// θ' of each run, in the same order (comma-separated), degrees [default: each run's
+    /// sidecar, RUN.csv.meta.toml, as `quadgait run` writes it].
+    #[arg(long, value_delimiter = ',', value_parser = parse_theta_deg)]
     pub theta_deg: Vec<f64>,
     /// T1 of the runs (for ω0), milliseconds.
     #[arg(long, default_value_t = 20.0, value_parser = parse_t1_ms)]

@@ -40,7 +40,8 @@ pub enum Command {
     /// Measure steps per second of the headless simulation (controller + sensing + physics), or
     /// with `--render` the offscreen renderer's milliseconds per frame.
     Bench(BenchArgs),
-    /// Simulate headless to a time and draw the robot offscreen to PNG (or a numbered sequence).
+    /// Simulate headless and draw the robot offscreen: a PNG, a numbered PNG sequence, or a clip
+    /// (GIF, or MP4 with ffmpeg on PATH) in simulated time.
     #[cfg(feature = "gui")]
     Capture(super::gui_args::CaptureArgs),
     /// The same θ' sweep at the shipped numerics, twice the solver iterations and half the

@@ -182,18 +182,25 @@ fn claim_export_outputs(
 /// Each run CSV through the analysis `quadgait run` and `sweep` use, as a sweep row.
 pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
     use quadgait_run::run::sweep::{SweepRow, header, summary_lines};
-    if args.theta_deg.len() != args.runs.len() {
+    if !args.theta_deg.is_empty() && args.theta_deg.len() != args.runs.len() {
         return usage_error(&format!(
             "{} runs but {} --theta-deg values: give one per run, in order",
             args.runs.len(),
             args.theta_deg.len()
         ));
     }
+    let mut recorded = Vec::new();
+    for (i, path) in args.runs.iter().enumerate() {
+        match recorded_params(path, args.theta_deg.get(i).copied()) {
+            Ok(p) => recorded.push(p),
+            Err(why) => return usage_error(&why),
+        }
+    }
     if let Some(out) = &args.out {
         quadgait_run::output::policy::Inputs::new(args.runs.clone()).check_with_sidecar(out)?;
     }
     let mut rows = Vec::new();
-    for (path, &theta_deg) in args.runs.iter().zip(&args.theta_deg) {
+    for (path, &(theta_deg, sigma_ms_per_n)) in args.runs.iter().zip(&recorded) {
         let mut analyzer = GaitAnalyzer::new(DEFAULT_TOLERANCE_RAD, args.contact_threshold_n);
         let mut last_t_s = 0.0;
         let has_pose = quadgait_run::output::run_csv::for_each_run_sample(path, |s, _| {
@@ -204,7 +211,7 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
         let params = GaitParams {
             theta_deg,
             t1_ms: args.t1_ms,
-            sigma_ms_per_n: f64::NAN,
+            sigma_ms_per_n,
         };
         let steps = analyzer.samples();
         let result = ConditionResult {
@@ -253,17 +260,50 @@ pub(super) fn summarize(args: SummarizeArgs) -> Result<ExitCode> {
     }
     if let Some(out) = &args.out {
         let _lock = quadgait_run::run::table_lock::lock_if_a_sweep_writes(out)?;
-        let provenance = summary_provenance(&args)?;
+        let provenance = summary_provenance(&args, recorded.iter().map(|p| p.0).collect())?;
         quadgait_run::run::sweep::write_table_recorded(out, &head, &rows, &provenance)?;
         sayln!("wrote {}", out.display());
     }
     Ok(ExitCode::SUCCESS)
 }
 
+/// θ' and σ' of the run `path`: θ' as given, else as its sidecar records it (σ' from the
+/// sidecar, NaN without one). A θ' given that differs from the recorded one is refused: the row
+/// would carry a condition the run did not run.
+fn recorded_params(
+    path: &std::path::Path,
+    given_theta_deg: Option<f64>,
+) -> Result<(f64, f64), String> {
+    let sidecar =
+        quadgait_run::run::provenance::Provenance::read_for(path).map_err(|e| e.to_string())?;
+    let setting = |key: &str| {
+        sidecar
+            .as_ref()
+            .and_then(|p| p.settings.get(key))
+            .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+    };
+    let sigma = setting("sigma_ms_per_n").unwrap_or(f64::NAN);
+    match (given_theta_deg, setting("theta_deg")) {
+        (Some(given), Some(rec)) if (given - rec).abs() > 1e-9 => Err(format!(
+            "--theta-deg {given} for {}, but its sidecar records theta_deg = {rec}",
+            path.display()
+        )),
+        (Some(theta), _) | (None, Some(theta)) => Ok((theta, sigma)),
+        (None, None) => Err(format!(
+            "{} has no sidecar recording theta_deg ({}): give --theta-deg",
+            path.display(),
+            quadgait_run::run::provenance::Provenance::sidecar_of(path).display()
+        )),
+    }
+}
+
 /// What made a `summarize --out` table: the run CSVs it classified (each with its SHA-256, so a
 /// changed input is a different table), their θ' (the plan `merge` reads) and the analysis'
 /// settings.
-fn summary_provenance(args: &SummarizeArgs) -> Result<quadgait_run::run::provenance::Provenance> {
+fn summary_provenance(
+    args: &SummarizeArgs,
+    theta_deg: Vec<f64>,
+) -> Result<quadgait_run::run::provenance::Provenance> {
     use sha2::Digest;
     let mut p = quadgait_run::run::provenance::Provenance::new("summary");
     let mut inputs = Vec::new();
@@ -278,7 +318,7 @@ fn summary_provenance(args: &SummarizeArgs) -> Result<quadgait_run::run::provena
         inputs.push(toml::Value::Table(input));
     }
     p.set("runs", inputs);
-    p.set("theta_deg", args.theta_deg.clone());
+    p.set("theta_deg", theta_deg);
     p.set("axes", Vec::<toml::Value>::new());
     p.set("t1_ms", args.t1_ms);
     p.set("contact_threshold_n", args.contact_threshold_n);

@@ -80,9 +80,14 @@ pub(super) fn capture(args: CaptureArgs) -> Result<ExitCode> {
         .collect();
     refuse_sequence_frames(&args, &robot, times.len())?;
     // A clip plays in real time unless --fps says otherwise (e.g. a time-lapse).
-    let fps = args
-        .fps
-        .unwrap_or_else(|| args.every_s.map_or(10.0, |dt| (1.0 / dt).clamp(1.0, 50.0)));
+    let fps = args.fps.unwrap_or_else(|| {
+        let real_time = args.every_s.map_or(10.0, |dt| (1.0 / dt).clamp(1.0, 50.0));
+        if is_gif(&args.out) {
+            gif_fps_nearest(real_time)
+        } else {
+            real_time
+        }
+    });
     let spec = CaptureSpec {
         times_s: times,
         size: args.size,
@@ -148,6 +153,17 @@ fn capture_problem(args: &CaptureArgs) -> Option<String> {
             args.out.display()
         ));
     }
+    if let Some(fps) = args.fps
+        && is_gif(&args.out)
+        && (gif_fps_nearest(fps) - fps).abs() > 1e-3 * fps
+    {
+        return Some(format!(
+            "--fps {fps}: a GIF plays 100/n frames per second (its delays are whole hundredths \
+             of a second; browsers slow delays under 2/100 s), so 50, 33.33, 25, 20, … 1; the \
+             nearest is {:.2}, or write an .mp4",
+            gif_fps_nearest(fps)
+        ));
+    }
     if let Some(until) = args.until_s
         && until < args.at_s
     {
@@ -163,6 +179,15 @@ fn capture_problem(args: &CaptureArgs) -> Option<String> {
         }
     }
     None
+}
+
+fn is_gif(out: &std::path::Path) -> bool {
+    out.extension().is_some_and(|e| e == "gif")
+}
+
+/// The GIF rate nearest to `fps`: 100/n for a delay of n hundredths, n in 2..=100.
+fn gif_fps_nearest(fps: f64) -> f64 {
+    100.0 / (100.0 / fps).round().clamp(2.0, 100.0)
 }
 
 /// One line saying what a capture wrote.

@@ -109,7 +109,9 @@ pub struct CaptureArgs {
     /// ffmpeg on PATH.
     #[arg(long, default_value = "frame.png")]
     pub out: PathBuf,
-    /// A clip's frames per second [default: real time, 1 / --every-s, within 1-50].
+    /// A clip's frames per second [default: real time, 1 / --every-s]. A GIF plays 100/n fps
+    /// (50, 33.3, 25, 20, … 1: its frame delays are whole hundredths of a second, and browsers
+    /// slow delays under 2/100 s to 10 fps); an MP4 takes any rate in (0, 100].
     #[arg(long, value_parser = parse_fps)]
     pub fps: Option<f64>,
     /// The panels' plot span, seconds (0: the whole run), as the app's span buttons set it.

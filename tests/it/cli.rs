@@ -329,3 +329,57 @@ fn a_diverging_simulation_stops_and_keeps_its_rows() {
         "header + the 50 rows before the failure"
     );
 }
+
+/// The backticked names of `text`, with `<gait>` and `<leg>` written out for every gait and leg.
+fn documented_names(text: &str) -> std::collections::BTreeSet<String> {
+    let gaits: Vec<&str> = quadgait::analysis::Gait::ALL
+        .iter()
+        .map(|g| g.name())
+        .collect();
+    let legs: Vec<&str> = quadgait::model::Leg::ALL.iter().map(|l| l.name()).collect();
+    let mut names = std::collections::BTreeSet::new();
+    for name in text.split('`').skip(1).step_by(2) {
+        for g in &gaits {
+            for l in &legs {
+                names.insert(name.replace("<gait>", g).replace("<leg>", l));
+            }
+        }
+    }
+    names
+}
+
+#[test]
+fn docs_cli_lists_the_columns_the_binary_writes() {
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/cli.md"))
+        .expect("docs/cli.md");
+    let after = |marker: &str| {
+        let rest = &doc[doc.find(marker).unwrap_or_else(|| panic!("{marker}")) + marker.len()..];
+        rest.split('`')
+            .nth(1)
+            .expect("a backticked list")
+            .to_owned()
+    };
+    assert_eq!(
+        after("in this column order:"),
+        run_csv_columns().join(","),
+        "docs/cli.md's run CSV columns"
+    );
+    assert_eq!(
+        after("add the body's pose after `gait`:"),
+        quadgait::output::RUN_CSV_POSE_COLUMNS.join(","),
+        "docs/cli.md's pose columns"
+    );
+    let start = doc
+        .find("Its columns are `theta_deg`")
+        .expect("the sweep columns");
+    let end = start + doc[start..].find("\n\n").expect("paragraph end");
+    let documented = documented_names(&doc[start..end]);
+    let missing: Vec<String> = quadgait::run::sweep::header(&[])
+        .into_iter()
+        .filter(|c| !documented.contains(c))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "sweep columns missing from docs/cli.md: {missing:?}"
+    );
+}

@@ -114,8 +114,6 @@ fn an_output_that_cannot_be_written_exits_1() {
         ],
         vec![
             "summarize".into(),
-            "--theta-deg".into(),
-            "1".into(),
             run_csv.clone(),
             "--out".into(),
             nowhere("s.csv"),

@@ -199,3 +199,34 @@ fn summarize_classifies_a_run_like_run_does() {
     let o = quadgait(&["summarize", "--theta-deg", "0.4", &table]);
     assert_clean_failure(&o, 2, "header");
 }
+
+#[test]
+fn summarize_takes_theta_from_the_runs_sidecar_and_refuses_a_contradiction() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = dir.path().join("run.csv").to_string_lossy().into_owned();
+    crate::common::succeeds(&[
+        "run",
+        "--theta-deg",
+        "0.6",
+        "--duration-s",
+        "20",
+        "--out",
+        &run,
+    ]);
+    let table = dir.path().join("t.csv");
+    let out = table.to_string_lossy().into_owned();
+    let o = crate::common::succeeds(&["summarize", &run, "--out", &out]);
+    assert!(
+        crate::common::stdout(&o).contains("theta' 0.60"),
+        "{}",
+        crate::common::stdout(&o)
+    );
+    let (_, rows) = quadgait::run::sweep::read_table(&table).expect("table");
+    assert_eq!(rows[0].theta_deg, 0.6);
+    let o = quadgait(&["summarize", "--theta-deg", "1.2", &run]);
+    assert_clean_failure(&o, 2, "records theta_deg = 0.6");
+    let bare = dir.path().join("bare.csv");
+    std::fs::copy(&run, &bare).expect("copy without its sidecar");
+    let o = quadgait(&["summarize", &bare.to_string_lossy()]);
+    assert_clean_failure(&o, 2, "give --theta-deg");
+}

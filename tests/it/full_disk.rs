@@ -114,7 +114,7 @@ impl Inputs {
             ),
             1 => (vec!["plot", &run_csv, "--out"], &self.run_csv),
             2 => (
-                vec!["summarize", "--theta-deg", "1", &run_csv, "--out"],
+                vec!["summarize", "--theta-deg", "0.99", &run_csv, "--out"],
                 &self.run_csv,
             ),
             3 => (vec!["merge", &table, "--out"], &self.table),

@@ -69,7 +69,7 @@ const COMMANDS: [(Reads, &str, &[&str]); 7] = [
     (
         Reads::RunCsv,
         "csv",
-        &["summarize", "--theta-deg", "1", "IN", "--out", "OUT"],
+        &["summarize", "--theta-deg", "0.99", "IN", "--out", "OUT"],
     ),
     (Reads::Table, "csv", &["merge", "IN", "--out", "OUT"]),
     (

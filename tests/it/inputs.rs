@@ -135,6 +135,17 @@ fn a_capture_of_absurdly_many_frames_is_a_usage_error() {
     assert_clean_failure(&o, 2, "every-s");
 }
 
+#[cfg(feature = "gui")]
+#[test]
+fn a_gif_rate_its_delays_cannot_play_is_refused_and_help_names_the_clip_formats() {
+    let o = quadgait(&["capture", "--fps", "30", "--out", "x.gif"]);
+    assert_clean_failure(&o, 2, "nearest is 33.33");
+    let help = crate::common::stdout(&crate::common::succeeds(&["capture", "--help"]));
+    assert!(help.contains("GIF") && help.contains("MP4"), "{help}");
+    let help = crate::common::stdout(&crate::common::succeeds(&["--help"]));
+    assert!(help.contains("clip (GIF, or MP4"), "{help}");
+}
+
 #[test]
 fn negative_values_given_as_separate_arguments_reach_their_parsers() {
     let o = quadgait(&["plot", "x.csv", "--out", "x.png", "--window-s", "-5:0.005"]);

@@ -41,4 +41,5 @@ mod search_order;
 mod standing;
 mod sweep;
 mod tegotae;
+mod tools;
 mod trust;

@@ -10,31 +10,15 @@ use quadgait::controller::GaitParams;
 use quadgait::model::{Leg, Robot};
 use quadgait::sim::Simulation;
 
-/// Settle this long at the start pose with the servos holding, then average this long.
-const SETTLE_S: f64 = 2.0;
-const AVERAGE_S: f64 = 1.0;
-
 fn python() -> String {
     std::env::var("QUADGAIT_PYTHON").unwrap_or_else(|_| "python3".into())
 }
 
-/// rapier's standing toe forces: the same protocol as the script's selftest.
+/// rapier's standing toe forces (the protocol the script's selftest uses) and its mass.
 fn rapier_standing_forces_n(robot: &Robot) -> ([f64; 4], f64) {
-    let mut sim = Simulation::new(robot, GaitParams::PAPER_WALK).expect("sim");
-    let dt_s = sim.dt_s();
-    let steps = |s: f64| (s / dt_s).round() as usize;
-    for _ in 0..steps(SETTLE_S) {
-        sim.step_physics_only();
-    }
-    let n = steps(AVERAGE_S);
-    let mut mean = [0.0; 4];
-    for _ in 0..n {
-        sim.step_physics_only();
-        for (m, f) in mean.iter_mut().zip(sim.sense_normal_forces_n()) {
-            *m += f / n as f64;
-        }
-    }
-    (mean, sim.robot_mass_kg())
+    let forces = quadgait::output::rapier_standing_toe_forces_n(robot).expect("stands");
+    let sim = Simulation::new(robot, GaitParams::PAPER_WALK).expect("sim");
+    (forces, sim.robot_mass_kg())
 }
 
 /// `key=value` lines of the selftest.
@@ -138,6 +122,16 @@ fn mujoco_loads_the_export_with_rapiers_mass_and_standing_toe_forces() {
             .map(|v| v.parse().expect("force"))
             .collect();
         let sum: f64 = mujoco_n.iter().sum();
+        let printed: Vec<f64> = value(&out, "rapier_toe_force_n")
+            .split(',')
+            .map(|v| v.parse().expect("force"))
+            .collect();
+        for (p, r) in printed.iter().zip(rapier_n) {
+            assert!(
+                (p - r).abs() < 1e-4,
+                "the selftest prints rapier's {printed:?}, not {rapier_n:?}"
+            );
+        }
         let report: Vec<String> = Leg::ALL
             .iter()
             .map(|l| {

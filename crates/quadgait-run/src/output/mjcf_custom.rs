@@ -28,11 +28,40 @@ pub(super) fn custom(
     };
     x.open("custom", &[]);
     rule_numbers(x, robot, params, sim, solref);
+    numeric(
+        x,
+        "rapier_standing_toe_force_n",
+        rapier_standing_toe_forces_n(robot)?.to_vec(),
+    );
     leg_tables(x, rule, sim);
     rule_choices(x, robot);
     analysis_tables(x);
     x.close("custom");
     Ok(())
+}
+
+/// The standing check's protocol, shared with `tools/mujoco_check.py --selftest`: settle this
+/// long at the start pose with the servos holding and the rule not running, then average the
+/// toe forces this long.
+pub const STANDING_SETTLE_S: f64 = 2.0;
+/// See [`STANDING_SETTLE_S`].
+pub const STANDING_AVERAGE_S: f64 = 1.0;
+
+/// rapier's toe forces of `robot` standing at its start pose (the sensed normal forces, LF,
+/// LH, RF, RH, newtons), by the standing protocol: what MuJoCo's selftest prints beside its own.
+pub fn rapier_standing_toe_forces_n(robot: &Robot) -> Result<[f64; 4], ExportError> {
+    let mut sim = Simulation::new(robot, GaitParams::PAPER_WALK)?;
+    let steps = |s: f64| (s / sim.dt_s()).round() as usize;
+    let (settle, n) = (steps(STANDING_SETTLE_S), steps(STANDING_AVERAGE_S));
+    (0..settle).for_each(|_| sim.step_physics_only());
+    let mut mean = [0.0; 4];
+    for _ in 0..n {
+        sim.step_physics_only();
+        for (m, f) in mean.iter_mut().zip(sim.sense_normal_forces_n()) {
+            *m += f / n as f64;
+        }
+    }
+    Ok(mean)
 }
 
 /// One `<numeric name="qg_NAME">` of the block.

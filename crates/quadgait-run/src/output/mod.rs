@@ -7,6 +7,7 @@ pub mod clip;
 pub mod export_model;
 pub mod mjcf;
 mod mjcf_custom;
+pub use mjcf_custom::{STANDING_AVERAGE_S, STANDING_SETTLE_S, rapier_standing_toe_forces_n};
 pub mod policy;
 pub mod run_csv;
 pub mod urdf;
