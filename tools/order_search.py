@@ -44,6 +44,7 @@ tests). Errors are one `error:` line: exit 2 for the input, 1 where a sweep fail
 """
 
 import argparse
+import hashlib
 import os
 import shutil
 import sys
@@ -147,7 +148,7 @@ def run_stage(args, trial_dir, sets, stage, sigma):
             out = os.path.join(trial_dir, f"stage{stage}_{name}_{theta:g}")
             try:
                 qg.sweep(args.quadgait, out, thetas=[theta], duration_s=f"{duration_s:g}",
-                         ensemble=spec["ensemble"], jobs=args.jobs,
+                         ensemble=spec["ensemble"], jobs=args.jobs, robot=args.robot,
                          sets=dict(sets, **REFINEMENTS[name]), extra=extra)
             except qg.Failed as e:
                 if e.input_refused:
@@ -228,8 +229,12 @@ def open_study(optuna, args):
     study = optuna.create_study(study_name=args.study, storage=storage, load_if_exists=True,
                                 direction="maximize", sampler=sampler, pruner=pruner)
     fixed = {"eta": args.eta, "bootstrap": args.bootstrap, "sigma_range": list(args.sigma_range or []), "stages_spec": repr(STAGES),
-             "time_scale": args.time_scale}
+             "time_scale": args.time_scale, "base_robot_sha256": base_robot_sha256(args.robot)}
     have = study.user_attrs.get("settings")
+    if have is not None and "base_robot_sha256" not in have:
+        # A study made before the base robot was pinned takes the robot of its first resume.
+        have = dict(have, base_robot_sha256=fixed["base_robot_sha256"])
+        study.set_user_attr("settings", have)
     if have is None:
         study.set_user_attr("settings", fixed)
     elif have != fixed:
@@ -237,6 +242,16 @@ def open_study(optuna, args):
         qg.fail(f"study '{args.study}' was made with {key} = {have.get(key)}, not {fixed[key]}; "
                 f"name another --study", 2)
     return study
+
+
+def base_robot_sha256(path):
+    """The search's base robot, pinned per study: the SHA-256 of its file's bytes. Every body is
+    `--set` values over it, so a study resumed on an edited file would merge other bodies."""
+    try:
+        with open(path, "rb") as f:
+            return hashlib.sha256(f.read()).hexdigest()
+    except OSError as e:
+        qg.fail(f"cannot read the base robot {path}: {e.strerror}", 2)
 
 
 def main():
@@ -251,6 +266,11 @@ def main():
     ap.add_argument("--sigma-range", default=None, metavar="LO,HI", help="search sigma' too (a departure)")
     ap.add_argument("--time-scale", type=float, default=1.0,
                     help="scale every stage's durations and warm-ups (tests; a study keeps its own)")
+    ap.add_argument("--robot", default=os.path.join(qg.ROOT, "assets", "robot.toml"),
+                    help="the base robot every body sets values over, pinned per study by its "
+                         "SHA-256 (default: this checkout's assets/robot.toml; run long searches "
+                         "on a copy, e.g. `git archive HEAD assets | tar -x -C DIR`, so that "
+                         "editing the checkout cannot change them)")
     ap.add_argument("--enqueue-shipped", action="store_true", help="queue the bodies that carry gaits first")
     ap.add_argument("--report", action="store_true", help="print every trial as Markdown and stop")
     ap.add_argument("--limit", type=int, default=None, help="--report: the best N trials only")
