@@ -9,6 +9,11 @@ use quadgait_core::model::Robot;
 
 use super::{Action, UiState};
 
+/// How egui samples the scene's texture: it is rendered at the view's size in pixels, so each
+/// pixel reads one texel, and nearest is what linear would give there at a quarter of the taps
+/// (on a software rasteriser, a fifth of the window's paint).
+const SCENE_FILTER: wgpu::FilterMode = wgpu::FilterMode::Nearest;
+
 /// The scene renderer and egui's renderer, for one output format.
 pub struct Compositor {
     /// egui's wgpu renderer.
@@ -17,6 +22,9 @@ pub struct Compositor {
     pub scene: Renderer,
     scene_target: Option<OffscreenTarget>,
     scene_texture: Option<egui::TextureId>,
+    /// The target stores sRGB-encoded texels (the offscreen capture) rather than the window's
+    /// plain 8-bit values: the clear colour is given linear there.
+    output_srgb: bool,
     /// Wait for the GPU after each part of a frame, so [`BuildTimes`] count the rasterising of
     /// each part where it happens (a frame-time report); off, the parts overlap as they may.
     pub sync_parts: bool,
@@ -47,6 +55,8 @@ pub struct EguiFrame {
     pub size_px: (u32, u32),
     /// Pixels per point.
     pub pixels_per_point: f32,
+    /// The panels' colour, which the target is cleared to: the panels paint no fill of their own.
+    pub background: egui::Color32,
 }
 
 impl Compositor {
@@ -69,6 +79,7 @@ impl Compositor {
             scene: Renderer::new(device, OFFSCREEN_FORMAT, robot),
             scene_target: None,
             scene_texture: None,
+            output_srgb: output_format.is_srgb(),
             sync_parts: false,
         }
     }
@@ -97,14 +108,14 @@ impl Compositor {
                 Some(id) => self.egui.update_egui_texture_from_wgpu_texture(
                     device,
                     target.view(),
-                    wgpu::FilterMode::Linear,
+                    SCENE_FILTER,
                     id,
                 ),
                 None => {
                     self.scene_texture = Some(self.egui.register_native_texture(
                         device,
                         target.view(),
-                        wgpu::FilterMode::Linear,
+                        SCENE_FILTER,
                     ))
                 }
             }
@@ -207,7 +218,7 @@ impl Compositor {
                         depth_slice: None,
                         resolve_target: None,
                         ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            load: wgpu::LoadOp::Clear(self.clear_colour(frame.background)),
                             store: wgpu::StoreOp::Store,
                         },
                     })],
@@ -220,6 +231,22 @@ impl Compositor {
             self.egui.render(&mut pass, &frame.primitives, &screen);
         }
         queue.submit(extra.into_iter().chain([encoder.finish()]));
+    }
+
+    /// `colour` as the clear value of this compositor's target: linear for an sRGB target, the
+    /// 8-bit values themselves for the window's plain one (where egui writes gamma values).
+    fn clear_colour(&self, colour: egui::Color32) -> wgpu::Color {
+        let [r, g, b, a] = if self.output_srgb {
+            egui::Rgba::from(colour).to_array()
+        } else {
+            colour.to_normalized_gamma_f32()
+        };
+        wgpu::Color {
+            r: r.into(),
+            g: g.into(),
+            b: b.into(),
+            a: a.into(),
+        }
     }
 
     /// Ends a frame: frees the textures egui no longer needs, and marks its changes handled.
@@ -258,6 +285,7 @@ pub fn run_ui(
             textures: output.textures_delta,
             size_px,
             pixels_per_point: ppp,
+            background: ctx.global_style().visuals.panel_fill,
         },
         actions,
         output.platform_output,

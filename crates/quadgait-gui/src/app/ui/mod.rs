@@ -262,7 +262,11 @@ impl UiState {
             ui.ctx().set_zoom_factor(self.ui_scale);
         }
         self.shortcuts(ui.ctx(), &mut actions);
-        egui::Panel::top("status").show(ui, |ui| {
+        // The panels paint no fill of their own: the frame is cleared to their colour
+        // (`compose::EguiFrame::background`), which on a software rasteriser saves filling
+        // two thirds of the window's pixels a second time every frame.
+        let panel = egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT);
+        egui::Panel::top("status").frame(panel).show(ui, |ui| {
             ui.horizontal(|ui| {
                 self.status_bar(ui);
                 ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
@@ -271,12 +275,14 @@ impl UiState {
             });
         });
         egui::Panel::right("controls")
+            .frame(panel)
             .resizable(false)
             .exact_size(300.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui, &mut actions))
             });
         egui::Panel::bottom("plots")
+            .frame(panel)
             .resizable(true)
             .default_size(330.0)
             .min_size(200.0)
