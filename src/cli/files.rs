@@ -114,6 +114,9 @@ pub(super) fn export(args: ExportArgs) -> Result<ExitCode> {
         args.mjcf.as_deref(),
         args.urdf.as_deref(),
     )?;
+    if let Some(note) = quadgait_run::output::export_model::joints_note(&robot.config) {
+        sayln!("note: {note}");
+    }
     if let Some(urdf) = &args.urdf {
         let meshes = quadgait_run::output::urdf::write_urdf(&robot, params, urdf, &inputs)?;
         sayln!("wrote {} and {} hull meshes", urdf.display(), meshes.len());

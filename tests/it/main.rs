@@ -21,6 +21,7 @@ mod export;
 mod full_disk;
 mod fuzz;
 mod hostile;
+mod impulse_joints;
 mod inputs;
 mod kinematics;
 mod mass;

@@ -115,11 +115,18 @@ fn tree_mass_matrix_matches_dense_reference_for_the_robot() {
     let (mut world, handles) = build_world(&robot, [[0.3, -0.6]; 4], 0.15).expect("world");
     let ndofs = world
         .multibody_joints
-        .get(handles.hips[0])
+        .get(handles.hips[0].multibody().expect("a multibody robot"))
         .map(|(mb, _)| (mb.ndofs(), mb.num_links()))
         .expect("multibody");
     assert_eq!(ndofs, (14, 9), "free body, 4 legs x 2 revolute joints");
-    let worst = check_states(&mut world, handles.hips[0], 0x5eed_0001, 200, 1.5, 8.0);
+    let worst = check_states(
+        &mut world,
+        handles.hips[0].multibody().expect("a multibody robot"),
+        0x5eed_0001,
+        200,
+        1.5,
+        8.0,
+    );
     eprintln!(
         "robot: max relative error M {:.2e}, M_aug {:.2e}, M_aug - M {:.2e}",
         worst[0], worst[1], worst[2]

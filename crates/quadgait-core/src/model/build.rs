@@ -1,11 +1,13 @@
 //! Builds the rapier world of one robot: a free-floating multibody rooted at the body structure,
 //! eight position-servo revolute joints (two per leg, both pitching about the body's lateral
-//! axis, section 3.1), convex-hull colliders with Table 1's masses, and a wide flat floor.
+//! axis, section 3.1), convex-hull colliders with Table 1's masses, and a wide flat floor. With
+//! `physics.joints = "impulse"` the same bodies are joined by impulse joints instead
+//! ([`super::build_impulse`]).
 
 use glam::Vec3;
 use rapier3d::prelude::*;
 
-use super::config::{ServoConfig, ServoModel, ToeCollider};
+use super::config::{JointModel, ServoConfig, ServoModel, ToeCollider};
 use super::{ConfigError, Leg, PartKind, Robot, TriMesh};
 
 /// Joint axis of hips and knees in the body/leg frame. Along −y, so that a positive angle swings
@@ -18,10 +20,38 @@ pub const SERVO_DOF_AXIS: usize = 3;
 /// Half-size of the floor: "a wide enough plane" (section 4); a 5000 s trot at 5 cm/s is 250 m.
 pub const FLOOR_HALF_SIZE_M: f32 = 1000.0;
 
+/// One servo joint: a link of the multibody tree, or an impulse joint between two free bodies
+/// (`physics.joints`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ServoJoint {
+    /// A multibody joint (the default, reduced coordinates).
+    Multibody(MultibodyJointHandle),
+    /// An impulse joint (maximal coordinates, [`super::build_impulse`]).
+    Impulse(ImpulseJointHandle),
+}
+
+impl ServoJoint {
+    /// The multibody joint, if the robot is a multibody.
+    pub fn multibody(self) -> Option<MultibodyJointHandle> {
+        match self {
+            ServoJoint::Multibody(h) => Some(h),
+            ServoJoint::Impulse(_) => None,
+        }
+    }
+
+    /// The impulse joint, if the robot is built of impulse joints.
+    pub fn impulse(self) -> Option<ImpulseJointHandle> {
+        match self {
+            ServoJoint::Impulse(h) => Some(h),
+            ServoJoint::Multibody(_) => None,
+        }
+    }
+}
+
 /// The rapier handles of one built robot.
 #[derive(Clone, Debug)]
 pub struct RobotHandles {
-    /// Body structure (multibody root).
+    /// Body structure (the multibody's root).
     pub body: RigidBodyHandle,
     /// Part 1 of each leg.
     pub thighs: [RigidBodyHandle; 4],
@@ -30,9 +60,9 @@ pub struct RobotHandles {
     /// The toe (Part 3) colliders, whose floor contact is what the sensors read (section 3.2).
     pub toes: [ColliderHandle; 4],
     /// Hip joints (body → Part 1).
-    pub hips: [MultibodyJointHandle; 4],
+    pub hips: [ServoJoint; 4],
     /// Knee joints (Part 1 → Part 2).
-    pub knees: [MultibodyJointHandle; 4],
+    pub knees: [ServoJoint; 4],
     /// The floor.
     pub floor: ColliderHandle,
     /// Every collider with the part it was made from and the body it hangs on, for rendering.
@@ -104,14 +134,11 @@ pub fn build_world(
     body_height_m: f32,
 ) -> Result<(PhysicsWorld, RobotHandles), ConfigError> {
     let cfg = &robot.config;
+    if cfg.physics.joints == JointModel::Impulse {
+        return super::build_impulse::build_world_impulse(robot, start_joints_rad, body_height_m);
+    }
     let mut world = empty_world(cfg);
-    let floor = world.colliders.insert(
-        ColliderBuilder::cuboid(FLOOR_HALF_SIZE_M, FLOOR_HALF_SIZE_M, 0.5)
-            .translation(Vec3::new(0.0, 0.0, -0.5))
-            .friction(cfg.contact.friction as f32)
-            .restitution(cfg.contact.restitution as f32)
-            .collision_groups(floor_groups()),
-    );
+    let floor = insert_floor(&mut world, cfg);
     let mut parts = Vec::new();
     let body_pos = Vec3::new(0.0, 0.0, body_height_m);
     let body = insert_body(&mut world, robot, body_pos, &mut parts);
@@ -129,7 +156,7 @@ pub fn build_world(
     }
     let joints = |j: fn(&LegHandles) -> Option<MultibodyJointHandle>| {
         let v: Option<Vec<_>> = legs.iter().map(j).collect();
-        v.and_then(|v| v.try_into().ok())
+        v.and_then(|v| <[MultibodyJointHandle; 4]>::try_from(v).ok())
             .ok_or_else(|| ConfigError::Model("rapier refused a leg joint (kinematic loop)".into()))
     };
     let handles = RobotHandles {
@@ -137,8 +164,8 @@ pub fn build_world(
         thighs: std::array::from_fn(|i| legs[i].thigh),
         shanks: std::array::from_fn(|i| legs[i].shank),
         toes: std::array::from_fn(|i| legs[i].toe),
-        hips: joints(|l| l.hip)?,
-        knees: joints(|l| l.knee)?,
+        hips: joints(|l| l.hip)?.map(ServoJoint::Multibody),
+        knees: joints(|l| l.knee)?.map(ServoJoint::Multibody),
         floor,
         parts,
     };
@@ -146,10 +173,24 @@ pub fn build_world(
     Ok((world, handles))
 }
 
+/// The floor: "a wide enough plane" (section 4), the config's friction and restitution.
+pub(super) fn insert_floor(
+    world: &mut PhysicsWorld,
+    cfg: &super::config::RobotConfig,
+) -> ColliderHandle {
+    world.colliders.insert(
+        ColliderBuilder::cuboid(FLOOR_HALF_SIZE_M, FLOOR_HALF_SIZE_M, 0.5)
+            .translation(Vec3::new(0.0, 0.0, -0.5))
+            .friction(cfg.contact.friction as f32)
+            .restitution(cfg.contact.restitution as f32)
+            .collision_groups(floor_groups()),
+    )
+}
+
 /// A world with the config's gravity, step, solver iterations and contact spring. The floor is
 /// fixed, so toe contacts use the static softness; both are set so that every contact has the
 /// config's stated spring.
-fn empty_world(cfg: &super::config::RobotConfig) -> PhysicsWorld {
+pub(super) fn empty_world(cfg: &super::config::RobotConfig) -> PhysicsWorld {
     let mut world = PhysicsWorld::new();
     world.gravity = Vec3::new(0.0, 0.0, -cfg.physics.gravity_m_s2 as f32);
     let p = &mut world.integration_parameters;
@@ -166,7 +207,7 @@ fn empty_world(cfg: &super::config::RobotConfig) -> PhysicsWorld {
 }
 
 /// The body structure at `body_pos` with its hull and the weight's.
-fn insert_body(
+pub(super) fn insert_body(
     world: &mut PhysicsWorld,
     robot: &Robot,
     body_pos: Vec3,
@@ -199,7 +240,7 @@ fn insert_body(
 }
 
 /// A servo joint at `anchor1` on its parent, as the config's servo model drives it.
-fn servo_joint(servo: &ServoConfig, anchor1: Vec3, target: f32) -> RevoluteJointBuilder {
+pub(super) fn servo_joint(servo: &ServoConfig, anchor1: Vec3, target: f32) -> RevoluteJointBuilder {
     let joint = RevoluteJointBuilder::new(JOINT_AXIS)
         .local_anchor1(anchor1)
         .local_anchor2(Vec3::ZERO)
@@ -224,7 +265,7 @@ fn servo_joint(servo: &ServoConfig, anchor1: Vec3, target: f32) -> RevoluteJoint
 }
 
 /// Where `leg`'s hip axis is on the body structure.
-fn hip_anchor(cfg: &super::config::RobotConfig, leg: Leg) -> Vec3 {
+pub(super) fn hip_anchor(cfg: &super::config::RobotConfig, leg: Leg) -> Vec3 {
     Vec3::new(
         leg.fore_aft_sign() * (cfg.body.hip_x_mm * 1e-3) as f32,
         leg.side_sign() * (cfg.body.leg_plane_y_mm * 1e-3) as f32,
@@ -253,6 +294,16 @@ struct LegHandles {
     knee: Option<MultibodyJointHandle>,
 }
 
+/// One leg's links and toe as inserted, before their joints.
+pub(super) struct LegLinks {
+    /// Part 1.
+    pub(super) thigh: RigidBodyHandle,
+    /// Part 2 with the sensor and the toe.
+    pub(super) shank: RigidBodyHandle,
+    /// The toe's collider.
+    pub(super) toe: ColliderHandle,
+}
+
 /// One leg on `body` (at `body_pos`): thigh and shank with their hulls, the sensor and the toe,
 /// the hip and knee servos at the start angles `[hip, knee]`.
 fn insert_leg(
@@ -264,11 +315,48 @@ fn insert_leg(
     parts: &mut Vec<(PartKind, Option<Leg>, ColliderHandle)>,
 ) -> LegHandles {
     let cfg = &robot.config;
+    let thigh_m = (cfg.leg.thigh_length_mm * 1e-3) as f32;
+    let hip_anchor = hip_anchor(cfg, leg);
+    // Initial placements are refined by forward kinematics (`pose_multibody`).
+    let poses = [
+        Pose::from_translation(body_pos + hip_anchor),
+        Pose::from_translation(body_pos + hip_anchor - Vec3::Z * thigh_m),
+    ];
+    let LegLinks { thigh, shank, toe } = insert_leg_links(world, robot, leg, poses, parts);
+    let hip = world.multibody_joints.insert(
+        body,
+        thigh,
+        servo_joint(&cfg.servo, hip_anchor, q_hip),
+        true,
+    );
+    let knee = world.multibody_joints.insert(
+        thigh,
+        shank,
+        servo_joint(&cfg.servo, Vec3::new(0.0, 0.0, -thigh_m), q_knee),
+        true,
+    );
+    LegHandles {
+        thigh,
+        shank,
+        toe,
+        hip,
+        knee,
+    }
+}
+
+/// One leg's thigh and shank at `[thigh_pose, shank_pose]` with their hulls, the sensor and the
+/// toe, in the order that fixes the solver's.
+pub(super) fn insert_leg_links(
+    world: &mut PhysicsWorld,
+    robot: &Robot,
+    leg: Leg,
+    [thigh_pose, shank_pose]: [Pose; 2],
+    parts: &mut Vec<(PartKind, Option<Leg>, ColliderHandle)>,
+) -> LegLinks {
+    let cfg = &robot.config;
     let l = &cfg.leg;
-    let thigh_m = (l.thigh_length_mm * 1e-3) as f32;
     let shank_m = (l.shank_length_mm * 1e-3) as f32;
     let leg_link_groups = leg_link_groups(cfg);
-    let hip_anchor = hip_anchor(cfg, leg);
     let mut attach = |world: &mut PhysicsWorld, kind, collider, link| {
         let c = world
             .colliders
@@ -276,10 +364,9 @@ fn insert_leg(
         parts.push((kind, Some(leg), c));
         c
     };
-    // Initial placements are refined by forward kinematics (`pose_multibody`).
     let thigh = world.bodies.insert(
         RigidBodyBuilder::dynamic()
-            .translation(body_pos + hip_anchor)
+            .pose(thigh_pose)
             .can_sleep(false),
     );
     let thigh_hull = hull_collider(robot.mesh(PartKind::Thigh), l.thigh_mass_kg, None)
@@ -287,7 +374,7 @@ fn insert_leg(
     attach(world, PartKind::Thigh, thigh_hull, thigh);
     let shank = world.bodies.insert(
         RigidBodyBuilder::dynamic()
-            .translation(body_pos + hip_anchor - Vec3::Z * thigh_m)
+            .pose(shank_pose)
             .can_sleep(false),
     );
     let toe_centre = Vec3::new(0.0, 0.0, -shank_m);
@@ -314,25 +401,7 @@ fn insert_leg(
         .friction(cfg.contact.friction as f32)
         .restitution(cfg.contact.restitution as f32);
     let toe = attach(world, PartKind::Toe, toe_ball, shank);
-    let hip = world.multibody_joints.insert(
-        body,
-        thigh,
-        servo_joint(&cfg.servo, hip_anchor, q_hip),
-        true,
-    );
-    let knee = world.multibody_joints.insert(
-        thigh,
-        shank,
-        servo_joint(&cfg.servo, Vec3::new(0.0, 0.0, -thigh_m), q_knee),
-        true,
-    );
-    LegHandles {
-        thigh,
-        shank,
-        toe,
-        hip,
-        knee,
-    }
+    LegLinks { thigh, shank, toe }
 }
 
 /// Sets the start joint angles, the armature, and zero passive damping, then moves every link to
@@ -344,7 +413,10 @@ fn pose_multibody(
     start_joints_rad: [[f32; 2]; 4],
     servo: &ServoConfig,
 ) {
-    let Some((multibody, _)) = world.multibody_joints.get_mut(handles.hips[0]) else {
+    let Some((multibody, _)) = handles.hips[0]
+        .multibody()
+        .and_then(|h| world.multibody_joints.get_mut(h))
+    else {
         return;
     };
     let ndofs = multibody.ndofs();

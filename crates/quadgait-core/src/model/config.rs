@@ -5,6 +5,9 @@ use std::path::PathBuf;
 
 use serde::Deserialize;
 
+pub use super::joints_config::{
+    JointModel, RAPIER_JOINT_DAMPING_RATIO, RAPIER_JOINT_NATURAL_FREQUENCY_HZ,
+};
 pub use super::servo_config::{PositionLoop, ServoConfig, ServoModel};
 pub(super) use super::servo_config::{
     default_loop_max_speed_rad_s, default_loop_p_gain, default_loop_step_ms,
@@ -352,6 +355,19 @@ pub struct PhysicsConfig {
     /// reads is the mean over the sub-steps.
     #[serde(default = "one")]
     pub substeps: usize,
+    /// How the links are joined ([`JointModel`]): a multibody tree (the default) or the paper
+    /// engine's rigid bodies and constraints (rapier's impulse joints). Files without the key get
+    /// the multibody.
+    #[serde(default)]
+    pub joints: JointModel,
+    /// Natural frequency of the impulse joints' locked axes (rapier's joint softness), Hz: how
+    /// hard a joint pulls its bodies back together when the solve leaves them apart. Unused by
+    /// the multibody, whose joints cannot come apart. Files without the key get rapier's 10⁶ Hz.
+    #[serde(default = "super::joints_config::default_joint_natural_frequency_hz")]
+    pub joint_natural_frequency_hz: f64,
+    /// Damping ratio of the same (rapier's default 1).
+    #[serde(default = "super::joints_config::default_joint_damping_ratio")]
+    pub joint_damping_ratio: f64,
 }
 
 fn one() -> usize {

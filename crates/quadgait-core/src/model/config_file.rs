@@ -184,6 +184,21 @@ fn insert_optional_defaults(table: &mut toml::Table) {
     default("physics", "substeps", toml::Value::Integer(1));
     default(
         "physics",
+        "joints",
+        toml::Value::String(super::config::JointModel::default().name().to_owned()),
+    );
+    default(
+        "physics",
+        "joint_natural_frequency_hz",
+        toml::Value::Float(super::config::RAPIER_JOINT_NATURAL_FREQUENCY_HZ),
+    );
+    default(
+        "physics",
+        "joint_damping_ratio",
+        toml::Value::Float(super::config::RAPIER_JOINT_DAMPING_RATIO),
+    );
+    default(
+        "physics",
         "internal_pgs_iterations",
         toml::Value::Integer(1),
     );

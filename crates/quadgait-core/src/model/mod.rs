@@ -5,10 +5,12 @@
 
 pub mod assets;
 pub mod build;
+pub mod build_impulse;
 pub mod catalogue;
 pub mod config;
 mod config_file;
 pub mod input;
+mod joints_config;
 pub mod mesh;
 mod ranges;
 mod resolved;

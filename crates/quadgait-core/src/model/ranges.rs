@@ -266,6 +266,17 @@ impl RobotConfig {
             p.internal_pgs_iterations as f64,
             within(1.0, 100.0),
         )?;
-        check("physics.substeps", p.substeps as f64, within(1.0, 100.0))
+        check("physics.substeps", p.substeps as f64, within(1.0, 100.0))?;
+        // From a joint that gives a little under a servo's load (1 Hz) to rapier's rigid default.
+        check(
+            "physics.joint_natural_frequency_hz",
+            p.joint_natural_frequency_hz,
+            within(1.0, 1.0e7),
+        )?;
+        check(
+            "physics.joint_damping_ratio",
+            p.joint_damping_ratio,
+            within(0.0, 1000.0),
+        )
     }
 }

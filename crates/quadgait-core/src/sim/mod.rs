@@ -14,6 +14,7 @@ use crate::model::config::{ControllerConfig, SensedForce};
 use crate::model::{ConfigError, Leg, Robot};
 use sensing::ForceSensor;
 
+mod impulse_joints;
 mod perturb;
 mod sensing;
 mod servo;
@@ -218,16 +219,11 @@ impl Simulation {
         self.mean_contact_forces_n
     }
 
-    /// Measured joint angles of every leg (not the commands).
+    /// Measured joint angles of every leg (not the commands): the multibody's coordinates, or
+    /// the impulse joints' bodies' relative rotations.
     pub fn joint_angles(&self) -> [JointAngles; 4] {
         Leg::ALL.map(|leg| {
-            let angle = |h: MultibodyJointHandle| {
-                self.world
-                    .multibody_joints
-                    .get(h)
-                    .and_then(|(mb, id)| mb.link(id))
-                    .map_or(f64::NAN, |link| f64::from(link.joint().coords()[3]))
-            };
+            let angle = |h| self.joint_state(h).map_or(f64::NAN, |(q, _)| f64::from(q));
             JointAngles {
                 hip_rad: angle(self.handles.hips[leg.index()]),
                 knee_rad: angle(self.handles.knees[leg.index()]),

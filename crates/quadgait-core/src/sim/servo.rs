@@ -7,13 +7,16 @@
 //! - `position_loop`: CoppeliaSim's position-controlled joint, the paper's engine: before every
 //!   physics step the target speed is P·(q* − q)/h clamped to the maximum speed, and a velocity
 //!   motor reaches it within the torque limit ([`PositionLoop`]).
+//!
+//! With `physics.joints = "impulse"` the same laws act through the impulse joints' motors, the
+//! spring as a force-based position motor ([`super::impulse_joints`]).
 
 use rapier3d::prelude::*;
 
 use super::Simulation;
 use crate::controller::JointAngles;
 use crate::model::Leg;
-use crate::model::build::SERVO_DOF_AXIS;
+use crate::model::build::{SERVO_DOF_AXIS, ServoJoint};
 use crate::model::config::{PositionLoop, ServoConfig, ServoModel};
 
 /// The servo law of every joint, and each joint's last command (rest angle, target angle or
@@ -124,6 +127,14 @@ impl Simulation {
                     self.servos.damping_nms_per_rad,
                 );
                 let gain = self.servos.position_loop.velocity_gain_nms_per_rad as f32;
+                let handle = match handle {
+                    ServoJoint::Multibody(h) => h,
+                    ServoJoint::Impulse(h) => {
+                        let law = (self.servos.model, kp, kd, gain);
+                        super::impulse_joints::command(&mut self.world, h, law, command);
+                        continue;
+                    }
+                };
                 let Some(link) = self
                     .world
                     .multibody_joints
@@ -173,25 +184,28 @@ impl Simulation {
         })
     }
 
-    /// Angle and speed (hip, knee) of every leg's joints, from the multibody's coordinates.
+    /// Angle and speed (hip, knee) of every leg's joints, from the multibody's coordinates or
+    /// the impulse joints' bodies.
     pub(super) fn joint_states(&self) -> [[(f32, f32); 2]; 4] {
         Leg::ALL.map(|leg| {
             [
                 self.handles.hips[leg.index()],
                 self.handles.knees[leg.index()],
             ]
-            .map(|h| {
-                self.world
-                    .multibody_joints
-                    .get(h)
-                    .and_then(|(mb, id)| {
-                        let link = mb.link(id)?;
-                        let speed = mb.generalized_velocity().get(link.assembly_id()).copied();
-                        Some((link.joint().coords()[SERVO_DOF_AXIS], speed.unwrap_or(0.0)))
-                    })
-                    .unwrap_or((0.0, 0.0))
-            })
+            .map(|h| self.joint_state(h).unwrap_or((0.0, 0.0)))
         })
+    }
+
+    /// One joint's angle and speed, `None` if rapier no longer has it.
+    pub(super) fn joint_state(&self, joint: ServoJoint) -> Option<(f32, f32)> {
+        match joint {
+            ServoJoint::Multibody(h) => self.world.multibody_joints.get(h).and_then(|(mb, id)| {
+                let link = mb.link(id)?;
+                let speed = mb.generalized_velocity().get(link.assembly_id()).copied();
+                Some((link.joint().coords()[SERVO_DOF_AXIS], speed.unwrap_or(0.0)))
+            }),
+            ServoJoint::Impulse(h) => super::impulse_joints::state(&self.world, h),
+        }
     }
 }
 

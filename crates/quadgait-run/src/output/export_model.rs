@@ -13,7 +13,9 @@ use rapier3d::prelude::*;
 
 use quadgait_core::controller::GaitRule;
 use quadgait_core::model::RobotConfig;
-use quadgait_core::model::config::ServoConfig;
+use quadgait_core::model::build::ServoJoint;
+use quadgait_core::model::build_impulse::revolute_angle_rad;
+use quadgait_core::model::config::{JointModel, ServoConfig};
 use quadgait_core::model::{Leg, PartKind};
 use quadgait_core::sim::Simulation;
 
@@ -182,28 +184,61 @@ fn link(sim: &Simulation, name: String, body: RigidBodyHandle, leg: Option<Leg>)
     }
 }
 
-/// The hinge of multibody joint `jh`.
+/// The hinge of servo joint `jh`: a multibody link's joint, or an impulse joint, whose start
+/// angle is read from its bodies (both describe the same hinge; see [`JOINTS_NOTE`]).
 fn joint(
     world: &PhysicsWorld,
-    jh: MultibodyJointHandle,
+    jh: ServoJoint,
     name: String,
     parent: usize,
     child: usize,
 ) -> Result<ExportedJoint, ExportError> {
-    let link = world
-        .multibody_joints
-        .get(jh)
-        .and_then(|(mb, id)| mb.link(id))
-        .ok_or_else(|| ExportError::Unsupported(format!("{name} joint missing")))?;
-    let data = &link.joint.data;
+    let missing = || ExportError::Unsupported(format!("{name} joint missing"));
+    let (data, start_q_rad) = match jh {
+        ServoJoint::Multibody(h) => {
+            let link = world
+                .multibody_joints
+                .get(h)
+                .and_then(|(mb, id)| mb.link(id))
+                .ok_or_else(missing)?;
+            let q = link.joint.coords()[quadgait_core::model::build::SERVO_DOF_AXIS];
+            (&link.joint.data, q)
+        }
+        ServoJoint::Impulse(h) => {
+            let joint = world.impulse_joints.get(h).ok_or_else(missing)?;
+            let rot = |b| {
+                world
+                    .bodies
+                    .get(b)
+                    .map(|b| *b.rotation())
+                    .ok_or_else(missing)
+            };
+            let q = revolute_angle_rad(&joint.data, rot(joint.body1())?, rot(joint.body2())?);
+            (&joint.data, q)
+        }
+    };
     Ok(ExportedJoint {
         frame: data.local_frame1 * data.local_frame2.inverse(),
         axis: data.local_frame2.rotation * Vec3::X,
-        start_q_rad: f64::from(link.joint.coords()[quadgait_core::model::build::SERVO_DOF_AXIS]),
+        start_q_rad: f64::from(start_q_rad),
         name,
         parent,
         child,
     })
+}
+
+/// What an export says when the robot is built of impulse joints (`physics.joints =
+/// "impulse"`): MJCF and URDF describe a tree of links and hinges (reduced coordinates), so they
+/// carry the robot's links, hinges and servos but not rapier's joint constraints or their
+/// softness; MuJoCo simulates the export as a tree, like the default multibody.
+pub const JOINTS_NOTE: &str = "physics.joints = impulse (rapier's maximal-coordinate joints, \
+     CoppeliaSim's construction) is not expressible here: this file holds the same links, hinges \
+     and servos as a reduced-coordinate tree, as for physics.joints = multibody; the joints' \
+     softness (physics.joint_natural_frequency_hz, physics.joint_damping_ratio) is not exported";
+
+/// [`JOINTS_NOTE`] when `cfg` builds impulse joints, else nothing.
+pub fn joints_note(cfg: &RobotConfig) -> Option<&'static str> {
+    (cfg.physics.joints == JointModel::Impulse).then_some(JOINTS_NOTE)
 }
 
 impl From<crate::output::OutputError> for ExportError {

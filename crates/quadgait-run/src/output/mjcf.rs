@@ -65,6 +65,9 @@ pub fn write_mjcf(
         "<!-- Written by `quadgait export --mjcf` from the rapier world quadgait builds: masses, \
          CoMs, inertias and hulls are rapier's. See docs/cross-engine.md. -->",
     );
+    if let Some(note) = super::export_model::joints_note(cfg) {
+        x.raw(&format!("<!-- {note}. -->"));
+    }
     x.open("mujoco", &[("model", &"quadgait")]);
     header(&mut x, cfg, &mesh_dir, &meshes.kinds);
     worldbody(&mut x, &model, cfg, solref);

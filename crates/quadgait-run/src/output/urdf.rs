@@ -56,6 +56,9 @@ pub fn write_urdf(
         cfg.contact.friction,
         model.root_pose.translation.z
     ));
+    if let Some(note) = super::export_model::joints_note(cfg) {
+        x.raw(&format!("<!-- {note}. -->"));
+    }
     x.open("robot", &[("name", &"quadgait")]);
     // MuJoCo's URDF reader looks meshes up by file name in meshdir; other readers ignore this.
     x.open("mujoco", &[]);
