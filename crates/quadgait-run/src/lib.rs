@@ -13,7 +13,13 @@
 //! The second layer of the workspace (docs/architecture.md): it uses only `quadgait-core`.
 
 #![warn(missing_docs)]
+// On wasm32 (the web build) a file or a child's pipe has no `Drop` of its own; the explicit drops
+// that close them early on every other target are then no-ops, which is fine.
+#![cfg_attr(target_arch = "wasm32", allow(clippy::drop_non_drop))]
 
+// plotters draws into files, which a wasm32 page has not (its bitmap backend is not built there);
+// the web build uses only the style and the runs' types.
+#[cfg(not(target_arch = "wasm32"))]
 pub mod charts;
 pub mod output;
 pub mod run;

@@ -7,6 +7,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+#[cfg(not(target_arch = "wasm32"))]
 use sha2::{Digest, Sha256};
 
 macro_rules! shipped {
@@ -47,8 +48,30 @@ pub fn source_tree() -> PathBuf {
         .to_path_buf()
 }
 
+/// Where the shipped files are on the web (wasm32), which has no filesystem and no temp folder:
+/// a folder that does not exist, whose files [`embedded`] answers from the binary instead.
+pub const WEB_DIR: &str = "/quadgait-shipped";
+
+/// The shipped file at `path` if `path` names one inside [`WEB_DIR`]: how the web build reads
+/// its robots and meshes (`input::read_input_text`, the STL reader), the same bytes a native
+/// build writes out to its temp folder.
+pub fn embedded(path: &Path) -> Option<&'static [u8]> {
+    if path.parent() != Some(Path::new(WEB_DIR)) {
+        return None;
+    }
+    let name = path.file_name()?.to_str()?;
+    SHIPPED.iter().find(|(n, _)| *n == name).map(|(_, b)| *b)
+}
+
+/// The folder of the shipped files on the web: [`WEB_DIR`], read through [`embedded`].
+#[cfg(target_arch = "wasm32")]
+pub fn shipped_dir() -> PathBuf {
+    PathBuf::from(WEB_DIR)
+}
+
 /// The folder of the shipped files: the source tree's `assets/` where it is there, else the
 /// embedded copies written out (once) to `TMP/quadgait-assets-HASH/`.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn shipped_dir() -> PathBuf {
     let source = source_tree().join("assets");
     if std::env::var_os(EMBEDDED_ENV).is_none() && source.join("robot.toml").is_file() {
@@ -89,4 +112,20 @@ pub fn write_shipped(dir: &Path) -> std::io::Result<()> {
         written?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_web_folder_answers_with_the_shipped_bytes_and_nothing_else() {
+        let robot = embedded(&Path::new(WEB_DIR).join("robot.toml")).expect("robot.toml");
+        assert_eq!(robot, SHIPPED[0].1);
+        assert!(embedded(&Path::new(WEB_DIR).join("body.stl")).is_some());
+        assert!(embedded(&Path::new(WEB_DIR).join("nothing.toml")).is_none());
+        // Only the web folder: a real folder's file of the same name is read from disk.
+        assert!(embedded(&source_tree().join("assets").join("robot.toml")).is_none());
+        assert!(embedded(Path::new("robot.toml")).is_none());
+    }
 }

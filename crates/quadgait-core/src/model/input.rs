@@ -51,6 +51,10 @@ pub fn open_without_blocking(path: &Path) -> io::Result<File> {
 
 /// The whole of `path` as UTF-8 text, read through [`open_input`].
 pub fn read_input_text(path: &Path, max_bytes: u64) -> io::Result<String> {
+    #[cfg(target_arch = "wasm32")]
+    if let Some(bytes) = super::assets::embedded(path) {
+        return String::from_utf8(bytes.to_vec()).map_err(|e| refused(e.to_string()));
+    }
     let mut text = String::new();
     open_input(path, max_bytes)?.read_to_string(&mut text)?;
     Ok(text)

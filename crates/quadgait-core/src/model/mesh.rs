@@ -71,6 +71,11 @@ pub(crate) fn read_stl_bytes(path: &Path) -> Result<Vec<u8>, MeshError> {
         why,
     };
     let mut bytes = Vec::new();
+    // The web build has no files: its shipped meshes come from the binary.
+    #[cfg(target_arch = "wasm32")]
+    if let Some(embedded) = super::assets::embedded(path) {
+        return Ok(embedded.to_vec());
+    }
     super::input::open_input(path, MAX_STL_BYTES)
         .and_then(|mut f| f.read_to_end(&mut bytes))
         .map_err(|source| match source.kind() {

@@ -7,11 +7,13 @@ pub mod capture;
 pub mod frame_times;
 pub mod record;
 pub mod ui;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 pub mod worker;
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::Instant;
+use web_time::Instant;
 
 use anyhow::{Context, Result};
 use winit::application::ApplicationHandler;
@@ -21,7 +23,13 @@ use winit::window::{Window, WindowId};
 
 use crate::app::ui::compose::{Compositor, EguiFrame, ms_since};
 use crate::app::ui::{Action, UiState};
-use crate::app::worker::{Command, Worker, WorkerStart};
+// In a browser there are no threads: the simulation runs in the frame loop, the same worker
+// state driven by `take` (worker/local.rs), under the same name here.
+#[cfg(target_arch = "wasm32")]
+use crate::app::worker::LocalWorker as Worker;
+#[cfg(not(target_arch = "wasm32"))]
+use crate::app::worker::Worker;
+use crate::app::worker::{Command, WorkerStart};
 use crate::render::offscreen::{Gpu, OffscreenTarget};
 use quadgait_core::controller::GaitParams;
 use quadgait_core::model::Robot;
@@ -82,6 +90,9 @@ struct App {
     frame_times: frame_times::FrameTimes,
     /// The clip being recorded.
     recorder: Option<record::Recorder>,
+    /// The page's GPU while its promise is pending (web.rs).
+    #[cfg(target_arch = "wasm32")]
+    starting: Option<web::Starting>,
 }
 
 /// How the window's run ended: the lines to report (a finished clip, the frame-time summary of
@@ -111,29 +122,7 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<AppEnd> {
              `quadgait capture`, or a virtual display: `xvfb-run quadgait`"
             )
         })?;
-    let proxy = event_loop.create_proxy();
-    let mut ui = UiState::new(options.params, robot.config.controller.contact_threshold_n);
-    ui.set_robot(&robot.config);
-    let ctx = egui::Context::default();
-    crate::app::ui::install_fonts(&ctx);
-    let mut app = App {
-        robot,
-        options,
-        proxy,
-        worker: None,
-        ui,
-        ctx,
-        gfx: None,
-        frames: 0,
-        last_frame: None,
-        screenshot_requested: false,
-        error: None,
-        frame_times: frame_times::FrameTimes::default(),
-        recorder: None,
-    };
-    app.ui.ui_scale = app.options.ui_scale;
-    app.ui.span_s = app.options.plot_span_s;
-    app.ui.overlays = app.options.overlays;
+    let mut app = App::new(robot, options, event_loop.create_proxy());
     event_loop
         .run_app(&mut app)
         .context("the window's event loop failed")?;
@@ -156,6 +145,33 @@ pub fn run(robot: Robot, options: AppOptions) -> Result<AppEnd> {
 }
 
 impl App {
+    fn new(robot: Robot, options: AppOptions, proxy: EventLoopProxy<UserEvent>) -> App {
+        let mut ui = UiState::new(options.params, robot.config.controller.contact_threshold_n);
+        ui.set_robot(&robot.config);
+        let ctx = egui::Context::default();
+        crate::app::ui::install_fonts(&ctx);
+        ui.ui_scale = options.ui_scale;
+        ui.span_s = options.plot_span_s;
+        ui.overlays = options.overlays;
+        App {
+            robot,
+            options,
+            proxy,
+            worker: None,
+            ui,
+            ctx,
+            gfx: None,
+            frames: 0,
+            last_frame: None,
+            screenshot_requested: false,
+            error: None,
+            frame_times: frame_times::FrameTimes::default(),
+            recorder: None,
+            #[cfg(target_arch = "wasm32")]
+            starting: None,
+        }
+    }
+
     /// One line for scripted runs: frame times and what the simulation did meanwhile.
     fn summary(&self) -> String {
         let median = self.frame_times.median_ms();
@@ -172,22 +188,28 @@ impl App {
         )
     }
 
-    fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+    fn create_window(&self, event_loop: &ActiveEventLoop) -> Result<Arc<Window>> {
         let (w, h) = self.options.size;
-        let window = Arc::new(
+        let attributes = Window::default_attributes()
+            .with_title("quadgait — gaits from T′ = T1 + N·σ′")
+            .with_inner_size(winit::dpi::LogicalSize::new(w, h))
+            .with_fullscreen(
+                self.options
+                    .fullscreen
+                    .then_some(winit::window::Fullscreen::Borderless(None)),
+            );
+        #[cfg(target_arch = "wasm32")]
+        let attributes = web::attributes(attributes);
+        Ok(Arc::new(
             event_loop
-                .create_window(
-                    Window::default_attributes()
-                        .with_title("quadgait — gaits from T′ = T1 + N·σ′")
-                        .with_inner_size(winit::dpi::LogicalSize::new(w, h))
-                        .with_fullscreen(
-                            self.options
-                                .fullscreen
-                                .then_some(winit::window::Fullscreen::Borderless(None)),
-                        ),
-                )
+                .create_window(attributes)
                 .context("cannot create the window")?,
-        );
+        ))
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        let window = self.create_window(event_loop)?;
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
             backends: crate::render::offscreen::default_backends(),
             ..wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
@@ -198,6 +220,17 @@ impl App {
             .create_surface(window.clone())
             .context("cannot create a drawing surface for the window")?;
         let gpu = Gpu::from_instance(instance, Some(&surface))?;
+        self.finish_init(window, surface, gpu)
+    }
+
+    /// The surface's configuration, the renderers, egui's input state and the worker, once the
+    /// window has its GPU (at once natively, when the page's adapter promise resolves on the web).
+    fn finish_init(
+        &mut self,
+        window: Arc<Window>,
+        surface: wgpu::Surface<'static>,
+        gpu: Gpu,
+    ) -> Result<()> {
         let size = window.inner_size();
         let config = surface_config(&surface, &gpu, size)?;
         if size.width > 0 && size.height > 0 {
@@ -293,6 +326,8 @@ impl App {
         for a in actions {
             self.apply(a);
         }
+        #[cfg(target_arch = "wasm32")]
+        self.page_frame();
         self.frames += 1;
         let last = self
             .options
@@ -453,7 +488,11 @@ impl ApplicationHandler<UserEvent> for App {
             return;
         }
         event_loop.set_control_flow(ControlFlow::Wait);
-        if let Err(e) = self.init(event_loop) {
+        #[cfg(not(target_arch = "wasm32"))]
+        let started = self.init(event_loop);
+        #[cfg(target_arch = "wasm32")]
+        let started = self.start_page(event_loop);
+        if let Err(e) = started {
             self.error = Some(e);
             event_loop.exit();
             return;
@@ -463,7 +502,9 @@ impl ApplicationHandler<UserEvent> for App {
         }
     }
 
-    fn user_event(&mut self, _: &ActiveEventLoop, _: UserEvent) {
+    fn user_event(&mut self, _event_loop: &ActiveEventLoop, _: UserEvent) {
+        #[cfg(target_arch = "wasm32")]
+        self.poll_page_start(_event_loop);
         if let Some(gfx) = &self.gfx {
             gfx.window.request_redraw();
         }

@@ -56,14 +56,32 @@ impl Gpu {
         instance: wgpu::Instance,
         surface: Option<&wgpu::Surface<'_>>,
     ) -> Result<Self, GpuError> {
-        let adapter = pollster::block_on(choose_adapter(&instance, surface))?;
+        pollster::block_on(Self::from_instance_async(instance, surface))
+    }
+
+    /// [`Gpu::from_instance`] without blocking: a browser page cannot block on the adapter's
+    /// promise, so the web build awaits this in the page's event loop.
+    pub async fn from_instance_async(
+        instance: wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Self, GpuError> {
+        let adapter = choose_adapter(&instance, surface).await?;
         let info = adapter.get_info();
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("quadgait"),
-            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
-            ..Default::default()
-        }))
-        .map_err(|e| GpuError::Device(info.name.clone(), e.to_string()))?;
+        // WebGL2 offers less than the downlevel defaults (no storage buffers, smaller textures);
+        // the renderer needs none of that, so the page asks for WebGL2's own limits there.
+        let base = if cfg!(target_arch = "wasm32") && info.backend == wgpu::Backend::Gl {
+            wgpu::Limits::downlevel_webgl2_defaults()
+        } else {
+            wgpu::Limits::downlevel_defaults()
+        };
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("quadgait"),
+                required_limits: base.using_resolution(adapter.limits()),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| GpuError::Device(info.name.clone(), e.to_string()))?;
         Ok(Gpu {
             instance,
             adapter,

@@ -202,7 +202,12 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 /// What a path names: its device and inode where it exists, else its resolved folder and name.
 #[derive(Debug, PartialEq)]
 enum Identity {
-    File { dev: u64, ino: u64 },
+    /// Only Unix gives the device and inode.
+    #[cfg(unix)]
+    File {
+        dev: u64,
+        ino: u64,
+    },
     New(PathBuf),
 }
 

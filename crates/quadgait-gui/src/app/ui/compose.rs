@@ -139,7 +139,7 @@ impl Compositor {
         size_px: (u32, u32),
     ) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
         let (mut frame, actions, platform) = run_ui(ctx, raw, state, self.scene_texture(), size_px);
-        let clock = std::time::Instant::now();
+        let clock = web_time::Instant::now();
         if let Some(snapshot) = state.snapshot.clone() {
             let scene = Frame {
                 snapshot: &snapshot,
@@ -151,7 +151,7 @@ impl Compositor {
             }
         }
         frame.times.scene_ms = ms_since(clock);
-        let clock = std::time::Instant::now();
+        let clock = web_time::Instant::now();
         self.upload_textures(&gpu.device, &gpu.queue, &frame);
         frame.times.upload_ms = ms_since(clock);
         (frame, actions, platform)
@@ -267,11 +267,11 @@ pub fn run_ui(
     size_px: (u32, u32),
 ) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
     let mut actions = Vec::new();
-    let clock = std::time::Instant::now();
+    let clock = web_time::Instant::now();
     let output = ctx.run_ui(raw, |ui| actions = state.show(ui, scene));
     let ui_ms = ms_since(clock);
     let ppp = output.pixels_per_point;
-    let clock = std::time::Instant::now();
+    let clock = web_time::Instant::now();
     let primitives = ctx.tessellate(output.shapes, ppp);
     let tessellate_ms = ms_since(clock);
     (
@@ -293,7 +293,7 @@ pub fn run_ui(
 }
 
 /// Milliseconds since `clock`.
-pub fn ms_since(clock: std::time::Instant) -> f64 {
+pub fn ms_since(clock: web_time::Instant) -> f64 {
     clock.elapsed().as_secs_f64() * 1e3
 }
 

@@ -10,10 +10,12 @@
 
 mod export;
 mod interact;
+mod local;
 mod protocol;
 mod publish;
 mod rewind;
 
+pub use local::{FRAME_BUDGET, LocalWorker};
 pub use protocol::{
     Command, HISTORY_CAP, MAX_PENDING_SAMPLES, Probe, Ray, SPEEDS, SimCommand, Speed, Status,
     Telemetry, WorkerStart,
@@ -24,7 +26,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, TryRecvError};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
-use std::time::{Duration, Instant};
+use web_time::{Duration, Instant};
 
 use quadgait_core::analysis::CurrentGait;
 use quadgait_core::controller::Controller;
