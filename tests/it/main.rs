@@ -44,3 +44,5 @@ mod sweep;
 mod tegotae;
 mod tools;
 mod trust;
+#[cfg(feature = "gui")]
+mod web;
