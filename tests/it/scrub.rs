@@ -123,3 +123,27 @@ fn the_time_slider_shows_a_keyframe_and_resumes_from_it() {
         Some(live.snapshot.step_index)
     );
 }
+
+#[test]
+fn the_time_slider_alone_never_pauses_a_running_run() {
+    // The live state runs ahead of the last keyframe by up to KEYFRAME_STEPS - 1 steps; a
+    // slider whose range stopped at the last keyframe clamped the shown time and read that as a
+    // scrub, pausing every run right after its start.
+    let (w, rx) = worker(false, Speed::Max);
+    let mut h = crate::app::harness();
+    let mut frames = 0;
+    wait_for(&w, &rx, |t| {
+        h.state_mut().ui.absorb(t.clone());
+        h.run();
+        frames += 1;
+        t.snapshot.step_index >= 300 && t.snapshot.step_index % KEYFRAME_STEPS != 0
+    });
+    let pauses = h
+        .state()
+        .actions
+        .iter()
+        .filter(|a| matches!(a, Action::Sim(SimCommand::Pause)))
+        .count();
+    assert_eq!(pauses, 0, "{frames} frames sent {pauses} pauses");
+    assert!(!h.state().ui.timeline.scrubbing());
+}

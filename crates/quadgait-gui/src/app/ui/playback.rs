@@ -183,16 +183,22 @@ impl UiState {
             .as_ref()
             .or(self.snapshot.as_ref())
             .map_or(last, |s| s.t_s);
-        let mut t = self.snapshot.as_ref().map_or(last, |s| s.t_s);
+        let shown_t = self.snapshot.as_ref().map_or(last, |s| s.t_s);
+        let mut t = shown_t;
         ui.horizontal(|ui| {
-            let slider = egui::Slider::new(&mut t, first..=last.max(first + 1e-3))
+            // The range reaches the time shown (the live state runs up to a keyframe ahead of
+            // the last one), so the slider never clamps it: a clamp would read as a scrub.
+            let slider = egui::Slider::new(&mut t, first..=last.max(shown_t).max(first + 1e-3))
                 .text("t, s")
-                .fixed_decimals(1);
+                // No rounding and no clamping: either would change the shown time each frame
+                // (egui's slider sets a rounded or clamped value back), which reads as a scrub.
+                .clamping(egui::SliderClamping::Never)
+                .custom_formatter(|t, _| format!("{t:.1}"));
             let response = ui.add(slider).on_hover_text(
                 "scrub back: drag to see the robot as it was (← →: 0.1 s); \
                  \"resume from here\" re-simulates the run up to that moment and goes on from it",
             );
-            if response.changed() {
+            if response.changed() && t != shown_t {
                 actions.extend(self.scrub_to(t));
             }
             if ui

@@ -9,7 +9,12 @@ impl WorkerState {
         let now = Instant::now();
         let window = now.duration_since(self.rate_window.0).as_secs_f64();
         if window >= 0.5 {
-            let steps = self.session.sim().step_index() - self.rate_window.1;
+            // A reset or a resume from an earlier step sets the step index back.
+            let steps = self
+                .session
+                .sim()
+                .step_index()
+                .saturating_sub(self.rate_window.1);
             let sps = steps as f64 / window;
             self.rates = (sps * self.session.sim().dt_s(), sps);
             self.rate_window = (now, self.session.sim().step_index());
