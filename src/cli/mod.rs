@@ -455,11 +455,14 @@ fn describe_robot(args: RobotArgs) -> Result<ExitCode> {
     );
     describe_contact_and_servo(c);
     sayln!(
-        "physics: control step {} ms, {} physics step(s) of {:.3} ms, {} solver iteration(s)",
+        "physics: control step {} ms, {} physics step(s) of {:.3} ms, {} solver iteration(s) of \
+         {} Gauss-Seidel sweep(s), {} joints",
         c.physics.dt_ms,
         c.physics.substeps,
         c.physics.physics_dt_s() * 1e3,
-        c.physics.solver_iterations
+        c.physics.solver_iterations,
+        c.physics.internal_pgs_iterations,
+        c.physics.joints.name()
     );
     describe_trajectories(c)?;
     Ok(ExitCode::SUCCESS)

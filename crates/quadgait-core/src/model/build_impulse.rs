@@ -16,6 +16,10 @@
 //!   axis, the closest a free body can carry it (exact while the parent link does not turn).
 //!
 //! Joint angles are read back from the two bodies' relative rotation ([`revolute_angle_rad`]).
+//!
+//! Measured (docs/data/impulse-joints.md): the robot stands at 4 solver iterations only with two
+//! Gauss–Seidel sweeps each (`physics.internal_pgs_iterations = 2`) and the rotor inertia; with
+//! one sweep the light thigh keeps the motors' impulses from converging and the joints open.
 
 use glam::{Quat, Vec3};
 use rapier3d::prelude::*;
