@@ -42,10 +42,6 @@ struct Page {
     error: Option<String>,
     /// Slider values the script set, applied at the next frame.
     params: Option<GaitParams>,
-    /// Each leg's phase, unwrapped: whole turns since the run started.
-    turns: [f64; 4],
-    /// The step and the phases last seen.
-    last: Option<(u64, [f64; 4])>,
 }
 
 thread_local! {
@@ -198,21 +194,8 @@ impl App {
             return;
         };
         let phases = snapshot.phases.map(|p| p.0);
-        // A reset or a new robot starts the steps again, and the turns with them.
-        let step = snapshot.step_index;
+        let turns = ui.phase_turns.turns;
         PAGE.with_borrow_mut(|page| {
-            match page.last {
-                Some((before, last)) if before <= step => {
-                    for (turn, (now, was)) in page.turns.iter_mut().zip(phases.iter().zip(last)) {
-                        let d = (now - was + std::f64::consts::PI)
-                            .rem_euclid(std::f64::consts::TAU)
-                            - std::f64::consts::PI;
-                        *turn += d / std::f64::consts::TAU;
-                    }
-                }
-                _ => page.turns = [0.0; 4],
-            }
-            page.last = Some((step, phases));
             let list = |v: &[f64]| {
                 v.iter()
                     .map(|x| format!("{x:.6}"))
@@ -231,7 +214,7 @@ impl App {
                     .map_or_else(|| "null".into(), |g| json_string(g.name())),
                 ui.gait.cycles,
                 list(&phases),
-                list(&page.turns),
+                list(&turns),
                 ui.real_time_factor,
                 ui.steps_per_s,
                 ui.frame_ms,

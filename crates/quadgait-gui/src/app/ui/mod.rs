@@ -156,6 +156,8 @@ pub struct UiState {
     falls: status::Falls,
     /// The kept render snapshots and where the user scrubbed to.
     pub timeline: playback::Timeline,
+    /// Each leg's unwrapped phase over the run (the web page's step count).
+    pub phase_turns: playback::PhaseTurns,
 }
 
 impl UiState {
@@ -200,6 +202,7 @@ impl UiState {
             numerics_caveat: None,
             falls: status::Falls::default(),
             timeline: playback::Timeline::default(),
+            phase_turns: playback::PhaseTurns::default(),
             overlays: inspect::Overlays::default(),
             robot_path: String::new(),
             rule: quadgait_core::model::config::ControllerKind::Paper,
@@ -230,6 +233,7 @@ impl UiState {
             self.events.clear();
             self.falls = status::Falls::default();
             self.timeline = playback::Timeline::default();
+            self.phase_turns = playback::PhaseTurns::default();
             self.run_id = t.run_id;
         }
         self.cycles.extend(t.cycles);
@@ -238,6 +242,7 @@ impl UiState {
         self.history.extend(&t.samples, self.contact_threshold_n);
         t.samples.iter().for_each(|s| self.premise.push(s));
         self.falls.extend(&t.samples);
+        self.phase_turns.extend(&t.samples);
         self.timeline.extend(t.keyframes);
         if self.timeline.scrubbing() {
             self.timeline.latest = Some(t.snapshot);

@@ -6,7 +6,33 @@
 
 use super::{Action, UiState};
 use crate::app::worker::{KEYFRAME_CAP, KEYFRAME_STEPS, SPEEDS, SimCommand, nearest_keyframe};
-use quadgait_core::sim::Snapshot;
+use quadgait_core::sim::{Snapshot, StepSample};
+
+/// Each leg's phase unwrapped over every step sample the UI was given: whole turns since the
+/// run started (the legs' step count, which the web page reports; per frame the phase can
+/// advance by more than half a turn, per 10 ms sample it cannot).
+#[derive(Clone, Debug, Default)]
+pub struct PhaseTurns {
+    /// Turns per leg, LF, LH, RF, RH.
+    pub turns: [f64; 4],
+    last: Option<[f64; 4]>,
+}
+
+impl PhaseTurns {
+    /// Adds the samples' phase advances.
+    pub fn extend(&mut self, samples: &[StepSample]) {
+        use std::f64::consts::{PI, TAU};
+        for s in samples {
+            let now = s.phases.map(|p| p.0);
+            if let Some(was) = self.last {
+                for ((turn, n), w) in self.turns.iter_mut().zip(now).zip(was) {
+                    *turn += ((n - w + PI).rem_euclid(TAU) - PI) / TAU;
+                }
+            }
+            self.last = Some(now);
+        }
+    }
+}
 
 /// The keyframes of the run shown, and where the user scrubbed to.
 #[derive(Default)]
