@@ -229,15 +229,18 @@ def open_study(optuna, args):
     study = optuna.create_study(study_name=args.study, storage=storage, load_if_exists=True,
                                 direction="maximize", sampler=sampler, pruner=pruner)
     fixed = {"eta": args.eta, "bootstrap": args.bootstrap, "sigma_range": list(args.sigma_range or []), "stages_spec": repr(STAGES),
-             "time_scale": args.time_scale, "base_robot_sha256": base_robot_sha256(args.robot)}
+             "time_scale": args.time_scale}
+    if not args.report:
+        # A report reads the trials only: any base robot will do.
+        fixed["base_robot_sha256"] = base_robot_sha256(args.robot)
     have = study.user_attrs.get("settings")
-    if have is not None and "base_robot_sha256" not in have:
+    if have is not None and "base_robot_sha256" not in have and "base_robot_sha256" in fixed:
         # A study made before the base robot was pinned takes the robot of its first resume.
         have = dict(have, base_robot_sha256=fixed["base_robot_sha256"])
         study.set_user_attr("settings", have)
     if have is None:
         study.set_user_attr("settings", fixed)
-    elif have != fixed:
+    elif any(have.get(k) != fixed[k] for k in fixed):
         key = next(k for k in fixed if have.get(k) != fixed[k])
         qg.fail(f"study '{args.study}' was made with {key} = {have.get(key)}, not {fixed[key]}; "
                 f"name another --study", 2)
