@@ -290,7 +290,8 @@ def main():
         except (qg.InputError, KeyError, ValueError) as e:
             qg.fail(f"{args.score_table}: {e}", 2)
         order, reverse = setting_score(s)
-        print(f"order {order:.4f} reverse {reverse:.4f} " + " ".join(f"{k} {v:.4f}" for k, v in s.items()))
+        print(f"order {order:.4f} reverse {reverse:.4f} "
+              + " ".join(f"{k} {v:.4f}" for k, v in s.items() if v is not None))
         return
     if not args.storage:
         qg.fail("--storage is needed (an Optuna URL, or an SQLite file's path)", 2)

@@ -84,7 +84,7 @@ fn no_command_writes_over_an_input_its_sidecar_a_link_a_fifo_or_a_folder() {
             ),
             (
                 &run_csv,
-                vec!["summarize", "--theta-deg", "1", &s(&run_csv), "--out"]
+                vec!["summarize", "--theta-deg", "0.99", &s(&run_csv), "--out"]
                     .into_iter()
                     .map(String::from)
                     .collect(),

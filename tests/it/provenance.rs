@@ -150,7 +150,14 @@ fn a_second_sweep_into_a_table_being_written_fails_at_once_naming_the_holder() {
     let shard_table = shard.join("sweep.csv").to_string_lossy().into_owned();
     let writers = [
         quadgait(&["merge", &shard_table, "--out", &table]),
-        quadgait(&["summarize", "--theta-deg", "1", &run_csv, "--out", &table]),
+        quadgait(&[
+            "summarize",
+            "--theta-deg",
+            "0.99",
+            &run_csv,
+            "--out",
+            &table,
+        ]),
         quadgait(&["run", "--duration-s", "1", "--out", &table]),
     ];
     let _ = first.kill();

@@ -15,8 +15,6 @@ use web_time::{Duration, Instant};
 
 use quadgait_core::controller::GaitParams;
 use quadgait_core::model::Robot;
-use quadgait_core::sim::Simulation;
-use quadgait_run::run::session::Session;
 
 use super::{Command, Speed, Telemetry, WorkerStart, WorkerState};
 
@@ -50,17 +48,9 @@ impl LocalWorker {
         start: WorkerStart,
         wake: impl Fn() + Send + 'static,
     ) -> Result<LocalWorker, quadgait_core::model::ConfigError> {
-        let sim = Simulation::new(&robot, params)?;
-        let threshold_n = robot.config.controller.contact_threshold_n;
-        let session = Session::new(sim, start.script, threshold_n);
         let (tx, rx) = std::sync::mpsc::channel();
         let slot = Arc::new(Mutex::new(None));
-        let mut state = WorkerState::new(robot, session, rx, slot.clone(), Box::new(wake));
-        state.paused = start.paused;
-        state.speed = start.speed;
-        state.provenance = start.provenance;
-        state.start_params = params;
-        state.start_log();
+        let mut state = WorkerState::start(robot, params, start, rx, slot.clone(), Box::new(wake))?;
         state.warm_start();
         state.publish();
         Ok(LocalWorker {

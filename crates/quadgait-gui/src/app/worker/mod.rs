@@ -58,18 +58,10 @@ impl Worker {
         start: WorkerStart,
         wake: impl Fn() + Send + 'static,
     ) -> Result<Worker, quadgait_core::model::ConfigError> {
-        let sim = Simulation::new(&robot, params)?;
-        let threshold_n = robot.config.controller.contact_threshold_n;
-        let session = Session::new(sim, start.script, threshold_n);
         let (tx, rx) = std::sync::mpsc::channel();
         let slot = Arc::new(Mutex::new(None));
         let alive = Arc::new(AtomicBool::new(true));
-        let mut state = WorkerState::new(robot, session, rx, slot.clone(), Box::new(wake));
-        state.paused = start.paused;
-        state.speed = start.speed;
-        state.provenance = start.provenance;
-        state.start_params = params;
-        state.start_log();
+        let mut state = WorkerState::start(robot, params, start, rx, slot.clone(), Box::new(wake))?;
         let alive_t = alive.clone();
         let thread = std::thread::Builder::new()
             .name("quadgait-sim".into())
@@ -196,6 +188,28 @@ impl WorkerState {
             log: rewind::InputLog::default(),
             pending_keyframes: Vec::new(),
         }
+    }
+
+    /// The state of a worker running `params` on `robot` as `start` says, before its warm start:
+    /// what the thread and the frame loop's worker both begin from.
+    fn start(
+        robot: Robot,
+        params: GaitParams,
+        start: WorkerStart,
+        commands: Receiver<Command>,
+        slot: Arc<Mutex<Option<Telemetry>>>,
+        wake: Waker,
+    ) -> Result<Self, quadgait_core::model::ConfigError> {
+        let sim = Simulation::new(&robot, params)?;
+        let threshold_n = robot.config.controller.contact_threshold_n;
+        let session = Session::new(sim, start.script, threshold_n);
+        let mut state = WorkerState::new(robot, session, commands, slot, wake);
+        state.paused = start.paused;
+        state.speed = start.speed;
+        state.provenance = start.provenance;
+        state.start_params = params;
+        state.start_log();
+        Ok(state)
     }
 
     /// Steps through the start's warm start (no publishing, no waiting), then starts the
