@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Where each gait lives on the theta' x stance-sag plane (issue 28, item 6): the walk and trot
 shares of each cell of a map sweep, as a Markdown table, worst (min) / mean over the cell's
-ensemble members, and the worst leg's swing load beside them.
+ensemble members, and the worst leg's swing load (mean force, share of swing touching) beside them.
 
 The maps of docs/search-order.md were made with, for LIFT in 8 15 and NUMERICS shipped (no
 --set) or refined (--set physics.solver_iterations=8 --set physics.substeps=2):
@@ -44,9 +44,9 @@ def cell_text(members):
     return f"W {pair('walk')} T {pair('trot')}"
 
 
-def swing_load_n(rows):
-    """The largest mean swing toe force of any leg in any row, N."""
-    return max(float(r[f"swing_n_{leg}"]) for r in rows for leg in LEGS if r[f"swing_n_{leg}"])
+def worst_leg(rows, column):
+    """The largest `COLUMN_<leg>` of any leg in any row."""
+    return max(float(r[f"{column}_{leg}"]) for r in rows for leg in LEGS if r[f"{column}_{leg}"])
 
 
 def main():
@@ -64,7 +64,8 @@ def main():
     print("| --- | " + " | ".join("---" for _ in thetas) + " |")
     for s in sags:
         print(f"| {s:g} | " + " | ".join(cell_text(cells[(s, t)]) for t in thetas) + " |")
-    print(f"\nworst swing load: {swing_load_n(rows):.2f} N (mean toe force in swing, worst leg and row)")
+    print(f"\nworst swing load: {worst_leg(rows, 'swing_n'):.2f} N (mean toe force in swing), touching "
+          f"{100 * worst_leg(rows, 'swing_touch'):.0f} % of the swing (worst leg and row)")
 
 
 if __name__ == "__main__":
