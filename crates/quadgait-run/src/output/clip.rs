@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 
 use super::TempFile;
+use super::gif_palette::{GifPalette, TRANSPARENT_INDEX};
 
 /// What a clip's file name asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,9 +69,10 @@ pub struct ClipWriter {
     frames: u64,
     /// `None` once finished.
     sink: Option<Sink>,
-    /// The last GIF frame: pixels that did not change are written transparent over it, which
-    /// the GIF's compression turns into almost nothing (a still panel costs no bytes).
+    /// The last GIF frame, to write what did not change as transparent.
     previous: Option<Vec<u8>>,
+    /// The GIF's palette, learned from a frame and kept for the next few.
+    palette: Option<Box<GifPalette>>,
 }
 
 impl ClipWriter {
@@ -103,6 +105,7 @@ impl ClipWriter {
             frames: 0,
             sink: Some(sink),
             previous: None,
+            palette: None,
         })
     }
 
@@ -126,17 +129,26 @@ impl ClipWriter {
         let written = match &mut self.sink {
             None => Err("the clip is finished".to_owned()),
             Some(Sink::Gif(enc)) => {
-                let mut pixels = rgba.to_vec();
-                for (new, old) in pixels
-                    .chunks_exact_mut(4)
-                    .zip(self.previous.iter().flat_map(|p| p.chunks_exact(4)))
-                {
-                    new[3] = if new[..3] == old[..3] { 0 } else { 255 };
-                }
-                // Speed 10 of 1..30: NeuQuant's palette at a fraction of its slowest cost.
-                let mut frame = gif::Frame::from_rgba_speed(w as u16, h as u16, &mut pixels, 10);
-                frame.delay = (100.0 * duration_s).round().clamp(1.0, 65535.0) as u16;
-                frame.dispose = gif::DisposalMethod::Keep;
+                let palette = match self.palette.take() {
+                    Some(p) if !p.spent() => self.palette.insert(p),
+                    _ => self.palette.insert(Box::new(GifPalette::learn(rgba))),
+                };
+                // Pixels that did not change are written transparent over the last frame, which
+                // the GIF's compression turns into almost nothing (a still panel costs no bytes).
+                let previous = self.previous.as_deref();
+                let unchanged = |i: usize| {
+                    previous.is_some_and(|p| p[4 * i..4 * i + 3] == rgba[4 * i..4 * i + 3])
+                };
+                let frame = gif::Frame {
+                    width: w as u16,
+                    height: h as u16,
+                    buffer: palette.indices(rgba, unchanged).into(),
+                    palette: Some(palette.rgb().to_vec()),
+                    transparent: Some(TRANSPARENT_INDEX),
+                    delay: (100.0 * duration_s).round().clamp(1.0, 65535.0) as u16,
+                    dispose: gif::DisposalMethod::Keep,
+                    ..gif::Frame::default()
+                };
                 self.previous = Some(rgba.to_vec());
                 enc.write_frame(&frame).map_err(|e| e.to_string())
             }

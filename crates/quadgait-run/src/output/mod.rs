@@ -5,6 +5,8 @@
 #[cfg(feature = "clip")]
 pub mod clip;
 pub mod export_model;
+#[cfg(feature = "clip")]
+mod gif_palette;
 pub mod mjcf;
 mod mjcf_custom;
 pub use mjcf_custom::{STANDING_AVERAGE_S, STANDING_SETTLE_S, rapier_standing_toe_forces_n};
