@@ -18,6 +18,9 @@ pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
     // Read once: the app's robot and its provenance are this one reading.
     let resolved = args.params.load_resolved_robot()?;
     let robot = resolved.robot.clone();
+    for out in args.record.iter().chain(&args.screenshot) {
+        refuse_overwriting_inputs(out, &args.params.robot_path(), &robot.config)?;
+    }
     let params = args.params.params();
     params.validate()?;
     if let Some(why) = args.script.problem(&robot, params, f64::INFINITY) {
@@ -40,7 +43,9 @@ pub(super) fn app(args: AppArgs) -> Result<ExitCode> {
             ui_scale: args.ui_scale,
             exit_after_frames: args.exit_after_frames,
             screenshot: args.screenshot,
+            record: args.record,
             report_frame_times: args.report_frame_times,
+            scrub_to_s: args.scrub_to_s,
             plot_span_s: (args.plot_span_s > 0.0).then_some(args.plot_span_s),
             overlays: quadgait_gui::app::ui::inspect::Overlays {
                 contacts: args.show.contains(&super::gui_args::Overlay::Contacts),

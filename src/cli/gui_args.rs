@@ -39,11 +39,20 @@ pub struct AppArgs {
     /// needs `--exit-after-frames`.
     #[arg(long, requires = "exit_after_frames")]
     pub screenshot: Option<PathBuf>,
+    /// Record the window from its first frame to this clip (.gif, or .mp4 with ffmpeg on PATH),
+    /// as the record button does; written when the app exits.
+    #[arg(long, value_name = "CLIP", value_parser = parse_clip_path)]
+    pub record: Option<PathBuf>,
     /// On exit, report where the frame time went: the frame interval and each part of a frame
     /// (simulation hand-off, UI build, tessellation, 3D scene, texture upload, paint + present,
     /// recording), median and 95th percentile; needs `--exit-after-frames`.
     #[arg(long, requires = "exit_after_frames")]
     pub report_frame_times: bool,
+    /// Scrub back to this simulated time, seconds (as the "t, s" slider shows it), once the run
+    /// has passed it by a second: the run pauses and shows the robot as it was, as dragging the
+    /// slider back does; needs `--exit-after-frames` (a screenshot of the view).
+    #[arg(long, requires = "exit_after_frames", value_parser = parse_time_s)]
+    pub scrub_to_s: Option<f64>,
     /// The plots' span at start, seconds (0: the whole run), as the span buttons set it.
     #[arg(long, default_value_t = 20.0, value_parser = parse_plot_span_s)]
     pub plot_span_s: f64,
@@ -132,6 +141,16 @@ fn parse_plot_span_s(s: &str) -> Result<f64, Malformed> {
 
 fn parse_fps(s: &str) -> Result<f64, Malformed> {
     parse_checked(s, |v| v > 0.0 && v <= 100.0, "fps must be in (0, 100]")
+}
+
+fn parse_clip_path(s: &str) -> Result<PathBuf, Malformed> {
+    let path = PathBuf::from(s);
+    match quadgait_run::output::clip::ClipFormat::of(&path) {
+        Some(_) => Ok(path),
+        None => Err(Malformed::new(format!(
+            "a clip is a .gif or .mp4 file, got {s:?}"
+        ))),
+    }
 }
 
 fn parse_time_s(s: &str) -> Result<f64, Malformed> {

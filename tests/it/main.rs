@@ -5,6 +5,8 @@
 mod app;
 #[cfg(feature = "gui")]
 mod app_view;
+#[cfg(feature = "gui")]
+mod app_window;
 mod catalogue;
 mod charts;
 mod classifier;

@@ -37,7 +37,9 @@ pub fn start() -> Result<(), JsValue> {
         ui_scale: 1.0,
         exit_after_frames: None,
         screenshot: None,
+        record: None,
         report_frame_times: false,
+        scrub_to_s: None,
         plot_span_s: Some(20.0),
         overlays: Default::default(),
     };

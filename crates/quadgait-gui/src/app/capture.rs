@@ -223,7 +223,7 @@ pub fn capture(
         return frames.finish(written, spec);
     }
     let gpu = Gpu::headless()?;
-    let mut compositor = Compositor::new(&gpu.device, OFFSCREEN_FORMAT, robot);
+    let mut compositor = Compositor::new(&gpu, OFFSCREEN_FORMAT, robot);
     let ctx = egui::Context::default();
     crate::app::ui::install_fonts(&ctx);
     let mut state = UiState::new(params, robot.config.controller.contact_threshold_n);

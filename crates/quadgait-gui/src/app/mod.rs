@@ -22,7 +22,7 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
-use crate::app::ui::compose::{Compositor, EguiFrame, ms_since};
+use crate::app::ui::compose::{Compositor, ms_since};
 use crate::app::ui::{Action, UiState};
 // In a browser there are no threads: the simulation runs in the frame loop, the same worker
 // state driven by `take` (worker/local.rs), under the same name here.
@@ -31,7 +31,7 @@ use crate::app::worker::LocalWorker as Worker;
 #[cfg(not(target_arch = "wasm32"))]
 use crate::app::worker::Worker;
 use crate::app::worker::{Command, WorkerStart};
-use crate::render::offscreen::{Gpu, OffscreenTarget};
+use crate::render::offscreen::Gpu;
 use quadgait_core::controller::GaitParams;
 use quadgait_core::model::Robot;
 
@@ -52,8 +52,14 @@ pub struct AppOptions {
     pub exit_after_frames: Option<u64>,
     /// Write the last composited frame here on exit.
     pub screenshot: Option<PathBuf>,
+    /// Record the window from its first frame to this clip (`.gif`, `.mp4`), as the record
+    /// button does; written when the app exits.
+    pub record: Option<PathBuf>,
     /// With `exit_after_frames`: report where the frame time went, part by part.
     pub report_frame_times: bool,
+    /// Scrub back to this simulated time (s, as the time slider shows it) once the run has
+    /// passed it by a second, as dragging the slider does: scripts and screenshots of the view.
+    pub scrub_to_s: Option<f64>,
     /// The plots' span at start (`None`: the whole run).
     pub plot_span_s: Option<f64>,
     /// The overlays switched on at start.
@@ -73,6 +79,8 @@ struct Gfx {
     config: wgpu::SurfaceConfiguration,
     compositor: Compositor,
     egui_state: egui_winit::State,
+    /// Where frames are read back from the surface, made at the first read of its size.
+    surface_readback: Option<crate::render::offscreen::Readback>,
 }
 
 struct App {
@@ -237,7 +245,7 @@ impl App {
         if size.width > 0 && size.height > 0 {
             surface.configure(&gpu.device, &config);
         }
-        let mut compositor = Compositor::new(&gpu.device, config.format, &self.robot);
+        let mut compositor = Compositor::new(&gpu, config.format, &self.robot);
         compositor.sync_parts = self.options.report_frame_times;
         let egui_state = egui_winit::State::new(
             self.ctx.clone(),
@@ -266,7 +274,11 @@ impl App {
             config,
             compositor,
             egui_state,
+            surface_readback: None,
         });
+        if let Some(path) = self.options.record.clone() {
+            self.start_recording(&path)?;
+        }
         Ok(())
     }
 
@@ -295,6 +307,20 @@ impl App {
         }
     }
 
+    /// `scrub_to_s`, once the run's keyframes reach a second past it; then never again.
+    fn scrub_if_due(&mut self) {
+        let Some(t_s) = self.options.scrub_to_s else {
+            return;
+        };
+        let passed = |k: &quadgait_core::sim::Snapshot| k.t_s >= t_s + 1.0;
+        if self.ui.timeline.keyframes.last().is_some_and(passed) {
+            self.options.scrub_to_s = None;
+            if let Some(pause) = self.ui.scrub_to(t_s) {
+                self.apply(pause);
+            }
+        }
+    }
+
     fn redraw(&mut self, event_loop: &ActiveEventLoop) {
         let now = Instant::now();
         if let Some(last) = self.last_frame {
@@ -310,6 +336,7 @@ impl App {
         if let Some(t) = self.worker.as_ref().and_then(Worker::take) {
             self.ui.absorb(t);
         }
+        self.scrub_if_due();
         let handoff_ms = ms_since(now);
         let Some(gfx) = &mut self.gfx else { return };
         let size_px = (gfx.config.width, gfx.config.height);
@@ -318,10 +345,18 @@ impl App {
             gfx.compositor
                 .prepare_frame(&gfx.gpu, &self.ctx, raw, &mut self.ui, size_px);
         gfx.egui_state.handle_platform_output(&gfx.window, platform);
-        let present_ms = self.present(&frame);
+        let last = self
+            .options
+            .exit_after_frames
+            .is_some_and(|n| self.frames + 1 >= n);
+        let shot_due = self.screenshot_requested || (last && self.options.screenshot.is_some());
+        let record_due = self.recorder.as_ref().is_some_and(|r| r.due());
+        let (present_ms, read_ms, mut shown) = self.present(&frame, shot_due || record_due);
         let clock = Instant::now();
-        self.record_frame(&frame);
-        let record_ms = ms_since(clock);
+        if record_due {
+            self.record_frame(&frame, shown.clone());
+        }
+        let record_ms = ms_since(clock) + read_ms;
         self.frame_times
             .push_parts(handoff_ms, frame.times, present_ms, record_ms);
         for a in actions {
@@ -330,17 +365,13 @@ impl App {
         #[cfg(target_arch = "wasm32")]
         self.page_frame();
         self.frames += 1;
-        let last = self
-            .options
-            .exit_after_frames
-            .is_some_and(|n| self.frames >= n);
-        if self.screenshot_requested || (last && self.options.screenshot.is_some()) {
+        if shot_due {
             let path = match (&self.options.screenshot, self.screenshot_requested) {
                 (Some(p), false) => p.clone(),
                 _ => PathBuf::from(format!("quadgait-{}.png", self.frames)),
             };
             self.screenshot_requested = false;
-            let msg = match self.screenshot(&frame, &path) {
+            let msg = match self.screenshot(&frame, shown.take(), &path) {
                 Ok(()) => format!("wrote {}", path.display()),
                 Err(e) => format!("screenshot failed: {e:#}"),
             };
@@ -408,63 +439,6 @@ impl App {
         } else {
             Err(anyhow::anyhow!("{msg}"))
         }
-    }
-
-    /// Paints the frame to the window's surface, recovering from a lost or outdated surface and
-    /// skipping a minimised (0×0) window. Returns the milliseconds spent acquiring the surface,
-    /// painting egui into it and presenting it.
-    fn present(&mut self, frame: &EguiFrame) -> [f64; 3] {
-        let mut ms = [0.0; 3];
-        let Some(gfx) = &mut self.gfx else { return ms };
-        if gfx.config.width == 0 || gfx.config.height == 0 {
-            return ms;
-        }
-        let clock = Instant::now();
-        let texture = match gfx.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                gfx.surface.configure(&gfx.gpu.device, &gfx.config);
-                gfx.window.request_redraw();
-                return ms;
-            }
-            _ => {
-                gfx.window.request_redraw();
-                return ms;
-            }
-        };
-        ms[0] = ms_since(clock);
-        let clock = Instant::now();
-        let view = texture
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        gfx.compositor
-            .paint(&gfx.gpu.device, &gfx.gpu.queue, &view, frame);
-        if gfx.compositor.sync_parts {
-            let _ = gfx.gpu.device.poll(wgpu::PollType::wait_indefinitely());
-        }
-        ms[1] = ms_since(clock);
-        let clock = Instant::now();
-        gfx.window.pre_present_notify();
-        gfx.gpu.queue.present(texture);
-        ms[2] = ms_since(clock);
-        ms
-    }
-
-    /// Paints the same frame into an offscreen twin of the surface (same format, same egui
-    /// renderer) and writes it as PNG: exactly what the window shows.
-    fn screenshot(&mut self, frame: &EguiFrame, path: &std::path::Path) -> Result<()> {
-        self.read_frame(frame)?.save_png(path)?;
-        Ok(())
-    }
-
-    /// The frame as the window shows it, read back through an offscreen twin of the surface.
-    fn read_frame(&mut self, frame: &EguiFrame) -> Result<crate::render::offscreen::Image> {
-        let gfx = self.gfx.as_mut().context("no window")?;
-        let target =
-            OffscreenTarget::with_format(&gfx.gpu.device, frame.size_px, gfx.config.format)
-                .with_context(|| format!("screenshots of a {:?} surface", gfx.config.format))?;
-        Ok(gfx.compositor.paint_and_read(&gfx.gpu, &target, frame))
     }
 }
 

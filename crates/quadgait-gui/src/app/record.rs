@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 
 use super::App;
 use super::ui::compose::EguiFrame;
+use crate::render::offscreen::Image;
 use quadgait_run::output::clip::{ClipError, ClipWriter};
 
 /// Frames per second the app records at, at most: smooth enough for a gait, light enough for a
@@ -134,28 +135,34 @@ impl App {
     pub(super) fn toggle_record(&mut self) {
         if let Some(r) = self.recorder.take() {
             self.ui.notices.push(r.finish());
-        } else if let Some(gfx) = &self.gfx {
+        } else {
             let path = PathBuf::from(format!("quadgait-clip-{}.gif", self.frames));
-            let size = (gfx.config.width, gfx.config.height);
-            match Recorder::start(&path, size) {
-                Ok(r) => {
-                    self.ui
-                        .notices
-                        .push(format!("recording {}", path.display()));
-                    self.recorder = Some(r);
-                }
-                Err(e) => self.ui.notices.push(format!("cannot record: {e}")),
+            if let Err(e) = self.start_recording(&path) {
+                self.ui.notices.push(format!("{e:#}"));
             }
         }
         self.ui.recording = self.recorder.is_some();
     }
 
-    /// Hands this frame to the recorder when one is due; a resized window ends the clip.
-    pub(super) fn record_frame(&mut self, frame: &EguiFrame) {
+    /// Starts recording the window to `path` (`--record`, or the record button).
+    pub(super) fn start_recording(&mut self, path: &Path) -> anyhow::Result<()> {
+        let Some(gfx) = &self.gfx else {
+            anyhow::bail!("cannot record: no window");
+        };
+        let size = (gfx.config.width, gfx.config.height);
+        let r = Recorder::start(path, size).map_err(|e| anyhow::anyhow!("cannot record: {e}"))?;
+        self.ui
+            .notices
+            .push(format!("recording {}", path.display()));
+        self.recorder = Some(r);
+        self.ui.recording = true;
+        Ok(())
+    }
+
+    /// Hands this frame (`shown`, as read from the surface, or else painted again offscreen)
+    /// to the recorder; a resized window ends the clip.
+    pub(super) fn record_frame(&mut self, frame: &EguiFrame, shown: Option<Image>) {
         let Some(r) = &self.recorder else { return };
-        if !r.due() {
-            return;
-        }
         if r.size() != frame.size_px {
             let msg = self.recorder.take().map(|r| r.finish()).unwrap_or_default();
             self.ui
@@ -165,7 +172,7 @@ impl App {
             return;
         }
         let speed = self.ui.real_time_factor;
-        match self.read_frame(frame) {
+        match shown.map_or_else(|| self.read_frame(frame), Ok) {
             Ok(image) => {
                 if let Some(r) = &mut self.recorder {
                     r.sim_speed = speed;

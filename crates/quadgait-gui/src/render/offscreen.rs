@@ -251,7 +251,15 @@ impl Image {
 pub struct OffscreenTarget {
     texture: wgpu::Texture,
     view: wgpu::TextureView,
-    readback: wgpu::Buffer,
+    raw_view: Option<wgpu::TextureView>,
+    readback: Readback,
+    size: (u32, u32),
+}
+
+/// A buffer that 8-bit RGBA or BGRA frames of one size are copied into and read back from:
+/// an offscreen target's, or a window surface's (when it allows copies out).
+pub struct Readback {
+    buffer: wgpu::Buffer,
     padded_row_bytes: u32,
     size: (u32, u32),
     bgra: bool,
@@ -270,6 +278,22 @@ impl OffscreenTarget {
         size: (u32, u32),
         format: wgpu::TextureFormat,
     ) -> Option<Self> {
+        Self::build(device, size, format, false)
+    }
+
+    /// An sRGB target that can also be read as plain 8-bit values ([`Self::raw_view`]): its
+    /// encoded bytes as they are, for a non-sRGB window to show unchanged. Needs the device's
+    /// `VIEW_FORMATS` downlevel flag.
+    pub fn with_raw_view(device: &wgpu::Device, size: (u32, u32)) -> Self {
+        Self::build(device, size, OFFSCREEN_FORMAT, true).unwrap_or_else(|| unreachable!())
+    }
+
+    fn build(
+        device: &wgpu::Device,
+        size: (u32, u32),
+        format: wgpu::TextureFormat,
+        raw_view: bool,
+    ) -> Option<Self> {
         use wgpu::TextureFormat as F;
         if !matches!(
             format,
@@ -279,6 +303,7 @@ impl OffscreenTarget {
         }
         let bgra = matches!(format, F::Bgra8Unorm | F::Bgra8UnormSrgb);
         let size = (size.0.max(1), size.1.max(1));
+        let raw_format = [format.remove_srgb_suffix()];
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("offscreen frame"),
             size: wgpu::Extent3d {
@@ -293,29 +318,32 @@ impl OffscreenTarget {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
+            view_formats: if raw_view { &raw_format } else { &[] },
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        let padded_row_bytes = (size.0 * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("frame readback"),
-            size: u64::from(padded_row_bytes) * u64::from(size.1),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
+        let raw_view = raw_view.then(|| {
+            texture.create_view(&wgpu::TextureViewDescriptor {
+                format: Some(format.remove_srgb_suffix()),
+                ..Default::default()
+            })
         });
         Some(OffscreenTarget {
             texture,
             view,
-            readback,
-            padded_row_bytes,
+            raw_view,
+            readback: Readback::new(device, size, bgra),
             size,
-            bgra,
         })
     }
 
     /// The view to draw into.
     pub fn view(&self) -> &wgpu::TextureView {
         &self.view
+    }
+
+    /// The same texels as plain 8-bit values (a target made [`Self::with_raw_view`]).
+    pub fn raw_view(&self) -> Option<&wgpu::TextureView> {
+        self.raw_view.as_ref()
     }
 
     /// The texture (e.g. to show it in egui).
@@ -330,10 +358,44 @@ impl OffscreenTarget {
 
     /// Records the copy of the texture into the readback buffer.
     pub fn copy_to_readback(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.readback.copy_from(encoder, &self.texture);
+    }
+
+    /// Waits for the GPU and reads back what `copy_to_readback` copied, rows unpadded.
+    pub fn read(&self, device: &wgpu::Device) -> Image {
+        self.readback.read(device)
+    }
+}
+
+impl Readback {
+    /// A readback of `size` frames, BGRA (`bgra`) or RGBA.
+    pub fn new(device: &wgpu::Device, size: (u32, u32), bgra: bool) -> Self {
+        let padded_row_bytes = (size.0 * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame readback"),
+            size: u64::from(padded_row_bytes) * u64::from(size.1),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Readback {
+            buffer,
+            padded_row_bytes,
+            size,
+            bgra,
+        }
+    }
+
+    /// Width and height.
+    pub fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    /// Records the copy of `texture` (of this size, made with `COPY_SRC`) into the buffer.
+    pub fn copy_from(&self, encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture) {
         encoder.copy_texture_to_buffer(
-            self.texture.as_image_copy(),
+            texture.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
-                buffer: &self.readback,
+                buffer: &self.buffer,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(self.padded_row_bytes),
@@ -348,9 +410,9 @@ impl OffscreenTarget {
         );
     }
 
-    /// Waits for the GPU and reads back what `copy_to_readback` copied, rows unpadded.
+    /// Waits for the GPU and reads back what `copy_from` copied, rows unpadded, as RGBA.
     pub fn read(&self, device: &wgpu::Device) -> Image {
-        let slice = self.readback.slice(..);
+        let slice = self.buffer.slice(..);
         slice.map_async(wgpu::MapMode::Read, |_| {});
         // Waiting on the device runs the map callback; a lost device leaves the mapping unset,
         // which `get_mapped_range` would panic on, so that case reads as a black frame.
@@ -370,7 +432,7 @@ impl OffscreenTarget {
                 out.copy_from_slice(&data[start..start + (w * 4) as usize]);
             }
             drop(data);
-            self.readback.unmap();
+            self.buffer.unmap();
             if self.bgra {
                 for p in rgba.chunks_exact_mut(4) {
                     p.swap(0, 2);

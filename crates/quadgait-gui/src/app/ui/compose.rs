@@ -7,6 +7,7 @@ use crate::render::offscreen::{Gpu, Image, OFFSCREEN_FORMAT, OffscreenTarget};
 use crate::render::{Frame, Renderer};
 use quadgait_core::model::Robot;
 
+use super::underlay::{SceneView, Underlay, UnderlayPass};
 use super::{Action, UiState};
 
 /// How egui samples the scene's texture: it is rendered at the view's size in pixels, so each
@@ -21,7 +22,14 @@ pub struct Compositor {
     /// The robot scene.
     pub scene: Renderer,
     scene_target: Option<OffscreenTarget>,
+    /// How the scene reaches the frame: an underlay where the target can take its texels as
+    /// they are, else an egui image.
+    scene_as_underlay: bool,
+    /// The scene is read through its target's plain 8-bit view (a non-sRGB target).
+    scene_raw: bool,
     scene_texture: Option<egui::TextureId>,
+    /// The scene and the plots' data images, drawn under egui's shapes.
+    underlay: UnderlayPass,
     /// The target stores sRGB-encoded texels (the offscreen capture) rather than the window's
     /// plain 8-bit values: the clear colour is given linear there.
     output_srgb: bool,
@@ -57,11 +65,20 @@ pub struct EguiFrame {
     pub pixels_per_point: f32,
     /// The panels' colour, which the target is cleared to: the panels paint no fill of their own.
     pub background: egui::Color32,
+    /// Pixels drawn before egui's shapes: the 3D view, the plots' data.
+    pub underlays: Vec<Underlay>,
 }
 
 impl Compositor {
-    /// Renderers for views of `output_format`.
-    pub fn new(device: &wgpu::Device, output_format: wgpu::TextureFormat, robot: &Robot) -> Self {
+    /// Renderers for views of `output_format` on `gpu`.
+    pub fn new(gpu: &Gpu, output_format: wgpu::TextureFormat, robot: &Robot) -> Self {
+        let device = &gpu.device;
+        let view_formats = gpu
+            .adapter
+            .get_downlevel_capabilities()
+            .flags
+            .contains(wgpu::DownlevelFlags::VIEW_FORMATS);
+        let scene_raw = !output_format.is_srgb();
         Compositor {
             egui: egui_wgpu::Renderer::new(
                 device,
@@ -78,15 +95,23 @@ impl Compositor {
             ),
             scene: Renderer::new(device, OFFSCREEN_FORMAT, robot),
             scene_target: None,
+            scene_as_underlay: !scene_raw || view_formats,
+            scene_raw,
             scene_texture: None,
+            underlay: UnderlayPass::new(device, output_format),
             output_srgb: output_format.is_srgb(),
             sync_parts: false,
         }
     }
 
-    /// The egui texture the 3D view shows (after the first [`Compositor::render_scene`]).
-    pub fn scene_texture(&self) -> Option<egui::TextureId> {
-        self.scene_texture
+    /// How the 3D view is shown (as an egui texture only after the first
+    /// [`Compositor::render_scene`]).
+    pub fn scene_view(&self) -> Option<SceneView> {
+        if self.scene_as_underlay {
+            Some(SceneView::Underlay)
+        } else {
+            self.scene_texture.map(SceneView::Texture)
+        }
     }
 
     /// Renders the scene at `size_px` into the texture egui shows.
@@ -103,28 +128,43 @@ impl Compositor {
             .as_ref()
             .is_none_or(|t| t.size() != size_px)
         {
-            let target = OffscreenTarget::new(device, size_px);
-            match self.scene_texture {
-                Some(id) => self.egui.update_egui_texture_from_wgpu_texture(
-                    device,
-                    target.view(),
-                    SCENE_FILTER,
-                    id,
-                ),
-                None => {
-                    self.scene_texture = Some(self.egui.register_native_texture(
-                        device,
-                        target.view(),
-                        SCENE_FILTER,
-                    ))
-                }
-            }
-            self.scene_target = Some(target);
+            self.scene_target = Some(self.new_scene_target(device, size_px));
         }
         let Some(target) = &self.scene_target else {
             return;
         };
         self.scene.draw_to(device, queue, target, frame, false);
+    }
+
+    /// A scene target of `size_px`, shown through the underlay or registered with egui.
+    fn new_scene_target(&mut self, device: &wgpu::Device, size_px: (u32, u32)) -> OffscreenTarget {
+        if self.scene_as_underlay {
+            let target = if self.scene_raw {
+                OffscreenTarget::with_raw_view(device, size_px)
+            } else {
+                OffscreenTarget::new(device, size_px)
+            };
+            self.underlay
+                .set_scene(device, target.raw_view().unwrap_or(target.view()));
+            return target;
+        }
+        let target = OffscreenTarget::new(device, size_px);
+        match self.scene_texture {
+            Some(id) => self.egui.update_egui_texture_from_wgpu_texture(
+                device,
+                target.view(),
+                SCENE_FILTER,
+                id,
+            ),
+            None => {
+                self.scene_texture = Some(self.egui.register_native_texture(
+                    device,
+                    target.view(),
+                    SCENE_FILTER,
+                ))
+            }
+        }
+        target
     }
 
     /// Runs the panels for one frame at `size_px`, renders the 3D scene at the size they gave
@@ -138,7 +178,7 @@ impl Compositor {
         state: &mut UiState,
         size_px: (u32, u32),
     ) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
-        let (mut frame, actions, platform) = run_ui(ctx, raw, state, self.scene_texture(), size_px);
+        let (mut frame, actions, platform) = run_ui(ctx, raw, state, self.scene_view(), size_px);
         let clock = web_time::Instant::now();
         if let Some(snapshot) = state.snapshot.clone() {
             let scene = Frame {
@@ -153,6 +193,8 @@ impl Compositor {
         frame.times.scene_ms = ms_since(clock);
         let clock = web_time::Instant::now();
         self.upload_textures(&gpu.device, &gpu.queue, &frame);
+        self.underlay
+            .upload(&gpu.device, &gpu.queue, &frame.underlays);
         frame.times.upload_ms = ms_since(clock);
         (frame, actions, platform)
     }
@@ -228,6 +270,8 @@ impl Compositor {
                     multiview_mask: None,
                 })
                 .forget_lifetime();
+            self.underlay
+                .draw(&mut pass, &frame.underlays, frame.size_px);
             self.egui.render(&mut pass, &frame.primitives, &screen);
         }
         queue.submit(extra.into_iter().chain([encoder.finish()]));
@@ -263,7 +307,7 @@ pub fn run_ui(
     ctx: &egui::Context,
     raw: egui::RawInput,
     state: &mut UiState,
-    scene: Option<egui::TextureId>,
+    scene: Option<SceneView>,
     size_px: (u32, u32),
 ) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
     let mut actions = Vec::new();
@@ -286,6 +330,7 @@ pub fn run_ui(
             size_px,
             pixels_per_point: ppp,
             background: ctx.global_style().visuals.panel_fill,
+            underlays: std::mem::take(&mut state.underlays),
         },
         actions,
         output.platform_output,

@@ -12,8 +12,10 @@ mod playback;
 mod plots;
 mod premise;
 pub mod presets;
+mod raster;
 mod rule;
 mod status;
+pub mod underlay;
 
 pub use perturb::{ARROW_M_PER_N, PUSH_IMPULSE_RANGE_NS};
 
@@ -107,6 +109,11 @@ pub struct UiState {
     pub span_s: Option<f64>,
     /// The plots' data.
     pub history: History,
+    /// The plots' data drawn as images, reused while nothing changed.
+    plot_layers: plots::PlotLayers,
+    /// This frame's pixels under egui's shapes (the 3D view, the plots' data), handed to the
+    /// compositor with the frame.
+    pub underlays: Vec<underlay::Underlay>,
     /// The latest snapshot.
     pub snapshot: Option<Snapshot>,
     /// The worker's status.
@@ -176,6 +183,8 @@ impl UiState {
             camera: Camera::preset(CameraPreset::ThreeQuarter, glam::Vec3::ZERO),
             span_s: Some(20.0),
             history: History::default(),
+            plot_layers: plots::PlotLayers::default(),
+            underlays: Vec::new(),
             snapshot: None,
             status: Status::Running,
             gait: CurrentGait {
@@ -261,8 +270,9 @@ impl UiState {
 
     /// Draws one frame of the panels around a central 3D view showing `scene` (a texture of the
     /// size asked for in [`UiState::view_px`]). Returns what the user did.
-    pub fn show(&mut self, ui: &mut egui::Ui, scene: Option<egui::TextureId>) -> Vec<Action> {
+    pub fn show(&mut self, ui: &mut egui::Ui, scene: Option<underlay::SceneView>) -> Vec<Action> {
         let mut actions = Vec::new();
+        self.underlays.clear();
         if ui.ctx().zoom_factor() != self.ui_scale {
             ui.ctx().set_zoom_factor(self.ui_scale);
         }
@@ -420,7 +430,7 @@ impl UiState {
     fn view(
         &mut self,
         ui: &mut egui::Ui,
-        scene: Option<egui::TextureId>,
+        scene: Option<underlay::SceneView>,
         actions: &mut Vec<Action>,
     ) {
         let rect = ui.available_rect_before_wrap();
@@ -430,13 +440,20 @@ impl UiState {
             (rect.height() * ppp).round().max(1.0) as u32,
         );
         let response = ui.allocate_rect(rect, egui::Sense::drag());
-        if let Some(id) = scene {
-            ui.painter().image(
-                id,
-                rect,
-                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-                Color32::WHITE,
-            );
+        match scene {
+            Some(underlay::SceneView::Underlay) => self.underlays.push(underlay::Underlay {
+                rect_px: underlay::RectPx::from_points(rect, ppp),
+                source: underlay::UnderlaySource::Scene,
+            }),
+            Some(underlay::SceneView::Texture(id)) => {
+                ui.painter().image(
+                    id,
+                    rect,
+                    egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                    Color32::WHITE,
+                );
+            }
+            None => {}
         }
         if let Some(snapshot) = &self.snapshot {
             let view_proj = self.camera.view_proj(rect.aspect_ratio());

@@ -5,19 +5,21 @@
 use std::f64::consts::TAU;
 
 use egui::{Color32, RichText};
-use egui_plot::{Legend, Line, Plot, PlotPoint, PlotPoints, PlotUi, Text, VLine};
+use egui_plot::{Legend, Plot, PlotUi};
 
 use super::UiState;
-use super::envelope::{
-    self, Columns, PHASE_MARGIN_RAD, Rects, envelope, envelope_line, phase_envelope, phase_rects,
-};
-use quadgait_core::analysis::{Cycle, Gait, footfalls, phase_differences, stance_intervals};
+use super::envelope::{Columns, PHASE_MARGIN_RAD, Rects, envelope, phase_envelope, phase_rects};
+use super::raster::{DataLayer, LayerKey, last_frame};
+use super::underlay::Underlay;
+use quadgait_core::analysis::{footfalls, phase_differences, stance_intervals};
 use quadgait_core::model::Leg;
 use quadgait_core::sim::StepSample;
 use quadgait_run::run::script::RunEvent;
-use quadgait_run::style::{
-    CHANGE_MARK_RGB, FELL_RGB, FORCE_RGB, LEG_RGB, gait_band, gait_label, gait_rgb,
-};
+use quadgait_run::style::LEG_RGB;
+
+mod gait_band;
+pub use gait_band::label_slots;
+use gait_band::{BAND_HEIGHT, event_marks, gait_band_plot, gait_legend};
 
 /// Plot time spans on offer, seconds; `None` is the whole run.
 pub const SPANS_S: [Option<f64>; 5] = [Some(5.0), Some(20.0), Some(60.0), Some(300.0), None];
@@ -152,10 +154,21 @@ impl Window<'_> {
             .collect()
     }
 
-    /// A series as a line through each column's min and max.
-    fn line(&self, v: &[f64]) -> PlotPoints<'static> {
-        let env = envelope(self.t_s(), &v[self.start..self.end], self.cols);
-        envelope_line(self.cols, &env).into()
+    /// A series' min and max in each column.
+    fn envelope(&self, v: &[f64]) -> Vec<Option<(f64, f64)>> {
+        envelope(self.t_s(), &v[self.start..self.end], self.cols)
+    }
+
+    /// What a data image of plot `id` over this window would be drawn from, with the series
+    /// `names` (any hidden in the legend left out); `None` before the plot's first frame.
+    fn layer_key(&self, ctx: &egui::Context, id: &str, names: &[&str]) -> Option<LayerKey> {
+        let (size_px, shown) = last_frame(ctx, plot_id(id), names);
+        Some(LayerKey {
+            samples: self.end - self.start,
+            x_s: (self.x0_s(), self.x1_s()),
+            size_px: size_px?,
+            shown,
+        })
     }
 
     /// The intervals where `flags` hold, with gaps shorter than a column closed: a row of the
@@ -188,16 +201,31 @@ impl UiState {
             ui.label(RichText::new(format!("{} samples", self.history.len())).weak());
         });
         let columns = (ui.available_width() * ui.ctx().pixels_per_point()) as usize;
+        let mut layers = std::mem::take(&mut self.plot_layers);
+        let mut underlays = Vec::new();
         let w = self.plot_window(columns.clamp(64, 4096));
         let avail = ui.available_height();
-        dphi_plot(ui, &w, avail * 0.5 - BAND_HEIGHT, &self.events);
+        underlays.extend(dphi_plot(
+            ui,
+            &w,
+            avail * 0.5 - BAND_HEIGHT,
+            &self.events,
+            &mut layers.dphi,
+        ));
         gait_band_plot(ui, &w, &self.cycles, &self.events, self.fall_spans_s());
         gait_legend(ui);
         let avail = ui.available_height();
         ui.columns(2, |cols| {
-            forces_plot(&mut cols[0], &w, avail);
-            footfall_plot(&mut cols[1], &w, avail);
+            underlays.extend(forces_plot(&mut cols[0], &w, avail, &mut layers.forces));
+            underlays.extend(footfall_plot(
+                &mut cols[1],
+                &w,
+                avail,
+                &mut layers.footfalls,
+            ));
         });
+        self.plot_layers = layers;
+        self.underlays.extend(underlays);
     }
 
     fn plot_window(&self, columns: usize) -> Window<'_> {
@@ -224,9 +252,68 @@ impl UiState {
     }
 }
 
+/// The three data plots' images, kept between frames.
+pub struct PlotLayers {
+    dphi: DataLayer,
+    forces: DataLayer,
+    footfalls: DataLayer,
+}
+
+impl Default for PlotLayers {
+    fn default() -> Self {
+        PlotLayers {
+            dphi: DataLayer::new(0),
+            forces: DataLayer::new(1),
+            footfalls: DataLayer::new(2),
+        }
+    }
+}
+
+/// The egui id of plot `id`: fixed, so its memory (last frame's size, the legend's hidden
+/// series) can be read before it is shown.
+fn plot_id(id: &str) -> egui::Id {
+    egui::Id::unique(("quadgait plot", id))
+}
+
+/// A legend entry with nothing drawn: the series itself is in the plot's data image.
+fn legend_entry(p: &mut PlotUi, name: &str, colour: Color32) {
+    p.add(Rects::new(name, Vec::new(), colour));
+}
+
+/// A data plot: its series are an underlay drawn on the plot's background
+/// ([`DataLayer::underlay`]), so the plot paints no background of its own over them.
+fn data_plot(id: &str, w: &Window, height: f32) -> Plot<'static> {
+    fixed_plot(id, w, height).show_background(false)
+}
+
+/// The underlay of a data plot shown with `response`, from `layer` for `key` (`None` before the
+/// plot's first frame).
+fn data_underlay<R>(
+    ui: &egui::Ui,
+    response: &egui_plot::PlotResponse<R>,
+    layer: &mut DataLayer,
+    key: Option<LayerKey>,
+    y: (f64, f64),
+    draw: impl FnOnce(&mut super::raster::Canvas, &[bool]),
+) -> Option<Underlay> {
+    let key = key?;
+    let shown = key.shown.clone();
+    let background = ui.visuals().extreme_bg_color;
+    let frame = *response.transform.frame();
+    Some(layer.underlay(
+        key,
+        y,
+        background,
+        |c| draw(c, &shown),
+        frame,
+        ui.ctx().pixels_per_point(),
+    ))
+}
+
 /// A fixed plot: the window's time axis, no dragging, zooming or scrolling.
 fn fixed_plot(id: &str, w: &Window, height: f32) -> Plot<'static> {
     Plot::new(id)
+        .id(plot_id(id))
         .height(height)
         .default_x_bounds(w.x0_s(), w.x1_s())
         .allow_drag(false)
@@ -237,135 +324,6 @@ fn fixed_plot(id: &str, w: &Window, height: f32) -> Plot<'static> {
 fn set_bounds(p: &mut PlotUi, w: &Window, y: std::ops::RangeInclusive<f64>) {
     p.set_plot_bounds_x(w.x0_s()..=w.x1_s());
     p.set_plot_bounds_y(y);
-}
-
-/// The gait band's height, points.
-const BAND_HEIGHT: f32 = 34.0;
-
-fn rgb(c: [u8; 3]) -> Color32 {
-    Color32::from_rgb(c[0], c[1], c[2])
-}
-
-/// A vertical line at each event in view: grey for a slider move, the force colour for a push.
-/// The legend names the two kinds, not each event.
-fn event_marks(p: &mut PlotUi, w: &Window, events: &[RunEvent]) {
-    for (k, e) in events.iter().enumerate() {
-        let t = e.at_s();
-        if t < w.x0_s() || t > w.x1_s() {
-            continue;
-        }
-        let (name, colour) = match e {
-            RunEvent::Change(_) => ("change", rgb(CHANGE_MARK_RGB)),
-            RunEvent::Push(_) => ("push", rgb(FORCE_RGB)),
-        };
-        p.vline(
-            VLine::new(name, t)
-                .id(("event", k))
-                .color(colour)
-                .width(1.5),
-        );
-    }
-}
-
-/// Average width of a label character in the band, points (for laying labels out apart).
-const LABEL_CHAR_W: f32 = 6.5;
-
-/// The events' labels, left to right, each only where it clears the one before it: a slider
-/// dragged through many values, or pushes in quick succession, never print over each other.
-pub fn label_slots(xs_px: &[f32], widths_px: &[f32], gap_px: f32) -> Vec<bool> {
-    let mut next_free = f32::MIN;
-    xs_px
-        .iter()
-        .zip(widths_px)
-        .map(|(&x, &w)| {
-            let fits = x >= next_free;
-            if fits {
-                next_free = x + w + gap_px;
-            }
-            fits
-        })
-        .collect()
-}
-
-/// One coloured segment per LF cycle, in the charts' gait colours, the fall in red from the
-/// moment the body tipped over, and the events' marks with the labels that fit: which gait each
-/// cycle was, and what was done when.
-fn gait_band_plot(
-    ui: &mut egui::Ui,
-    w: &Window,
-    cycles: &[Cycle],
-    events: &[RunEvent],
-    falls_s: &[(f64, f64)],
-) {
-    let first = cycles.partition_point(|c| c.end_s < w.x0_s());
-    fixed_plot("gait band", w, BAND_HEIGHT)
-        .show_axes([false, false])
-        .show_grid([false, false])
-        .show_x(false)
-        .show_y(false)
-        .show(ui, |p| {
-            set_bounds(p, w, -1.0..=1.0);
-            let mut by_colour: Vec<(Option<Gait>, Vec<[f64; 4]>)> = Vec::new();
-            for seg in gait_band(&cycles[first..]) {
-                let rect = [seg.start_s.max(w.x0_s()), seg.end_s, -0.45, 0.45];
-                match by_colour.iter_mut().find(|(g, _)| *g == seg.gait) {
-                    Some((_, rects)) => rects.push(rect),
-                    None => by_colour.push((seg.gait, vec![rect])),
-                }
-            }
-            for (gait, rects) in by_colour {
-                let name = gait.map_or("no gait".into(), gait_label);
-                p.add(Rects::new(name, rects, rgb(gait_rgb(gait))));
-            }
-            let falls: Vec<[f64; 4]> = falls_s
-                .iter()
-                .filter(|(a, b)| *b >= w.x0_s() && *a <= w.x1_s())
-                .map(|&(a, b)| [a.max(w.x0_s()), b, -0.45, 0.45])
-                .collect();
-            if !falls.is_empty() {
-                p.add(Rects::new("fell", falls, rgb(FELL_RGB)));
-            }
-            event_marks(p, w, events);
-            let shown: Vec<&RunEvent> = events
-                .iter()
-                .filter(|e| (w.x0_s()..=w.x1_s()).contains(&e.at_s()))
-                .collect();
-            let xs: Vec<f32> = shown
-                .iter()
-                .map(|e| envelope::px(p.transform(), e.at_s(), 0.0).x)
-                .collect();
-            let widths: Vec<f32> = shown
-                .iter()
-                .map(|e| e.label().chars().count() as f32 * LABEL_CHAR_W)
-                .collect();
-            for (k, (e, fits)) in shown.iter().zip(label_slots(&xs, &widths, 4.0)).enumerate() {
-                if fits {
-                    p.text(
-                        Text::new("event label", PlotPoint::new(e.at_s(), 0.0), e.label())
-                            .id(("event label", k))
-                            .anchor(egui::Align2::LEFT_CENTER)
-                            .color(Color32::BLACK),
-                    );
-                }
-            }
-        });
-}
-
-/// Every colour the gait band can show, named: each gait the classifier emits, no gait, fell.
-fn gait_legend(ui: &mut egui::Ui) {
-    ui.horizontal_wrapped(|ui| {
-        ui.spacing_mut().item_spacing.x = 4.0;
-        let swatch = |ui: &mut egui::Ui, colour: [u8; 3], name: &str| {
-            ui.label(RichText::new("■").color(rgb(colour)));
-            ui.label(RichText::new(name).small());
-            ui.add_space(6.0);
-        };
-        for g in Gait::ALL {
-            swatch(ui, gait_rgb(Some(g)), &gait_label(g));
-        }
-        swatch(ui, gait_rgb(None), "no gait");
-        swatch(ui, FELL_RGB, "fell");
-    });
 }
 
 /// π/2 steps on the Δφ axis, labelled 0, π/2, π, 3π/2, 2π.
@@ -395,9 +353,21 @@ pub fn half_pi_label(value_rad: f64) -> String {
     }
 }
 
-fn dphi_plot(ui: &mut egui::Ui, w: &Window, height: f32, events: &[RunEvent]) {
+fn dphi_plot(
+    ui: &mut egui::Ui,
+    w: &Window,
+    height: f32,
+    events: &[RunEvent],
+    layer: &mut DataLayer,
+) -> Option<Underlay> {
     let (lo, hi) = (-PHASE_MARGIN_RAD, TAU + PHASE_MARGIN_RAD);
-    fixed_plot("dphi", w, height)
+    let names = [
+        Leg::ALL[1].label(),
+        Leg::ALL[2].label(),
+        Leg::ALL[3].label(),
+    ];
+    let key = w.layer_key(ui.ctx(), "dphi", &names);
+    let response = data_plot("dphi", w, height)
         .legend(Legend::default())
         .default_y_bounds(lo, hi)
         .y_grid_spacer(half_pi_marks)
@@ -406,35 +376,55 @@ fn dphi_plot(ui: &mut egui::Ui, w: &Window, height: f32, events: &[RunEvent]) {
         .show(ui, |p| {
             set_bounds(p, w, lo..=hi);
             event_marks(p, w, events);
-            for (k, dphi) in w.h.dphi.iter().enumerate() {
-                p.add(
-                    Rects::new(
-                        Leg::ALL[k + 1].label(),
-                        w.phase_rects(dphi),
-                        LEG_COLOURS[k + 1],
-                    )
-                    .min_px(2.0),
-                );
+            for (k, name) in names.iter().enumerate() {
+                legend_entry(p, name, LEG_COLOURS[k + 1]);
             }
         });
+    data_underlay(ui, &response, layer, key, (lo, hi), |c, shown| {
+        for (k, dphi) in w.h.dphi.iter().enumerate().filter(|(k, _)| shown[*k]) {
+            for r in w.phase_rects(dphi) {
+                c.fill_rect(r, LEG_COLOURS[k + 1], 2.0);
+            }
+        }
+    })
 }
 
-fn forces_plot(ui: &mut egui::Ui, w: &Window, height: f32) {
-    fixed_plot("forces", w, height)
+fn forces_plot(
+    ui: &mut egui::Ui,
+    w: &Window,
+    height: f32,
+    layer: &mut DataLayer,
+) -> Option<Underlay> {
+    let names = Leg::ALL.map(|l| l.label());
+    let key = w.layer_key(ui.ctx(), "forces", &names);
+    let y = (-0.5, 10.0);
+    let response = data_plot("forces", w, height)
         .legend(Legend::default())
         .y_axis_label("N (newtons)")
         .show(ui, |p| {
-            set_bounds(p, w, -0.5..=10.0);
-            for (i, forces) in w.h.forces_n.iter().enumerate() {
-                p.line(Line::new(Leg::ALL[i].label(), w.line(forces)).color(LEG_COLOURS[i]));
+            set_bounds(p, w, y.0..=y.1);
+            for (i, name) in names.iter().enumerate() {
+                legend_entry(p, name, LEG_COLOURS[i]);
             }
         });
+    data_underlay(ui, &response, layer, key, y, |c, shown| {
+        for (i, forces) in w.h.forces_n.iter().enumerate().filter(|(i, _)| shown[*i]) {
+            c.envelope_line(w.cols, &w.envelope(forces), LEG_COLOURS[i], 1.5);
+        }
+    })
 }
 
 /// One bar per stance interval, a row per leg (LF on top), and inside it a white core where a
 /// swing touches the floor; intervals closer than a pixel column merge.
-fn footfall_plot(ui: &mut egui::Ui, w: &Window, height: f32) {
-    fixed_plot("footfalls", w, height)
+fn footfall_plot(
+    ui: &mut egui::Ui,
+    w: &Window,
+    height: f32,
+    layer: &mut DataLayer,
+) -> Option<Underlay> {
+    let key = w.layer_key(ui.ctx(), "footfalls", &[]);
+    let y = (-0.6, 3.6);
+    let response = data_plot("footfalls", w, height)
         .y_axis_label("stance")
         .show_grid([true, false])
         .y_axis_formatter(|m, _| {
@@ -446,19 +436,19 @@ fn footfall_plot(ui: &mut egui::Ui, w: &Window, height: f32) {
             }
         })
         .show(ui, |p| {
-            set_bounds(p, w, -0.6..=3.6);
-            let mut touching = Vec::new();
-            for (i, stance) in w.h.stance.iter().enumerate() {
-                let row = (3 - i) as f64;
-                p.add(Rects::new(
-                    Leg::ALL[i].label(),
-                    w.bars(stance, row, 0.25),
-                    LEG_COLOURS[i],
-                ));
-                touching.extend(w.bars(&w.h.swing_touch[i], row, 0.08));
-            }
-            p.add(Rects::new("swing touching", touching, SWING_TOUCH_COLOUR));
+            set_bounds(p, w, y.0..=y.1);
         });
+    data_underlay(ui, &response, layer, key, y, |c, _| {
+        for (i, stance) in w.h.stance.iter().enumerate() {
+            let row = (3 - i) as f64;
+            for r in w.bars(stance, row, 0.25) {
+                c.fill_rect(r, LEG_COLOURS[i], 1.5);
+            }
+            for r in w.bars(&w.h.swing_touch[i], row, 0.08) {
+                c.fill_rect(r, SWING_TOUCH_COLOUR, 1.5);
+            }
+        }
+    })
 }
 
 #[cfg(test)]
