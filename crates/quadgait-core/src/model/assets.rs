@@ -17,10 +17,11 @@ macro_rules! shipped {
 }
 
 /// Every shipped file: the robot configs and the STL parts they name.
-pub static SHIPPED: [(&str, &[u8]); 13] = shipped![
+pub static SHIPPED: [(&str, &[u8]); 14] = shipped![
     "robot.toml",
     "robot-one-iteration.toml",
     "robot-dead-band.toml",
+    "robot-order-closest.toml",
     "robot-trot.toml",
     "robot-walk.toml",
     "robot-both.toml",

@@ -53,7 +53,7 @@ pub struct CatalogueEntry {
 }
 
 /// Every shipped robot, the default first.
-pub const CATALOGUE: [CatalogueEntry; 7] = [
+pub const CATALOGUE: [CatalogueEntry; 8] = [
     CatalogueEntry {
         file_name: "robot.toml",
         name: "default",
@@ -80,6 +80,15 @@ pub const CATALOGUE: [CatalogueEntry; 7] = [
         measured_gaits: "walk at 0.9°, 1.2°, 1.3° in all three settings (up to 559 s in 600 s), trot at 1.5°-1.7° (<= 26 s); at 1.2° for 3000 s walks of up to 706 s",
         source_command: "quadgait convergence --robot assets/robot-dead-band.toml --out conv_db",
         figures_at: "docs/reproduction.md, \"Results per robot\"",
+    },
+    CatalogueEntry {
+        file_name: "robot-order-closest.toml",
+        name: "order-closest",
+        shows: "where the order search stopped: its best body (trial 1400) leans the paper's way as a statistic (walk cycles at low θ', trot cycles high) but maintains no gait; the 16/16 agree on no gait",
+        convergence: ConvergenceClaim::Converged,
+        measured_gaits: "no gait maintained at 0.2°-1.7° in any setting (600 s); of its LF cycles 17-25 % walk at 0.4°-0.6° and 0-1 % at 1.4°-1.6°, 6-8 % trot low and 10-32 % high (worst of 5 members, 2000 s)",
+        source_command: "quadgait convergence --robot assets/robot-order-closest.toml --out conv_closest",
+        figures_at: "docs/search-order.md, \"The best body past stage 2\"",
     },
     CatalogueEntry {
         file_name: "robot-trot.toml",
