@@ -351,6 +351,49 @@ fn capture_without_no_ui_includes_the_panels() {
     assert!(coloured > 200, "plot markers drawn: {coloured}");
 }
 
+/// The app draws its 3D view as an underlay: the same pixels the scene renders alone, with no
+/// colour conversion on the way (through an egui image they came out about 44 levels darker).
+#[test]
+fn the_apps_3d_view_is_the_scene_in_its_own_colours() {
+    let robot = Robot::load_default().expect("robot");
+    let dir = tempfile::tempdir().expect("tempdir");
+    // At 1280×720 the view is the 980 px left of the 300 px controls, under the status bar.
+    let (view_w, view_h) = (980, 365);
+    let shot = |name: &str, size, with_ui| {
+        let out = dir.path().join(name);
+        let spec = CaptureSpec {
+            times_s: vec![3.0],
+            size,
+            preset: CameraPreset::ThreeQuarter,
+            with_ui,
+            out: out.clone(),
+            fps: 10.0,
+            plot_span_s: Some(20.0),
+        };
+        capture(&robot, paper_walk(), &Script::default(), &spec).expect("captures");
+        Image::load_png(&out).expect("png")
+    };
+    let app = shot("app.png", (1280, 720), true);
+    let bare = shot("bare.png", (view_w, view_h), false);
+    let app = &app;
+    let view_at = |top: u32| Image {
+        width: view_w,
+        height: view_h,
+        rgba: (top..top + view_h)
+            .flat_map(|y| (0..view_w).flat_map(move |x| app.pixel(x, y)))
+            .collect(),
+    };
+    let view_at = &view_at;
+    let (diff, top) = (20..=30)
+        .map(|top| (mean_abs_diff(&view_at(top), &bare), top))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("offsets");
+    assert!(
+        diff <= 1.0,
+        "the view (best at y = {top}) differs from the scene alone by {diff:.2} levels on average"
+    );
+}
+
 #[test]
 fn capture_refuses_a_format_it_does_not_write() {
     let dir = tempfile::tempdir().expect("tempdir");
