@@ -201,7 +201,7 @@ pub(crate) fn harness() -> Harness<'static, Panels> {
         .with_context_setup(quadgait::app::ui::install_fonts)
         .build_ui_state(
             |ui, s: &mut Panels| {
-                let a = s.ui.show(ui, None);
+                let a = s.ui.show(ui, false);
                 s.actions.extend(a);
             },
             state,

@@ -7,13 +7,8 @@ use crate::render::offscreen::{Gpu, Image, OFFSCREEN_FORMAT, OffscreenTarget};
 use crate::render::{Frame, Renderer};
 use quadgait_core::model::Robot;
 
-use super::underlay::{SceneView, Underlay, UnderlayPass};
+use super::underlay::{Underlay, UnderlayPass};
 use super::{Action, UiState};
-
-/// How egui samples the scene's texture: it is rendered at the view's size in pixels, so each
-/// pixel reads one texel, and nearest is what linear would give there at a quarter of the taps
-/// (on a software rasteriser, a fifth of the window's paint).
-const SCENE_FILTER: wgpu::FilterMode = wgpu::FilterMode::Nearest;
 
 /// The scene renderer and egui's renderer, for one output format.
 pub struct Compositor {
@@ -22,12 +17,10 @@ pub struct Compositor {
     /// The robot scene.
     pub scene: Renderer,
     scene_target: Option<OffscreenTarget>,
-    /// How the scene reaches the frame: an underlay where the target can take its texels as
-    /// they are, else an egui image.
-    scene_as_underlay: bool,
-    /// The scene is read through its target's plain 8-bit view (a non-sRGB target).
-    scene_raw: bool,
-    scene_texture: Option<egui::TextureId>,
+    /// How a plain 8-bit target (the window) reads the scene's sRGB texels: through a plain view
+    /// of them (`Some(false)`), or decoded and encoded again by the underlay's shader where the
+    /// device has no such views (`Some(true)`, WebGL2); `None` for an sRGB target.
+    scene_encode: Option<bool>,
     /// The scene and the plots' data images, drawn under egui's shapes.
     underlay: UnderlayPass,
     /// The target stores sRGB-encoded texels (the offscreen capture) rather than the window's
@@ -95,26 +88,14 @@ impl Compositor {
             ),
             scene: Renderer::new(device, OFFSCREEN_FORMAT, robot),
             scene_target: None,
-            scene_as_underlay: !scene_raw || view_formats,
-            scene_raw,
-            scene_texture: None,
+            scene_encode: scene_raw.then_some(!view_formats),
             underlay: UnderlayPass::new(device, output_format),
             output_srgb: output_format.is_srgb(),
             sync_parts: false,
         }
     }
 
-    /// How the 3D view is shown (as an egui texture only after the first
-    /// [`Compositor::render_scene`]).
-    pub fn scene_view(&self) -> Option<SceneView> {
-        if self.scene_as_underlay {
-            Some(SceneView::Underlay)
-        } else {
-            self.scene_texture.map(SceneView::Texture)
-        }
-    }
-
-    /// Renders the scene at `size_px` into the texture egui shows.
+    /// Renders the scene at `size_px` into the texture its underlay shows.
     pub fn render_scene(
         &mut self,
         device: &wgpu::Device,
@@ -136,34 +117,15 @@ impl Compositor {
         self.scene.draw_to(device, queue, target, frame, false);
     }
 
-    /// A scene target of `size_px`, shown through the underlay or registered with egui.
+    /// A scene target of `size_px`, shown through the underlay.
     fn new_scene_target(&mut self, device: &wgpu::Device, size_px: (u32, u32)) -> OffscreenTarget {
-        if self.scene_as_underlay {
-            let target = if self.scene_raw {
-                OffscreenTarget::with_raw_view(device, size_px)
-            } else {
-                OffscreenTarget::new(device, size_px)
-            };
-            self.underlay
-                .set_scene(device, target.raw_view().unwrap_or(target.view()));
-            return target;
-        }
-        let target = OffscreenTarget::new(device, size_px);
-        match self.scene_texture {
-            Some(id) => self.egui.update_egui_texture_from_wgpu_texture(
-                device,
-                target.view(),
-                SCENE_FILTER,
-                id,
-            ),
-            None => {
-                self.scene_texture = Some(self.egui.register_native_texture(
-                    device,
-                    target.view(),
-                    SCENE_FILTER,
-                ))
-            }
-        }
+        let target = match self.scene_encode {
+            Some(false) => OffscreenTarget::with_raw_view(device, size_px),
+            _ => OffscreenTarget::new(device, size_px),
+        };
+        let view = target.raw_view().unwrap_or(target.view());
+        self.underlay
+            .set_scene(device, view, self.scene_encode == Some(true));
         target
     }
 
@@ -178,7 +140,7 @@ impl Compositor {
         state: &mut UiState,
         size_px: (u32, u32),
     ) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
-        let (mut frame, actions, platform) = run_ui(ctx, raw, state, self.scene_view(), size_px);
+        let (mut frame, actions, platform) = run_ui(ctx, raw, state, true, size_px);
         let clock = web_time::Instant::now();
         if let Some(snapshot) = state.snapshot.clone() {
             let scene = Frame {
@@ -307,12 +269,12 @@ pub fn run_ui(
     ctx: &egui::Context,
     raw: egui::RawInput,
     state: &mut UiState,
-    scene: Option<SceneView>,
+    with_scene: bool,
     size_px: (u32, u32),
 ) -> (EguiFrame, Vec<Action>, egui::PlatformOutput) {
     let mut actions = Vec::new();
     let clock = web_time::Instant::now();
-    let output = ctx.run_ui(raw, |ui| actions = state.show(ui, scene));
+    let output = ctx.run_ui(raw, |ui| actions = state.show(ui, with_scene));
     let ui_ms = ms_since(clock);
     let ppp = output.pixels_per_point;
     let clock = web_time::Instant::now();

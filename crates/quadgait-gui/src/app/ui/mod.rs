@@ -1,8 +1,8 @@
 //! The app's panels, in egui and nothing else (no winit, no wgpu): the parameter sliders, the
 //! live plots of phase differences, toe forces and footfalls, the gait badge and the status line.
 //! [`UiState::show`] draws a frame and returns the [`Action`]s the user asked for; the app (or a
-//! headless capture, or a test) decides what they do. The 3D view is an egui image of a texture
-//! the app renders the scene into.
+//! headless capture, or a test) decides what they do. The 3D view is an underlay: the scene's
+//! texture, drawn under the panels by the compositor (`underlay`).
 
 pub mod compose;
 pub mod envelope;
@@ -268,9 +268,10 @@ impl UiState {
         self.notices.extend(t.notices);
     }
 
-    /// Draws one frame of the panels around a central 3D view showing `scene` (a texture of the
-    /// size asked for in [`UiState::view_px`]). Returns what the user did.
-    pub fn show(&mut self, ui: &mut egui::Ui, scene: Option<underlay::SceneView>) -> Vec<Action> {
+    /// Draws one frame of the panels around a central 3D view, which `with_scene` asks the
+    /// compositor to fill with the scene (rendered at [`UiState::view_px`]). Returns what the
+    /// user did.
+    pub fn show(&mut self, ui: &mut egui::Ui, with_scene: bool) -> Vec<Action> {
         let mut actions = Vec::new();
         self.underlays.clear();
         if ui.ctx().zoom_factor() != self.ui_scale {
@@ -304,7 +305,7 @@ impl UiState {
             .show(ui, |ui| self.plots(ui));
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
-            .show(ui, |ui| self.view(ui, scene, &mut actions));
+            .show(ui, |ui| self.view(ui, with_scene, &mut actions));
         actions
     }
 
@@ -427,12 +428,7 @@ impl UiState {
         }
     }
 
-    fn view(
-        &mut self,
-        ui: &mut egui::Ui,
-        scene: Option<underlay::SceneView>,
-        actions: &mut Vec<Action>,
-    ) {
+    fn view(&mut self, ui: &mut egui::Ui, with_scene: bool, actions: &mut Vec<Action>) {
         let rect = ui.available_rect_before_wrap();
         let ppp = ui.ctx().pixels_per_point();
         self.view_px = (
@@ -440,20 +436,11 @@ impl UiState {
             (rect.height() * ppp).round().max(1.0) as u32,
         );
         let response = ui.allocate_rect(rect, egui::Sense::drag());
-        match scene {
-            Some(underlay::SceneView::Underlay) => self.underlays.push(underlay::Underlay {
+        if with_scene {
+            self.underlays.push(underlay::Underlay {
                 rect_px: underlay::RectPx::from_points(rect, ppp),
                 source: underlay::UnderlaySource::Scene,
-            }),
-            Some(underlay::SceneView::Texture(id)) => {
-                ui.painter().image(
-                    id,
-                    rect,
-                    egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-                    Color32::WHITE,
-                );
-            }
-            None => {}
+            });
         }
         if let Some(snapshot) = &self.snapshot {
             let view_proj = self.camera.view_proj(rect.aspect_ratio());

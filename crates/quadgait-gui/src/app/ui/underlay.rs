@@ -43,16 +43,6 @@ impl RectPx {
     }
 }
 
-/// How the 3D view reaches the frame.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SceneView {
-    /// As an underlay ([`UnderlaySource::Scene`]).
-    Underlay,
-    /// As an egui image of this texture: where the device cannot read the scene's sRGB texels
-    /// as the plain values a non-sRGB window wants (no `VIEW_FORMATS`, e.g. WebGL2).
-    Texture(egui::TextureId),
-}
-
 /// What an underlay shows.
 #[derive(Clone, Debug)]
 pub enum UnderlaySource {
@@ -88,11 +78,15 @@ struct Slot {
 /// The pipeline and textures that draw underlays into targets of one format.
 pub struct UnderlayPass {
     pipeline: wgpu::RenderPipeline,
+    /// `fs_encode`'s pipeline: an sRGB scene texture, read as linear, encoded into the target.
+    encode_pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     /// Image textures are made in the target's own encoding, so their bytes reach it unchanged.
     image_format: wgpu::TextureFormat,
     slots: Vec<Option<Slot>>,
     scene: Option<wgpu::BindGroup>,
+    /// Whether the scene is drawn through `encode_pipeline`.
+    scene_encoded: bool,
 }
 
 impl UnderlayPass {
@@ -120,31 +114,35 @@ impl UnderlayPass {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("underlay"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: output_format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            multiview_mask: None,
-            cache: None,
-        });
+        let make_pipeline = |entry_point: &str| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("underlay"),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(entry_point),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: output_format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState::default(),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let pipeline = make_pipeline("fs_main");
+        let encode_pipeline = make_pipeline("fs_encode");
         let image_format = if output_format.is_srgb() {
             wgpu::TextureFormat::Rgba8UnormSrgb
         } else {
@@ -152,17 +150,20 @@ impl UnderlayPass {
         };
         UnderlayPass {
             pipeline,
+            encode_pipeline,
             layout,
             image_format,
             slots: Vec::new(),
             scene: None,
+            scene_encoded: false,
         }
     }
 
-    /// Shows `view` (the scene's texture, in the target's encoding) wherever an underlay asks
-    /// for the scene.
-    pub fn set_scene(&mut self, device: &wgpu::Device, view: &wgpu::TextureView) {
+    /// Shows `view` (the scene's texture) wherever an underlay asks for the scene: copied as it
+    /// is when it is in the target's encoding, or `encode`d from an sRGB view into a plain target.
+    pub fn set_scene(&mut self, device: &wgpu::Device, view: &wgpu::TextureView, encode: bool) {
         self.scene = Some(self.bind(device, view));
+        self.scene_encoded = encode;
     }
 
     fn bind(&self, device: &wgpu::Device, view: &wgpu::TextureView) -> wgpu::BindGroup {
@@ -251,19 +252,24 @@ impl UnderlayPass {
         underlays: &[Underlay],
         size_px: (u32, u32),
     ) {
-        pass.set_pipeline(&self.pipeline);
         for u in underlays {
-            let bind_group = match &u.source {
-                UnderlaySource::Scene => self.scene.as_ref(),
-                UnderlaySource::Image { slot, .. } => self
-                    .slots
-                    .get(*slot)
-                    .and_then(|s| s.as_ref())
-                    .map(|s| &s.bind_group),
+            let (pipeline, bind_group) = match &u.source {
+                UnderlaySource::Scene if self.scene_encoded => {
+                    (&self.encode_pipeline, self.scene.as_ref())
+                }
+                UnderlaySource::Scene => (&self.pipeline, self.scene.as_ref()),
+                UnderlaySource::Image { slot, .. } => (
+                    &self.pipeline,
+                    self.slots
+                        .get(*slot)
+                        .and_then(|s| s.as_ref())
+                        .map(|s| &s.bind_group),
+                ),
             };
             let (Some(bind_group), Some(r)) = (bind_group, u.rect_px.clipped(size_px)) else {
                 continue;
             };
+            pass.set_pipeline(pipeline);
             pass.set_viewport(r.x as f32, r.y as f32, r.w as f32, r.h as f32, 0.0, 1.0);
             pass.set_scissor_rect(r.x, r.y, r.w, r.h);
             pass.set_bind_group(0, bind_group, &[]);
