@@ -4,7 +4,7 @@
 //! through the page's exported function, sets θ′ through the page and checks the legs' step rate
 //! follows, and saves a screenshot, whose pixels this test checks: not blank, and the robot's own
 //! colours (the teal body and the purple weight, which neither the panels nor the plots use) in
-//! the 3D view.
+//! the 3D view, and the floor in the same shades as a native capture's.
 //!
 //! Needs the wasm32 target, wasm-bindgen-cli at the lock's version, python3 with selenium, and
 //! Debian's chromium and chromium-driver (`.ci/run` installs them); without any of them it fails
@@ -164,4 +164,54 @@ fn the_page_runs_the_app_in_headless_chromium() {
             part_hue(kind)
         );
     }
+    // The scene in the page's colours is the window's: the floor's two tile shades (the two
+    // commonest colours at the view's top left) are among a native capture's three commonest
+    // there, within 6 levels (once 37 levels dark, when the page's view was an egui image).
+    let native = native_floor_capture(dir.path());
+    let region = [20, 40, 300, 120];
+    let native_floor = commonest(&native.rgba, native.width, region, 3);
+    for tile in commonest(&rgba, w, region, 2) {
+        assert!(
+            native_floor
+                .iter()
+                .any(|n| (0..3).all(|i| tile[i].abs_diff(n[i]) <= 6)),
+            "the page's floor has {tile:?}, the window's {native_floor:?}"
+        );
+    }
+}
+
+/// The app drawn natively (the offscreen capture, panels included) at the page's width.
+fn native_floor_capture(dir: &Path) -> quadgait::render::offscreen::Image {
+    let out = dir.join("native.png");
+    let spec = quadgait::app::capture::CaptureSpec {
+        times_s: vec![3.0],
+        size: (1280, 657),
+        preset: quadgait::render::CameraPreset::ThreeQuarter,
+        with_ui: true,
+        out: out.clone(),
+        fps: 10.0,
+        plot_span_s: Some(20.0),
+    };
+    let robot = quadgait::model::Robot::load_default().expect("robot");
+    let params = quadgait::controller::GaitParams::PAPER_WALK;
+    let script = quadgait::run::script::Script::default();
+    quadgait::app::capture::capture(&robot, params, &script, &spec).expect("captures");
+    quadgait::render::offscreen::Image::load_png(&out).expect("png")
+}
+
+/// The `n` commonest colours in `region` (x0, y0, x1, y1) of an RGBA image `width` wide.
+fn commonest(rgba: &[u8], width: u32, region: [u32; 4], n: usize) -> Vec<[u8; 3]> {
+    let [x0, y0, x1, y1] = region;
+    let mut counts = std::collections::HashMap::<[u8; 3], usize>::new();
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let i = ((y * width + x) * 4) as usize;
+            *counts
+                .entry([rgba[i], rgba[i + 1], rgba[i + 2]])
+                .or_default() += 1;
+        }
+    }
+    let mut by_count: Vec<([u8; 3], usize)> = counts.into_iter().collect();
+    by_count.sort_unstable_by_key(|&(c, k)| (std::cmp::Reverse(k), c));
+    by_count.into_iter().take(n).map(|(c, _)| c).collect()
 }
