@@ -123,16 +123,9 @@ fn record_writes_the_window_to_a_gif_and_refuses_other_extensions() {
         .output()
         .expect("xvfb-run is installed (apt-get install xvfb; .ci/run does)");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut options = gif::DecodeOptions::new();
-    options.set_color_output(gif::ColorOutput::RGBA);
-    let mut decoder = options
-        .read_info(std::fs::File::open(&clip).expect("the clip was written"))
-        .expect("decodes");
-    assert_eq!((decoder.width(), decoder.height()), (640, 400));
-    let mut frames = 0;
-    while decoder.read_next_frame().expect("frame").is_some() {
-        frames += 1;
-    }
+    let (canvas, frames) = crate::common::gif_frame_sizes(&clip);
+    assert_eq!(canvas, (640, 400));
+    let frames = frames.len();
     assert!(frames >= 2, "the clip holds {frames} frames");
     let bad = dir.path().join("window.txt");
     let o = Process::new(env!("CARGO_BIN_EXE_quadgait"))

@@ -172,3 +172,18 @@ pub fn quadgait_bounded(args: &[&str], limit: std::time::Duration) -> Output {
         stderr: err.join().unwrap_or_default(),
     }
 }
+
+/// A GIF's canvas size and each frame's size, decoded in full (a truncated file fails here).
+#[cfg(feature = "gui")]
+pub fn gif_frame_sizes(path: &std::path::Path) -> ((u16, u16), Vec<(u16, u16)>) {
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut decoder = options.read_info(file).expect("decodes");
+    let canvas = (decoder.width(), decoder.height());
+    let mut frames = Vec::new();
+    while let Some(frame) = decoder.read_next_frame().expect("frame") {
+        frames.push((frame.width, frame.height));
+    }
+    (canvas, frames)
+}

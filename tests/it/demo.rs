@@ -245,17 +245,10 @@ fn a_gif_capture_decodes_to_the_frames_asked_for() {
     let out = dir.path().join("clip.gif");
     let o = capture_clip(&out, None);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut options = gif::DecodeOptions::new();
-    options.set_color_output(gif::ColorOutput::RGBA);
-    let mut decoder = options
-        .read_info(std::fs::File::open(&out).expect("gif"))
-        .expect("decodes");
-    assert_eq!((decoder.width(), decoder.height()), (96, 64));
-    let mut frames = 0;
-    while let Some(frame) = decoder.read_next_frame().expect("frame") {
-        assert_eq!((frame.width, frame.height), (96, 64));
-        frames += 1;
-    }
+    let (canvas, frames) = crate::common::gif_frame_sizes(&out);
+    assert_eq!(canvas, (96, 64));
+    assert!(frames.iter().all(|&f| f == (96, 64)), "{frames:?}");
+    let frames = frames.len();
     assert_eq!(frames, 5, "0.1 s to 0.5 s every 0.1 s");
     let leftovers: Vec<_> = std::fs::read_dir(dir.path())
         .expect("dir")
@@ -357,14 +350,6 @@ fn the_record_button_s_recorder_writes_every_frame_it_is_handed() {
         msg.starts_with("wrote") && msg.contains("6 frames"),
         "{msg}"
     );
-    let mut options = gif::DecodeOptions::new();
-    options.set_color_output(gif::ColorOutput::RGBA);
-    let mut decoder = options
-        .read_info(std::fs::File::open(&out).expect("gif"))
-        .expect("decodes");
-    let mut frames = 0;
-    while decoder.read_next_frame().expect("frame").is_some() {
-        frames += 1;
-    }
+    let frames = crate::common::gif_frame_sizes(&out).1.len();
     assert_eq!(frames, 6);
 }

@@ -22,6 +22,8 @@ pub mod offscreen;
 mod passes;
 mod pipelines;
 
+pub use pipelines::texel_source_layout;
+
 use std::ops::Range;
 
 use bytemuck::{Pod, Zeroable};

@@ -48,19 +48,7 @@ impl BindLayouts {
                 },
             ],
         });
-        let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("blit source"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
+        let blit_layout = texel_source_layout(device, "blit source");
         BindLayouts {
             globals: globals_layout,
             shadow: shadow_layout,
@@ -268,6 +256,24 @@ impl<'a> PipelineBuilder<'a> {
                 cache: None,
             })
     }
+}
+
+/// A layout of one texture read texel by texel (`textureLoad`, no sampler) in the fragment
+/// stage: the blit's source here, and the app's underlays.
+pub fn texel_source_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        }],
+    })
 }
 
 /// The shadow map's depth texture (a view to render into) and its bind group (texture and

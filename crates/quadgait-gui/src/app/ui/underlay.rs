@@ -92,19 +92,7 @@ pub struct UnderlayPass {
 impl UnderlayPass {
     /// A pass drawing into targets of `output_format`.
     pub fn new(device: &wgpu::Device, output_format: wgpu::TextureFormat) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("underlay"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
+        let layout = crate::render::texel_source_layout(device, "underlay");
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("underlay"),
             source: wgpu::ShaderSource::Wgsl(UNDERLAY_WGSL.into()),
