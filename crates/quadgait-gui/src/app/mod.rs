@@ -354,7 +354,13 @@ impl App {
         let (present_ms, read_ms, mut shown) = self.present(&frame, shot_due || record_due);
         let clock = Instant::now();
         if record_due {
-            self.record_frame(&frame, shown.clone());
+            // The frame's pixels go to the recorder; copied only when a screenshot wants them too.
+            let image = if shot_due {
+                shown.clone()
+            } else {
+                shown.take()
+            };
+            self.record_frame(&frame, image);
         }
         let record_ms = ms_since(clock) + read_ms;
         self.frame_times

@@ -155,17 +155,17 @@ impl DataLayer {
         frame: egui::Rect,
         pixels_per_point: f32,
     ) -> Underlay {
-        if self.drawn.as_ref().is_none_or(|(k, _)| *k != key) {
-            let mut canvas = Canvas::new(key.size_px, key.x_s, y, background);
-            draw(&mut canvas);
-            self.version += 1;
-            self.drawn = Some((key, Arc::new(canvas.into_image())));
-        }
-        let image = self
-            .drawn
-            .as_ref()
-            .map(|(_, i)| i.clone())
-            .expect("drawn above");
+        let image = match &self.drawn {
+            Some((drawn_key, image)) if *drawn_key == key => image.clone(),
+            _ => {
+                let mut canvas = Canvas::new(key.size_px, key.x_s, y, background);
+                draw(&mut canvas);
+                self.version += 1;
+                let image = Arc::new(canvas.into_image());
+                self.drawn = Some((key, image.clone()));
+                image
+            }
+        };
         Underlay {
             rect_px: RectPx::from_points(frame, pixels_per_point),
             source: UnderlaySource::Image {
@@ -176,6 +176,7 @@ impl DataLayer {
         }
     }
 }
+
 #[cfg(test)]
 mod tests {
     use super::*;
